@@ -1,0 +1,166 @@
+//! The covariance measurement-update forms.
+//!
+//! All three produce the same `P(+)` in exact arithmetic for the optimal gain; they differ in
+//! round-off behaviour and in whether they hold for an arbitrary gain (see the book chapter
+//! "Conventional, Joseph and De Vries updates").
+
+use crate::Real;
+use nalgebra::{DefaultAllocator, Dim, OMatrix, allocator::Allocator};
+use std::fmt::Debug;
+
+/// A rule that computes `P(+)` from `P(−)`, the gain `K` and the measurement model.
+pub trait CovarianceUpdate: Clone + Debug + PartialEq {
+    /// Short name for reports ("conventional", "joseph", "devries").
+    fn name(&self) -> &'static str;
+
+    /// Returns `P(+)`.
+    ///
+    /// `pht = P(−) Hᵀ` (the seed's `F`, eq. (1)) and `s = H P(−) Hᵀ + R` (the seed's `D`,
+    /// eq. (2)) are passed in because every caller has already formed them for the gain.
+    fn apply<T: Real, N: Dim, M: Dim>(
+        &self,
+        p: &OMatrix<T, N, N>,
+        k: &OMatrix<T, N, M>,
+        h: &OMatrix<T, M, N>,
+        r: &OMatrix<T, M, M>,
+        pht: &OMatrix<T, N, M>,
+        s: &OMatrix<T, M, M>,
+    ) -> OMatrix<T, N, N>
+    where
+        DefaultAllocator: Allocator<N, N> + Allocator<N, M> + Allocator<M, N> + Allocator<M, M>;
+}
+
+/// The conventional update `P(+) = (I − K H) P(−)`, computed as `P − K (P Hᵀ)ᵀ`.
+///
+/// Correct only for the optimal gain, and known to lose symmetry and positive definiteness
+/// to round-off.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct Conventional;
+
+/// The Joseph form `P(+) = (I − K H) P(−) (I − K H)ᵀ + K R Kᵀ`, valid for any gain.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct Joseph;
+
+/// The De Vries mechanization of the Joseph form (seed eqs. (1)–(3)):
+/// `G = F − K D / 2`, `P(+) = P(−) − G Kᵀ − (G Kᵀ)ᵀ`, with each element `(GKᵀ)_ij`
+/// subtracted from both the `ij` and `ji` elements of `P(−)`. Valid for any gain and
+/// symmetric by construction.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct DeVries;
+
+/// A covariance update form chosen at run time.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum CovarianceForm {
+    /// [`Conventional`].
+    Conventional,
+    /// [`Joseph`].
+    #[default]
+    Joseph,
+    /// [`DeVries`].
+    DeVries,
+}
+
+impl CovarianceUpdate for Conventional {
+    fn name(&self) -> &'static str {
+        "conventional"
+    }
+    fn apply<T: Real, N: Dim, M: Dim>(
+        &self,
+        p: &OMatrix<T, N, N>,
+        k: &OMatrix<T, N, M>,
+        _h: &OMatrix<T, M, N>,
+        _r: &OMatrix<T, M, M>,
+        pht: &OMatrix<T, N, M>,
+        _s: &OMatrix<T, M, M>,
+    ) -> OMatrix<T, N, N>
+    where
+        DefaultAllocator: Allocator<N, N> + Allocator<N, M> + Allocator<M, N> + Allocator<M, M>,
+    {
+        // (I − KH)P = P − K (HP) and HP = (PHᵀ)ᵀ for symmetric P
+        p - k * pht.transpose()
+    }
+}
+
+impl CovarianceUpdate for Joseph {
+    fn name(&self) -> &'static str {
+        "joseph"
+    }
+    fn apply<T: Real, N: Dim, M: Dim>(
+        &self,
+        p: &OMatrix<T, N, N>,
+        k: &OMatrix<T, N, M>,
+        h: &OMatrix<T, M, N>,
+        r: &OMatrix<T, M, M>,
+        _pht: &OMatrix<T, N, M>,
+        _s: &OMatrix<T, M, M>,
+    ) -> OMatrix<T, N, N>
+    where
+        DefaultAllocator: Allocator<N, N> + Allocator<N, M> + Allocator<M, N> + Allocator<M, M>,
+    {
+        let (n, _) = p.shape_generic();
+        let i_kh = OMatrix::<T, N, N>::identity_generic(n, n) - k * h;
+        &i_kh * p * i_kh.transpose() + k * r * k.transpose()
+    }
+}
+
+impl CovarianceUpdate for DeVries {
+    fn name(&self) -> &'static str {
+        "devries"
+    }
+    fn apply<T: Real, N: Dim, M: Dim>(
+        &self,
+        p: &OMatrix<T, N, N>,
+        k: &OMatrix<T, N, M>,
+        _h: &OMatrix<T, M, N>,
+        _r: &OMatrix<T, M, M>,
+        pht: &OMatrix<T, N, M>,
+        s: &OMatrix<T, M, M>,
+    ) -> OMatrix<T, N, N>
+    where
+        DefaultAllocator: Allocator<N, N> + Allocator<N, M> + Allocator<M, N> + Allocator<M, M>,
+    {
+        // eq. (3): G = F − K D/2
+        let g = pht - k * s * T::of(0.5);
+        let gkt = &g * k.transpose();
+        let mut out = p.clone();
+        let n = p.nrows();
+        // subtract (GKᵀ)_ij from both the ij and ji elements: P(+)_ij = P_ij − (GKᵀ)_ij − (GKᵀ)_ji
+        for j in 0..n {
+            for i in 0..=j {
+                let d = gkt[(i, j)] + gkt[(j, i)];
+                let v = p[(i, j)] - d;
+                out[(i, j)] = v;
+                out[(j, i)] = v;
+            }
+        }
+        out
+    }
+}
+
+impl CovarianceUpdate for CovarianceForm {
+    fn name(&self) -> &'static str {
+        match self {
+            CovarianceForm::Conventional => Conventional.name(),
+            CovarianceForm::Joseph => Joseph.name(),
+            CovarianceForm::DeVries => DeVries.name(),
+        }
+    }
+    fn apply<T: Real, N: Dim, M: Dim>(
+        &self,
+        p: &OMatrix<T, N, N>,
+        k: &OMatrix<T, N, M>,
+        h: &OMatrix<T, M, N>,
+        r: &OMatrix<T, M, M>,
+        pht: &OMatrix<T, N, M>,
+        s: &OMatrix<T, M, M>,
+    ) -> OMatrix<T, N, N>
+    where
+        DefaultAllocator: Allocator<N, N> + Allocator<N, M> + Allocator<M, N> + Allocator<M, M>,
+    {
+        match self {
+            CovarianceForm::Conventional => Conventional.apply(p, k, h, r, pht, s),
+            CovarianceForm::Joseph => Joseph.apply(p, k, h, r, pht, s),
+            CovarianceForm::DeVries => DeVries.apply(p, k, h, r, pht, s),
+        }
+    }
+}

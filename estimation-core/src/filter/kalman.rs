@@ -1,0 +1,268 @@
+//! The covariance-form Kalman filter, generic over the update form.
+
+use super::{CovarianceUpdate, Filter, Gate, Joseph, UpdateReport};
+use crate::linalg::{Cholesky, ensure_finite, ensure_shape, max_asymmetry};
+use crate::{EstimationError, Real, Result};
+use nalgebra::{DefaultAllocator, Dim, OMatrix, OVector, allocator::Allocator};
+
+/// The Kalman filter in covariance form: estimate `x̂`, covariance `P`, and an update form
+/// `F` ([`Joseph`] by default; [`CovarianceForm`](super::CovarianceForm) to choose at run
+/// time).
+///
+/// ## Reference
+/// Kalman (1960); Grewal & Andrews, *Kalman Filtering: Theory and Practice*; the seed's
+/// Day 3, Segment 1.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Kalman<T: Real, N: Dim, F: CovarianceUpdate = Joseph>
+where
+    DefaultAllocator: Allocator<N, N> + Allocator<N>,
+{
+    x: OVector<T, N>,
+    p: OMatrix<T, N, N>,
+    form: F,
+}
+
+/// Checks that a covariance-like matrix is square `n × n`, finite and symmetric to a
+/// tolerance relative to its largest entry.
+pub(crate) fn validate_covariance<T: Real, N: Dim>(
+    what: &'static str,
+    p: &OMatrix<T, N, N>,
+    n: usize,
+) -> Result<()>
+where
+    DefaultAllocator: Allocator<N, N>,
+{
+    ensure_shape(what, p, n, n)?;
+    ensure_finite(what, p)?;
+    let scale = p.amax();
+    let (d, row, col) = max_asymmetry(p);
+    if d > scale * T::of(1e3) * T::default_epsilon() {
+        return Err(EstimationError::NotSymmetric {
+            what,
+            row,
+            col,
+            difference: d.to_f64_lossless(),
+        });
+    }
+    Ok(())
+}
+
+impl<T: Real, N: Dim, F: CovarianceUpdate> Kalman<T, N, F>
+where
+    DefaultAllocator: Allocator<N, N> + Allocator<N>,
+{
+    /// A filter with initial belief `N(x0, P0)` and update form `form`.
+    ///
+    /// `P0` must be finite, symmetric and positive semi-definite on its diagonal.
+    pub fn new(x0: OVector<T, N>, p0: OMatrix<T, N, N>, form: F) -> Result<Self> {
+        let n = x0.nrows();
+        ensure_finite("initial state x0", &x0)?;
+        validate_covariance("initial covariance P0", &p0, n)?;
+        if let Some(i) = (0..n).find(|&i| p0[(i, i)] < T::zero()) {
+            return Err(EstimationError::NotPositiveDefinite {
+                what: "initial covariance P0",
+                index: i,
+                pivot: p0[(i, i)].to_f64_lossless(),
+            });
+        }
+        Ok(Self { x: x0, p: p0, form })
+    }
+
+    /// The update form.
+    pub fn form(&self) -> &F {
+        &self.form
+    }
+
+    /// Replaces the covariance (validated like `P0`).
+    pub fn set_covariance(&mut self, p: OMatrix<T, N, N>) -> Result<()> {
+        validate_covariance("covariance P", &p, self.x.nrows())?;
+        self.p = p;
+        Ok(())
+    }
+
+    /// The covariance `P` by reference (no copy).
+    pub fn covariance_ref(&self) -> &OMatrix<T, N, N> {
+        &self.p
+    }
+
+    /// Measurement update with a caller-supplied gain `K` (any gain, e.g. a suboptimal or
+    /// steady-state one). Only forms that hold for an arbitrary gain give the correct
+    /// `P(+)` here: Joseph and De Vries do, the conventional form does not.
+    pub fn correct_with_gain<M: Dim>(
+        &mut self,
+        innovation: &OVector<T, M>,
+        h: &OMatrix<T, M, N>,
+        r: &OMatrix<T, M, M>,
+        k: &OMatrix<T, N, M>,
+    ) -> Result<OMatrix<T, N, N>>
+    where
+        DefaultAllocator: Allocator<M> + Allocator<M, M> + Allocator<M, N> + Allocator<N, M>,
+    {
+        let n = self.x.nrows();
+        let m = innovation.nrows();
+        ensure_shape("measurement matrix H", h, m, n)?;
+        ensure_shape("gain K", k, n, m)?;
+        validate_covariance("measurement noise R", r, m)?;
+        ensure_finite("innovation", innovation)?;
+        ensure_finite("measurement matrix H", h)?;
+        ensure_finite("gain K", k)?;
+        let pht = &self.p * h.transpose();
+        let s = h * &pht + r;
+        let p_new = self.form.apply(&self.p, k, h, r, &pht, &s);
+        ensure_finite("updated covariance P(+)", &p_new)?;
+        self.x += k * innovation;
+        self.p = p_new.clone();
+        Ok(p_new)
+    }
+}
+
+impl<T: Real, N: Dim, F: CovarianceUpdate> Filter<T, N> for Kalman<T, N, F>
+where
+    DefaultAllocator: Allocator<N, N> + Allocator<N>,
+{
+    fn state(&self) -> &OVector<T, N> {
+        &self.x
+    }
+
+    fn covariance(&self) -> OMatrix<T, N, N> {
+        self.p.clone()
+    }
+
+    fn set_state(&mut self, x: OVector<T, N>) -> Result<()> {
+        ensure_shape("state x", &x, self.x.nrows(), 1)?;
+        ensure_finite("state x", &x)?;
+        self.x = x;
+        Ok(())
+    }
+
+    fn propagate(
+        &mut self,
+        x_pred: OVector<T, N>,
+        phi: &OMatrix<T, N, N>,
+        q: &OMatrix<T, N, N>,
+    ) -> Result<()> {
+        let n = self.x.nrows();
+        ensure_shape("predicted state", &x_pred, n, 1)?;
+        ensure_shape("transition matrix Φ", phi, n, n)?;
+        ensure_finite("predicted state", &x_pred)?;
+        ensure_finite("transition matrix Φ", phi)?;
+        validate_covariance("process noise Q", q, n)?;
+        let p = phi * &self.p * phi.transpose() + q;
+        ensure_finite("predicted covariance P(−)", &p)?;
+        self.x = x_pred;
+        self.p = p;
+        Ok(())
+    }
+
+    fn correct<M: Dim>(
+        &mut self,
+        innovation: &OVector<T, M>,
+        h: &OMatrix<T, M, N>,
+        r: &OMatrix<T, M, M>,
+        gate: Gate<T>,
+    ) -> Result<UpdateReport<T, M>>
+    where
+        DefaultAllocator: Allocator<M> + Allocator<M, M> + Allocator<M, N> + Allocator<N, M>,
+    {
+        let n = self.x.nrows();
+        let m = innovation.nrows();
+        ensure_shape("measurement matrix H", h, m, n)?;
+        ensure_finite("innovation", innovation)?;
+        ensure_finite("measurement matrix H", h)?;
+        validate_covariance("measurement noise R", r, m)?;
+        let threshold = gate.threshold(m)?;
+        // eq. (1): F = P Hᵀ ; eq. (2): D = H F + R
+        let pht = &self.p * h.transpose();
+        let s = h * &pht + r;
+        let chol = Cholesky::new(&s, "innovation covariance S")?;
+        let mut s_inv_nu = innovation.clone();
+        chol.solve_mut(&mut s_inv_nu);
+        let nis = innovation.dot(&s_inv_nu);
+        let accepted = threshold.is_none_or(|t| nis <= t);
+        if accepted {
+            // Kᵀ = S⁻¹ (P Hᵀ)ᵀ, by the Cholesky solve (no explicit inverse)
+            let mut kt = pht.transpose();
+            chol.solve_mut(&mut kt);
+            let k = kt.transpose();
+            let p_new = self.form.apply(&self.p, &k, h, r, &pht, &s);
+            ensure_finite("updated covariance P(+)", &p_new)?;
+            self.x += &k * innovation;
+            self.p = p_new;
+        }
+        Ok(UpdateReport {
+            innovation: innovation.clone(),
+            innovation_covariance: s,
+            nis,
+            threshold,
+            accepted,
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::filter::{CovarianceForm, DeVries};
+    use nalgebra::{DMatrix, DVector, Matrix1x2, Matrix2, Vector1, Vector2};
+
+    #[test]
+    fn static_and_dynamic_filters_agree() {
+        let mut a = Kalman::new(Vector2::new(0.0, 1.0), Matrix2::identity(), Joseph).unwrap();
+        let mut b = Kalman::new(
+            DVector::from_vec(vec![0.0, 1.0]),
+            DMatrix::identity(2, 2),
+            CovarianceForm::DeVries,
+        )
+        .unwrap();
+        let phi = Matrix2::new(1.0, 0.1, 0.0, 1.0);
+        let q = Matrix2::new(1e-3, 0.0, 0.0, 1e-2);
+        let h = Matrix1x2::new(1.0, 0.0);
+        let r = nalgebra::Matrix1::new(0.25);
+        for k in 0..50 {
+            let z = Vector1::new(0.1 * k as f64);
+            let xp = phi * a.state();
+            a.propagate(xp, &phi, &q).unwrap();
+            a.correct(&(z - h * a.state()), &h, &r, Gate::None).unwrap();
+            let (phid, qd) = (
+                DMatrix::from_column_slice(2, 2, phi.as_slice()),
+                DMatrix::from_column_slice(2, 2, q.as_slice()),
+            );
+            let (hd, rd) = (
+                DMatrix::from_column_slice(1, 2, h.as_slice()),
+                DMatrix::from_column_slice(1, 1, r.as_slice()),
+            );
+            let xp = &phid * b.state();
+            b.propagate(xp, &phid, &qd).unwrap();
+            let nu = DVector::from_column_slice(z.as_slice()) - &hd * b.state();
+            b.correct(&nu, &hd, &rd, Gate::None).unwrap();
+        }
+        assert!((a.state() - Vector2::from_column_slice(b.state().as_slice())).norm() < 1e-12);
+        let _ = DeVries;
+    }
+
+    #[test]
+    fn failed_update_leaves_filter_unchanged() {
+        let mut f = Kalman::new(Vector2::new(0.0, 1.0), Matrix2::identity(), Joseph).unwrap();
+        let before = f.clone();
+        let h = Matrix1x2::new(1.0, 0.0);
+        assert!(
+            f.correct(
+                &Vector1::new(f64::NAN),
+                &h,
+                &nalgebra::Matrix1::new(1.0),
+                Gate::None
+            )
+            .is_err()
+        );
+        assert!(
+            f.correct(
+                &Vector1::new(1.0),
+                &h,
+                &nalgebra::Matrix1::new(-2.0),
+                Gate::None
+            )
+            .is_err()
+        );
+        assert_eq!(f, before);
+    }
+}

@@ -1,0 +1,106 @@
+//! Filters: one [`Filter`] trait, interchangeable implementations.
+//!
+//! | type | covariance update | notes |
+//! |---|---|---|
+//! | [`Kalman<T, N, Conventional>`](Kalman) | `P(+) = (I − KH) P(−)` | the textbook form; loses symmetry and definiteness to round-off |
+//! | [`Kalman<T, N, Joseph>`](Kalman) | `(I − KH) P (I − KH)ᵀ + K R Kᵀ` | valid for any gain |
+//! | [`Kalman<T, N, DeVries>`](Kalman) | `P − G Kᵀ − (G Kᵀ)ᵀ`, `G = PHᵀ − K D/2` | the seed's eqs. (1)–(3); valid for any gain, symmetric by construction |
+//! | [`Kalman<T, N, CovarianceForm>`](Kalman) | chosen at run time | |
+//!
+//! A filter's state is plain data (the estimate `x` and covariance `P`). Every operation
+//! validates its inputs first and commits only on success: an `Err` leaves the filter exactly
+//! as it was.
+
+mod belief;
+mod form;
+mod gating;
+mod kalman;
+mod report;
+
+pub use belief::Gaussian;
+pub use form::{Conventional, CovarianceForm, CovarianceUpdate, DeVries, Joseph};
+pub use gating::{Gate, chi_square_quantile};
+pub use kalman::Kalman;
+pub use report::UpdateReport;
+
+use crate::Real;
+use crate::Result;
+use crate::model::{LinearMeasurement, LinearProcess};
+use nalgebra::{DefaultAllocator, Dim, OMatrix, OVector, allocator::Allocator};
+
+/// A recursive Bayesian estimator of a Gaussian belief over an `N`-dimensional state.
+///
+/// The required methods are the two linear-algebraic steps every Kalman-type filter shares;
+/// extended and linearized filters compute `Φ`, `H` and the innovation from their models and
+/// call them. The provided methods run linear models directly.
+pub trait Filter<T: Real, N: Dim>
+where
+    DefaultAllocator: Allocator<N, N> + Allocator<N>,
+{
+    /// The state estimate `x̂`.
+    fn state(&self) -> &OVector<T, N>;
+
+    /// The estimation error covariance `P` (computed for factored filters).
+    fn covariance(&self) -> OMatrix<T, N, N>;
+
+    /// Replaces the state estimate, keeping the covariance (closed-loop feedback resets the
+    /// error state to zero after applying it).
+    fn set_state(&mut self, x: OVector<T, N>) -> Result<()>;
+
+    /// Time update: `x̂(−) = x_pred`, `P(−) = Φ P Φᵀ + Q`.
+    fn propagate(
+        &mut self,
+        x_pred: OVector<T, N>,
+        phi: &OMatrix<T, N, N>,
+        q: &OMatrix<T, N, N>,
+    ) -> Result<()>;
+
+    /// Measurement update with innovation `ν = z − h(x̂)`, sensitivity `H` and noise `R`.
+    ///
+    /// Returns the report; a measurement rejected by the `gate` leaves the filter unchanged
+    /// and is reported with `accepted == false`.
+    fn correct<M: Dim>(
+        &mut self,
+        innovation: &OVector<T, M>,
+        h: &OMatrix<T, M, N>,
+        r: &OMatrix<T, M, M>,
+        gate: Gate<T>,
+    ) -> Result<UpdateReport<T, M>>
+    where
+        DefaultAllocator: Allocator<M> + Allocator<M, M> + Allocator<M, N> + Allocator<N, M>;
+
+    /// The belief `(x̂, P)` as plain data.
+    fn belief(&self) -> Gaussian<T, N> {
+        Gaussian {
+            x: self.state().clone(),
+            p: self.covariance(),
+        }
+    }
+
+    /// Predict with a linear process: `x̂ = Φ x̂ + B u`, `P = Φ P Φᵀ + Q`.
+    fn predict<U: Dim>(&mut self, process: &LinearProcess<T, N, U>, u: &OVector<T, U>) -> Result<()>
+    where
+        DefaultAllocator: Allocator<N, U> + Allocator<U>,
+    {
+        crate::linalg::ensure_shape("input u", u, process.b.ncols(), 1)?;
+        crate::linalg::ensure_finite("input u", u)?;
+        let x_pred = &process.phi * self.state() + &process.b * u;
+        self.propagate(x_pred, &process.phi, &process.q)
+    }
+
+    /// Update with a linear measurement `z = H x + v`.
+    fn update<M: Dim>(
+        &mut self,
+        z: &OVector<T, M>,
+        measurement: &LinearMeasurement<T, M, N>,
+        gate: Gate<T>,
+    ) -> Result<UpdateReport<T, M>>
+    where
+        DefaultAllocator: Allocator<M> + Allocator<M, M> + Allocator<M, N> + Allocator<N, M>,
+    {
+        crate::linalg::ensure_shape("measurement z", z, measurement.h.nrows(), 1)?;
+        crate::linalg::ensure_finite("measurement z", z)?;
+        let nu = z - &measurement.h * self.state();
+        self.correct(&nu, &measurement.h, &measurement.r, gate)
+    }
+}

@@ -1,0 +1,4 @@
+//! The `nav` command.
+fn main() {
+    println!("nav: under construction");
+}

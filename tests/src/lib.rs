@@ -1,0 +1,1 @@
+//! Workspace-level scenario tests live in `tests/`; this library is intentionally empty.
