@@ -21,8 +21,10 @@
 //! [`EstimationError`], in which case the filter is left exactly as it was.
 #![warn(missing_docs)]
 
+pub mod consistency;
 pub mod error;
 pub mod filter;
+pub mod health;
 pub mod jacobian;
 pub mod layout;
 pub mod linalg;

@@ -6,16 +6,28 @@
 //! | [`Kalman<T, N, Joseph>`](Kalman) | `(I − KH) P (I − KH)ᵀ + K R Kᵀ` | valid for any gain |
 //! | [`Kalman<T, N, DeVries>`](Kalman) | `P − G Kᵀ − (G Kᵀ)ᵀ`, `G = PHᵀ − K D/2` | the seed's eqs. (1)–(3); valid for any gain, symmetric by construction |
 //! | [`Kalman<T, N, CovarianceForm>`](Kalman) | chosen at run time | |
+//! | [`Sequential<T, N, F>`](Sequential) | one scalar at a time, form `F` per scalar | never inverts or factors for the gain; correlated `R` decorrelated by its Cholesky factor |
+//! | [`AnyFilter<T, N>`](AnyFilter) | chosen at run time by [`FilterKind`] | what `nav lkf --filter` uses |
+//!
+//! [`Extended`] and [`Linearized`] drive any of them with nonlinear models (Jacobians at the
+//! estimate, or along a caller-supplied nominal trajectory).
 //!
 //! A filter's state is plain data (the estimate `x` and covariance `P`). Every operation
 //! validates its inputs first and commits only on success: an `Err` leaves the filter exactly
 //! as it was.
 
+mod any;
 mod belief;
+mod extended;
 mod form;
 mod gating;
 mod kalman;
 mod report;
+mod sequential;
+
+pub use any::{AnyFilter, FilterKind, UnknownFilterKind};
+pub use extended::{Extended, Linearized};
+pub use sequential::Sequential;
 
 pub use belief::Gaussian;
 pub use form::{Conventional, CovarianceForm, CovarianceUpdate, DeVries, Joseph};

@@ -1,0 +1,286 @@
+//! Extended and linearized filtering of a nonlinear problem: a constant-velocity target
+//! tracked by range and bearing from the origin, on a path that crosses the ±π bearing cut
+//! (so the angle-wrapping residual matters). Both the extended filter (Jacobians at the
+//! estimate) and the linearized filter on the true trajectory converge, in f32 and f64.
+//! For a linear model the two coincide.
+
+use estimation_core::filter::{Extended, Filter, Gate, Joseph, Kalman, Linearized};
+use estimation_core::model::{Measurement, Process};
+use estimation_core::{AutodiffReal, Scalar};
+use nalgebra::{Const, Matrix2, SMatrix, SVector, Vector2, Vector4};
+use std::f64::consts::PI;
+
+/// splitmix64 with Box–Muller normals.
+struct SplitMix64(u64);
+
+impl SplitMix64 {
+    fn next_u64(&mut self) -> u64 {
+        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^ (z >> 31)
+    }
+    fn unit(&mut self) -> f64 {
+        ((self.next_u64() >> 11) as f64 + 0.5) / (1u64 << 53) as f64
+    }
+    fn normal(&mut self) -> f64 {
+        let (u1, u2) = (self.unit(), self.unit());
+        (-2.0 * u1.ln()).sqrt() * (2.0 * PI * u2).cos()
+    }
+}
+
+/// Constant velocity in the plane, state `[p_x, p_y, v_x, v_y]`, white-acceleration noise of
+/// density `q`: `Q = q [[dt³/3, dt²/2], [dt²/2, dt]] ⊗ I₂` (Bar-Shalom et al. 2001, § 6.2.2).
+struct ConstantVelocity {
+    q: f64,
+}
+
+impl Process<4, 0> for ConstantVelocity {
+    fn transition<S: Scalar>(
+        &self,
+        x: &SVector<S, 4>,
+        _u: &SVector<f64, 0>,
+        dt: f64,
+    ) -> SVector<S, 4> {
+        let dt = S::from_f64(dt);
+        Vector4::new(x[0] + dt * x[2], x[1] + dt * x[3], x[2], x[3])
+    }
+    fn process_noise(
+        &self,
+        _x: &SVector<f64, 4>,
+        _u: &SVector<f64, 0>,
+        dt: f64,
+    ) -> SMatrix<f64, 4, 4> {
+        let (a, b, c) = (
+            self.q * dt.powi(3) / 3.0,
+            self.q * dt * dt / 2.0,
+            self.q * dt,
+        );
+        SMatrix::<f64, 4, 4>::from_row_slice(&[
+            a, 0.0, b, 0.0, //
+            0.0, a, 0.0, b, //
+            b, 0.0, c, 0.0, //
+            0.0, b, 0.0, c,
+        ])
+    }
+}
+
+/// Range and bearing from the origin: `h(x) = [√(p_x² + p_y²), atan2(p_y, p_x)]`.
+struct RangeBearing {
+    sigma_range: f64,
+    sigma_bearing: f64,
+}
+
+impl Measurement<4, 2> for RangeBearing {
+    fn predict<S: Scalar>(&self, x: &SVector<S, 4>) -> SVector<S, 2> {
+        Vector2::new((x[0] * x[0] + x[1] * x[1]).sqrt(), x[1].atan2(x[0]))
+    }
+    fn noise_covariance(&self) -> SMatrix<f64, 2, 2> {
+        Matrix2::new(
+            self.sigma_range.powi(2),
+            0.0,
+            0.0,
+            self.sigma_bearing.powi(2),
+        )
+    }
+    fn residual(&self, z: &SVector<f64, 2>, predicted: &SVector<f64, 2>) -> SVector<f64, 2> {
+        let d = z[1] - predicted[1];
+        // wrap into [−π, π)
+        let wrapped = (d + PI).rem_euclid(2.0 * PI) - PI;
+        Vector2::new(z[0] - predicted[0], wrapped)
+    }
+}
+
+const DT: f64 = 1.0;
+const STEPS: usize = 60;
+
+/// Truth and measurements, f64. The target passes (−50, 0): bearing crosses ±π.
+fn scenario(seed: u64) -> (Vec<SVector<f64, 4>>, Vec<SVector<f64, 2>>) {
+    let mut g = SplitMix64(seed);
+    let process = ConstantVelocity { q: 0.01 };
+    let sensor = RangeBearing {
+        sigma_range: 0.5,
+        sigma_bearing: 0.01,
+    };
+    let chol = process
+        .process_noise(&SVector::zeros(), &SVector::zeros(), DT)
+        .cholesky()
+        .unwrap();
+    let mut x = Vector4::new(-50.0, 30.0, 0.5, -1.0);
+    let (mut truth, mut z) = (Vec::new(), Vec::new());
+    for _ in 0..STEPS {
+        let w = chol.l() * Vector4::from_fn(|_, _| g.normal());
+        x = process.transition(&x, &SVector::zeros(), DT) + w;
+        let mut zk = sensor.predict(&x) + Vector2::new(0.5 * g.normal(), 0.01 * g.normal());
+        if zk[1] > PI {
+            zk[1] -= 2.0 * PI;
+        }
+        if zk[1] <= -PI {
+            zk[1] += 2.0 * PI;
+        }
+        truth.push(x);
+        z.push(zk);
+    }
+    (truth, z)
+}
+
+struct Summary {
+    final_position_error: f64,
+    max_bearing_innovation: f64,
+    mean_nees_second_half: f64,
+    rejected: usize,
+}
+
+fn run<T: AutodiffReal>(linearized: bool, seed: u64) -> Summary {
+    let (truth, z) = scenario(seed);
+    let process = ConstantVelocity { q: 0.01 };
+    let sensor = RangeBearing {
+        sigma_range: 0.5,
+        sigma_bearing: 0.01,
+    };
+    let x0 = Vector4::new(-50.0 + 4.0, 30.0 - 3.0, 0.0, 0.0).map(T::of);
+    let p0 = SMatrix::<f64, 4, 4>::from_diagonal(&Vector4::new(25.0, 25.0, 4.0, 4.0)).map(T::of);
+    let filter = Kalman::new(x0, p0, Joseph).unwrap();
+    let mut ekf = Extended::new(filter.clone());
+    let mut lkf = Linearized::new(filter);
+    let mut x_nom_prev = Vector4::new(-50.0, 30.0, 0.5, -1.0).map(T::of);
+    let (mut max_bearing, mut rejected, mut nees) = (0.0f64, 0, Vec::new());
+    for k in 0..STEPS {
+        let x_nom = truth[k].map(T::of);
+        let report = if linearized {
+            lkf.predict(&process, &x_nom_prev, &SVector::zeros(), DT)
+                .unwrap();
+            lkf.update(&sensor, &x_nom, &z[k], Gate::Probability(T::of(0.9999)))
+                .unwrap()
+        } else {
+            ekf.predict(&process, &SVector::zeros(), DT).unwrap();
+            ekf.update(&sensor, &z[k], Gate::Probability(T::of(0.9999)))
+                .unwrap()
+        };
+        x_nom_prev = x_nom;
+        max_bearing = max_bearing.max(report.innovation[1].to_f64_lossless().abs());
+        rejected += usize::from(!report.accepted);
+        let f: &Kalman<T, Const<4>, Joseph> = if linearized {
+            lkf.filter()
+        } else {
+            ekf.filter()
+        };
+        let e = (truth[k].map(T::of) - f.state()).map(|v| v.to_f64_lossless());
+        let p = f.covariance().map(|v| v.to_f64_lossless());
+        if k >= STEPS / 2 {
+            nees.push(estimation_core::consistency::nees(&e, &p).unwrap());
+        }
+    }
+    let f: &Kalman<T, Const<4>, Joseph> = if linearized {
+        lkf.filter()
+    } else {
+        ekf.filter()
+    };
+    let e = (truth[STEPS - 1].map(T::of) - f.state()).map(|v| v.to_f64_lossless());
+    Summary {
+        final_position_error: e.fixed_rows::<2>(0).norm(),
+        max_bearing_innovation: max_bearing,
+        mean_nees_second_half: estimation_core::consistency::average(&nees).unwrap(),
+        rejected,
+    }
+}
+
+fn check<T: AutodiffReal>() {
+    for seed in [1u64, 2, 3] {
+        for linearized in [false, true] {
+            let s = run::<T>(linearized, seed);
+            let label = format!("{} seed {seed} linearized {linearized}", T::NAME);
+            // started 5 m off; converges to well under a metre (measurement σ ≈ 0.5 m)
+            assert!(
+                s.final_position_error < 1.5,
+                "{label}: final error {}",
+                s.final_position_error
+            );
+            // the bearing crosses ±π: without wrapping an innovation near 2π would appear
+            assert!(
+                s.max_bearing_innovation < 0.1,
+                "{label}: bearing innovation {}",
+                s.max_bearing_innovation
+            );
+            assert_eq!(s.rejected, 0, "{label}");
+            // consistent: 30 samples of χ²(4) average 4; 99.9 % of averages lie below ~7
+            assert!(
+                s.mean_nees_second_half < 8.0,
+                "{label}: NEES {}",
+                s.mean_nees_second_half
+            );
+        }
+    }
+}
+
+#[test]
+fn range_bearing_tracking_converges_f64() {
+    check::<f64>();
+}
+
+#[test]
+fn range_bearing_tracking_converges_f32() {
+    check::<f32>();
+}
+
+/// The scenario really does cross the bearing cut.
+#[test]
+fn scenario_crosses_the_bearing_cut() {
+    let (_, z) = scenario(1);
+    let jumps = z
+        .windows(2)
+        .filter(|w| (w[1][1] - w[0][1]).abs() > PI)
+        .count();
+    assert!(jumps >= 1);
+}
+
+/// Position measured directly: a linear model.
+struct Position;
+
+impl Measurement<4, 2> for Position {
+    fn predict<S: Scalar>(&self, x: &SVector<S, 4>) -> SVector<S, 2> {
+        Vector2::new(x[0], x[1])
+    }
+    fn noise_covariance(&self) -> SMatrix<f64, 2, 2> {
+        Matrix2::identity() * 0.25
+    }
+}
+
+#[test]
+fn linear_model_gives_the_same_result_both_ways() {
+    let (truth, _) = scenario(7);
+    let process = ConstantVelocity { q: 0.01 };
+    let x0 = Vector4::new(-45.0, 25.0, 0.0, 0.0);
+    let p0 = SMatrix::<f64, 4, 4>::identity() * 10.0;
+    let mut ekf = Extended::new(Kalman::new(x0, p0, Joseph).unwrap());
+    let mut lkf_far = Linearized::new(Kalman::new(x0, p0, Joseph).unwrap());
+    let mut lkf_here = Linearized::new(Kalman::new(x0, p0, Joseph).unwrap());
+    let mut g = SplitMix64(99);
+    for (k, xt) in truth.iter().enumerate() {
+        let z = Position.predict(xt) + Vector2::new(0.5 * g.normal(), 0.5 * g.normal());
+        // an arbitrary nominal far from the truth: the linear model does not care
+        let far = Vector4::new(100.0 * (k as f64).sin(), -30.0, 5.0, 2.0);
+        ekf.predict(&process, &SVector::zeros(), DT).unwrap();
+        lkf_far
+            .predict(&process, &far, &SVector::zeros(), DT)
+            .unwrap();
+        let here = *lkf_here.filter().state();
+        lkf_here
+            .predict(&process, &here, &SVector::zeros(), DT)
+            .unwrap();
+        let a = ekf.update(&Position, &z, Gate::None).unwrap();
+        let b = lkf_far.update(&Position, &far, &z, Gate::None).unwrap();
+        let here = *lkf_here.filter().state();
+        let c = lkf_here.update(&Position, &here, &z, Gate::None).unwrap();
+        // nominal = estimate: bit for bit the extended filter
+        assert_eq!(ekf.filter(), lkf_here.filter());
+        assert_eq!(a, c);
+        // any other nominal: the same to round-off (f(x_nom) + Φ(x̂ − x_nom) = Φ x̂ exactly
+        // in real arithmetic)
+        let dx = (ekf.filter().state() - lkf_far.filter().state()).norm();
+        assert!(dx < 1e-12 * ekf.filter().state().norm(), "step {k}: {dx:e}");
+        assert_eq!(ekf.filter().covariance(), lkf_far.filter().covariance());
+        assert!((a.nis - b.nis).abs() < 1e-9 * a.nis.max(1.0));
+    }
+}
