@@ -119,8 +119,8 @@ mod tests {
 
     #[test]
     fn nees_and_nis_are_quadratic_forms() {
-        let p = Matrix2::new(4.0, 1.0, 1.0, 2.0);
-        let e = Vector2::new(1.0, -1.0);
+        let p = Matrix2::new(4.0f64, 1.0, 1.0, 2.0);
+        let e = Vector2::new(1.0f64, -1.0);
         // P⁻¹ = [[2,−1],[−1,4]]/7, eᵀP⁻¹e = (2 + 2 + 4)/7
         assert!((nees(&e, &p).unwrap() - 8.0 / 7.0).abs() < 1e-15);
         assert!((nis(&e, &p).unwrap() - 8.0 / 7.0).abs() < 1e-15);

@@ -200,7 +200,7 @@ mod tests {
 
     #[test]
     fn reports_asymmetry_negative_diagonal_failing_pivot_and_condition() {
-        let p = Matrix3::new(4.0, 1.0, 0.0, 1.0 + 1e-9, 2.0, 0.0, 0.0, 0.0, 1.0);
+        let p = Matrix3::new(4.0f64, 1.0, 0.0, 1.0 + 1e-9, 2.0, 0.0, 0.0, 0.0, 1.0);
         let h = CovarianceHealth::of(&p).unwrap();
         assert!(h.is_positive_definite());
         assert!((h.symmetry_error - 1e-9).abs() < 1e-15);
@@ -210,13 +210,13 @@ mod tests {
         assert!((h.min_eigenvalue - 1.0).abs() < 1e-12);
         assert!((h.condition_number - (3.0 + 2f64.sqrt())).abs() < 1e-8);
 
-        let bad = Matrix2::new(1.0, 2.0, 2.0, 1.0);
+        let bad = Matrix2::new(1.0f64, 2.0, 2.0, 1.0);
         let h = CovarianceHealth::of(&bad).unwrap();
         assert_eq!(h.cholesky_failure.map(|f| f.0), Some(1));
         assert!(h.negative_diagonal.is_none());
         assert!((h.min_eigenvalue + 1.0).abs() < 1e-12);
         assert!(h.condition_number.is_infinite());
-        let neg = Matrix2::new(1.0, 0.0, 0.0, -1e-3);
+        let neg = Matrix2::new(1.0f64, 0.0, 0.0, -1e-3);
         let h = CovarianceHealth::of(&neg).unwrap();
         assert_eq!(h.negative_diagonal, Some((1, -1e-3)));
         assert!(!h.is_positive_definite());

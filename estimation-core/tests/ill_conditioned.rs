@@ -63,7 +63,11 @@ fn closed_form_is_the_posterior() {
         assert!((f.covariance() - exact).norm() < 1e-12, "e={e} r={r}");
         // information form: (I + Hᵀ H / r) P(+) = I
         let info = Matrix3::identity() + h.transpose() * h / r;
-        assert!((info * exact - Matrix3::identity()).norm() < 1e-12);
+        let tol = 16.0 * f64::EPSILON * info.norm() * exact.norm();
+        assert!(
+            (info * exact - Matrix3::identity()).norm() < tol,
+            "e={e} r={r}"
+        );
         let lmin = SymmetricEigen::new(exact).eigenvalues.min();
         assert!((lmin - exact_min_eigenvalue(e, r)).abs() < 1e-12 * lmin.max(1e-300) + 1e-15);
     }
@@ -78,7 +82,8 @@ enum Outcome {
     Done {
         min_eigenvalue: f64,
         negative_diagonal: Option<usize>,
-        cholesky_ok: bool,
+        /// `None` if the Cholesky factorization of P(+) succeeds, else the failing pivot.
+        cholesky_failure: Option<usize>,
         symmetry_error: f64,
         /// ‖P − P_exact‖_F / ‖P_exact‖_F
         relative_error: f64,
@@ -102,10 +107,11 @@ fn outcome<T: Real, F: Filter<T, nalgebra::Const<3>>>(
             let p = f.covariance();
             let health = CovarianceHealth::of(&p).unwrap();
             let p64 = p.map(|v| v.to_f64_lossless());
+            println!("P(+) = {p64:.6e}");
             Outcome::Done {
                 min_eigenvalue: health.min_eigenvalue.to_f64_lossless(),
                 negative_diagonal: health.negative_diagonal.map(|d| d.0),
-                cholesky_ok: health.cholesky_failure.is_none(),
+                cholesky_failure: health.cholesky_failure.map(|f| f.0),
                 symmetry_error: health.symmetry_error.to_f64_lossless(),
                 relative_error: (p64 - exact).norm() / exact.norm(),
             }
@@ -158,6 +164,7 @@ fn table<T: Real>(delta: T) -> (f64, Vec<(&'static str, Outcome)>) {
             outcome(sequential::<T, _>(DeVries), delta, &exact),
         ),
     ];
+    println!("exact P(+) = {exact:.6e}");
     println!(
         "\n{} δ = {:e}: exact λmin = {:.3e}",
         T::NAME,
@@ -174,27 +181,105 @@ fn table<T: Real>(delta: T) -> (f64, Vec<(&'static str, Outcome)>) {
             Outcome::Done {
                 min_eigenvalue,
                 negative_diagonal,
-                cholesky_ok,
+                cholesky_failure,
                 symmetry_error,
                 relative_error,
             } => println!(
                 "| {name} | P(+) | {min_eigenvalue:.3e} | {} | {} | {symmetry_error:.1e} | {relative_error:.2e} |",
                 negative_diagonal.map_or("none".to_string(), |i| format!("P{i}{i}")),
-                if *cholesky_ok { "PD" } else { "fails" },
+                cholesky_failure.map_or("succeeds".to_string(), |i| format!("fails at pivot {i}")),
             ),
         }
     }
     (exact_min_eigenvalue(e, r), rows)
 }
 
+fn failed_at(rows: &[(&str, Outcome)], name: &str) -> Option<(String, usize)> {
+    rows.iter().find(|r| r.0 == name).and_then(|r| match &r.1 {
+        Outcome::Failed(what, i) => Some((what.clone(), *i)),
+        Outcome::Done { .. } => None,
+    })
+}
+
+fn done(rows: &[(&str, Outcome)], name: &str) -> (f64, Option<usize>, Option<usize>, f64, f64) {
+    match &rows.iter().find(|r| r.0 == name).unwrap().1 {
+        Outcome::Done {
+            min_eigenvalue,
+            negative_diagonal,
+            cholesky_failure,
+            symmetry_error,
+            relative_error,
+        } => (
+            *min_eigenvalue,
+            *negative_diagonal,
+            *cholesky_failure,
+            *symmetry_error,
+            *relative_error,
+        ),
+        Outcome::Failed(what, i) => panic!("{name}: failed ({what}, pivot {i})"),
+    }
+}
+
+/// The batch forms never reach their covariance formula: `S` is stored as
+/// `[[3, 3+e], [3+e, 3+2e]]` (δ² vanished against 3), whose determinant is `−e²`, and its
+/// Cholesky factorization fails at pivot 1. The failure is reported, not a garbage `P`.
+fn assert_batch_forms_fail_on_s(rows: &[(&str, Outcome)]) {
+    for name in ["batch conventional", "batch joseph", "batch devries"] {
+        assert_eq!(
+            failed_at(rows, name),
+            Some(("innovation covariance S".to_string(), 1)),
+            "{name}"
+        );
+    }
+}
+
+// The assertions below record what was OBSERVED (see the book chapter's table). A change in
+// the order of floating-point operations inside an update form may legitimately move a row
+// from one outcome to another; if so, update the table and these assertions together.
+
 #[test]
 fn f64_ill_conditioned() {
-    let (_lmin, rows) = table(1e-8f64);
-    let _ = rows;
+    let (exact_lmin, rows) = table(1e-8f64);
+    assert!(exact_lmin > 0.0 && exact_lmin < 1e-16);
+    assert_batch_forms_fail_on_s(&rows);
+    // sequential conventional and De Vries: exactly symmetric, no negative diagonal, but
+    // numerically singular (Cholesky fails at pivot 2) and about 9 % off the exact posterior
+    for name in ["sequential conventional", "sequential devries"] {
+        let (lmin, neg, chol, asym, rel) = done(&rows, name);
+        assert_eq!((neg, chol, asym), (None, Some(2), 0.0), "{name}");
+        assert!(lmin.abs() < 1e-15, "{name}: λmin {lmin:e}");
+        assert!(rel > 0.05 && rel < 0.2, "{name}: {rel:e}");
+    }
+    // sequential Joseph: the gain of the second scalar is O(1/δ) and the Joseph products
+    // cancel catastrophically: P(+) is asymmetric by 4e-2, indefinite (λmin ≈ −1e-3), yet
+    // its lower triangle still factors, and it is 10 % off
+    let (lmin, neg, chol, asym, rel) = done(&rows, "sequential joseph");
+    assert_eq!((neg, chol), (None, None));
+    assert!(
+        lmin < -1e-4 && asym > 1e-2 && rel > 0.05,
+        "{lmin:e} {asym:e} {rel:e}"
+    );
 }
 
 #[test]
 fn f32_ill_conditioned() {
-    let (_lmin, rows) = table(1e-4f32);
-    let _ = rows;
+    let (exact_lmin, rows) = table(1e-4f32);
+    assert!(exact_lmin > 0.0 && exact_lmin < 1e-8);
+    assert_batch_forms_fail_on_s(&rows);
+    // sequential conventional and De Vries: the second scalar's h P hᵀ + r comes out ≤ 0
+    for name in ["sequential conventional", "sequential devries"] {
+        let (what, i) = failed_at(&rows, name).unwrap_or_else(|| panic!("{name} did not fail"));
+        assert!(
+            what.starts_with("scalar innovation variance"),
+            "{name}: {what}"
+        );
+        assert_eq!(i, 1, "{name}");
+    }
+    // sequential Joseph: a P(+) that is asymmetric, indefinite and 29 % off
+    let (lmin, neg, _chol, asym, rel) = done(&rows, "sequential joseph");
+    assert_eq!(neg, None);
+    assert!(
+        lmin < -1e-3 && asym > 1e-2 && rel > 0.1,
+        "{lmin:e} {asym:e} {rel:e}"
+    );
 }

@@ -32,12 +32,12 @@ fn unit_roundoff_is_half_of_matlab_eps() {
 /// eigenvalue ratio can be 1 while the matrix is nearly singular for inversion.
 #[test]
 fn eigenvalue_ratio_is_not_the_condition_number_of_a_general_matrix() {
-    let m = Matrix2::new(1.0, 1e4, 0.0, 1.0); // eigenvalues 1, 1
+    let m = Matrix2::new(1.0f64, 1e4, 0.0, 1.0); // eigenvalues 1, 1
     let sv = m.singular_values();
     let cond = sv.max() / sv.min();
     assert!(cond > 9.9e7, "{cond}");
     // for a symmetric positive definite matrix the two agree
-    let s = Matrix2::new(4.0, 1.0, 1.0, 2.0);
+    let s = Matrix2::new(4.0f64, 1.0, 1.0, 2.0);
     let ev = SymmetricEigen::new(s).eigenvalues;
     let sv = s.singular_values();
     assert!((ev.max() / ev.min() - sv.max() / sv.min()).abs() < 1e-12);
@@ -67,7 +67,7 @@ fn solving_s_x_equals_h_gives_the_transposed_gain_after_multiplying_by_p() {
 /// D = diag(0, 4): the zero pivot is the rank deficiency.
 #[test]
 fn exercise_matrix_is_only_semidefinite() {
-    let v = nalgebra::Vector2::new(1.0, -2.0);
+    let v = nalgebra::Vector2::new(1.0f64, -2.0);
     let m = v * v.transpose();
     let ev = SymmetricEigen::new(m).eigenvalues;
     assert_eq!(ev.min(), 0.0);

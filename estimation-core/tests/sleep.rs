@@ -30,7 +30,7 @@ impl SplitMix64 {
 /// `q_true = 1`, `r = 1`; returns (first step flagged asleep, steps flagged, last trace).
 fn run(q_filter: f64, seed: u64) -> (Option<usize>, usize, f64) {
     let mut g = SplitMix64(seed);
-    let (q_true, r) = (1.0, 1.0);
+    let (q_true, r) = (1.0f64, 1.0f64);
     let mut truth = 0.0;
     let mut f = Kalman::new(Vector1::new(0.0), Matrix1::new(10.0), Joseph).unwrap();
     let mut monitor = SleepMonitor::new(SleepConfig {
