@@ -1,0 +1,98 @@
+//! The benchmark problem is the peers' problem: after 1000 steps of predict + update on
+//! `estimation_core::problems`, `trace(P)` and `sum(x)` match the checksums printed by the
+//! peer implementations (numpy/filterpy and Eigen, `../shared/peers/results/*.txt`, RESULT
+//! lines, last two columns; the peers agree among themselves to ≤ 4e-9 relative).
+//!
+//! This guards both the generator (a wrong fill order or seed changes the checksums at the
+//! first digit) and the fast kernels inside `Kalman::propagate` / `correct` for every update
+//! form, on the dynamic and the static-size path.
+
+use estimation_core::filter::{
+    Conventional, CovarianceUpdate, DeVries, Filter, Gate, Joseph, Kalman,
+};
+use estimation_core::problems::{CHECK_STEPS, NZ, PeerProblem, peer_problem, peer_problem_static};
+use nalgebra::{DefaultAllocator, Dim, OMatrix, OVector, allocator::Allocator};
+
+/// `(n, m, trace(P), sum(x))` as printed by the peers (numpy_joseph / filterpy_kf lines of
+/// `results/numpy_openblas_env_unset.txt`, identical in every other results file).
+const PEER_CHECKSUMS: [(usize, usize, f64, f64); 6] = [
+    (9, 3, 9.663220753091e-03, 3.503187354706e-02),
+    (9, 6, 8.689458416091e-03, 3.649458501360e-01),
+    (15, 3, 1.831792374441e-02, 3.930585773566e-02),
+    (15, 6, 1.588936415328e-02, -1.680665978063e-01),
+    (21, 3, 2.614785673655e-02, 6.456501862048e-02),
+    (21, 6, 2.319629430254e-02, 1.327741890637e-01),
+];
+
+/// The peers print 13 significant digits; their mutual agreement is 4e-9.
+const TOLERANCE: f64 = 1e-9;
+
+/// Runs the peers' 1000-step check: `x₀ = 0`, `P₀ = I`, predict then update with
+/// `z[k & (NZ − 1)]`. Returns `(trace(P), sum(x))`.
+fn run<N: Dim, M: Dim, F: CovarianceUpdate>(p: &PeerProblem<N, M>, form: F) -> (f64, f64)
+where
+    DefaultAllocator: Allocator<N, N>
+        + Allocator<N>
+        + Allocator<M, N>
+        + Allocator<N, M>
+        + Allocator<M, M>
+        + Allocator<M>,
+{
+    let (n, _) = p.phi.shape_generic();
+    let x0 = OVector::<f64, N>::zeros_generic(n, nalgebra::Const::<1>);
+    let p0 = OMatrix::<f64, N, N>::identity_generic(n, n);
+    let mut kf = Kalman::new(x0, p0, form).unwrap();
+    for k in 0..CHECK_STEPS {
+        let x_pred = &p.phi * kf.state();
+        kf.propagate(x_pred, &p.phi, &p.q).unwrap();
+        let nu = &p.z[k & (NZ - 1)] - &p.h * kf.state();
+        let report = kf.correct(&nu, &p.h, &p.r, Gate::None).unwrap();
+        assert!(report.accepted);
+    }
+    (kf.covariance_ref().trace(), kf.state().sum())
+}
+
+fn check(what: &str, n: usize, m: usize, got: (f64, f64)) {
+    let &(_, _, tr, sx) = PEER_CHECKSUMS
+        .iter()
+        .find(|c| c.0 == n && c.1 == m)
+        .unwrap();
+    let e_tr = (got.0 - tr).abs() / tr.abs();
+    let e_sx = (got.1 - sx).abs() / sx.abs();
+    assert!(
+        e_tr < TOLERANCE && e_sx < TOLERANCE,
+        "{what} n={n} m={m}: trace(P) {:.12e} vs peers {tr:.12e} (rel {e_tr:.1e}), \
+         sum(x) {:.12e} vs peers {sx:.12e} (rel {e_sx:.1e})",
+        got.0,
+        got.1
+    );
+}
+
+#[test]
+fn dynamic_filters_reproduce_peer_checksums_for_every_form() {
+    for &(n, m, _, _) in &PEER_CHECKSUMS {
+        let p = peer_problem(n, m);
+        check("Joseph (Dyn)", n, m, run(&p, Joseph));
+        check("DeVries (Dyn)", n, m, run(&p, DeVries));
+        check("Conventional (Dyn)", n, m, run(&p, Conventional));
+    }
+}
+
+macro_rules! static_case {
+    ($n:literal, $m:literal) => {{
+        let p = peer_problem_static::<$n, $m>();
+        check("Joseph (Const)", $n, $m, run(&p, Joseph));
+        check("DeVries (Const)", $n, $m, run(&p, DeVries));
+        check("Conventional (Const)", $n, $m, run(&p, Conventional));
+    }};
+}
+
+#[test]
+fn static_filters_reproduce_peer_checksums_for_every_form() {
+    static_case!(9, 3);
+    static_case!(9, 6);
+    static_case!(15, 3);
+    static_case!(15, 6);
+    static_case!(21, 3);
+    static_case!(21, 6);
+}
