@@ -106,9 +106,21 @@ where
         let eye = if i == j { 0.95 } else { 0.0 };
         eye + scale * a[(i, j)]
     });
-    let q = (OMatrix::<f64, N, N>::identity_generic(n, n) + &b * b.transpose() / nn as f64) * 1e-4;
-    let r = (OMatrix::<f64, M, M>::identity_generic(m, m) + &c * c.transpose() / mm as f64) * 1e-2;
+    let q = (OMatrix::<f64, N, N>::identity_generic(n, n) + gram(&b) / nn as f64) * 1e-4;
+    let r = (OMatrix::<f64, M, M>::identity_generic(m, m) + gram(&c) / mm as f64) * 1e-2;
     PeerProblem { phi, q, h, r, z }
+}
+
+/// `A Aᵀ` summed in one fixed order, so that the static and dynamic problems are
+/// bit-identical (nalgebra picks different product kernels for the two).
+fn gram<N: Dim>(a: &OMatrix<f64, N, N>) -> OMatrix<f64, N, N>
+where
+    DefaultAllocator: Allocator<N, N>,
+{
+    let (n, _) = a.shape_generic();
+    OMatrix::<f64, N, N>::from_fn_generic(n, n, |i, j| {
+        (0..n.value()).map(|k| a[(i, k)] * a[(j, k)]).sum()
+    })
 }
 
 /// The problem with run-time sizes.

@@ -5,6 +5,7 @@
 //! "Conventional, Joseph and De Vries updates").
 
 use crate::Real;
+use crate::linalg::kernels;
 use nalgebra::{DefaultAllocator, Dim, OMatrix, allocator::Allocator};
 use std::fmt::Debug;
 
@@ -76,8 +77,22 @@ impl CovarianceUpdate for Conventional {
     where
         DefaultAllocator: Allocator<N, N> + Allocator<N, M> + Allocator<M, N> + Allocator<M, M>,
     {
-        // (I − KH)P = P − K (HP) and HP = (PHᵀ)ᵀ for symmetric P
-        p - k * pht.transpose()
+        // (I − KH)P = P − K (HP) and HP = (PHᵀ)ᵀ for symmetric P; the full product, not
+        // symmetrized (its round-off asymmetry is the point of this form)
+        let (nd, md) = k.shape_generic();
+        let (n, m) = (nd.value(), md.value());
+        let mut out = OMatrix::<T, N, N>::zeros_generic(nd, nd);
+        kernels::gemm_nt_acc(
+            out.as_mut_slice(),
+            Some(p.as_slice()),
+            -T::one(),
+            k.as_slice(),
+            pht.as_slice(),
+            n,
+            m,
+            n,
+        );
+        out
     }
 }
 
@@ -91,15 +106,54 @@ impl CovarianceUpdate for Joseph {
         k: &OMatrix<T, N, M>,
         h: &OMatrix<T, M, N>,
         r: &OMatrix<T, M, M>,
-        _pht: &OMatrix<T, N, M>,
+        pht: &OMatrix<T, N, M>,
         _s: &OMatrix<T, M, M>,
     ) -> OMatrix<T, N, N>
     where
         DefaultAllocator: Allocator<N, N> + Allocator<N, M> + Allocator<M, N> + Allocator<M, M>,
     {
-        let (n, _) = p.shape_generic();
-        let i_kh = OMatrix::<T, N, N>::identity_generic(n, n) - k * h;
-        &i_kh * p * i_kh.transpose() + k * r * k.transpose()
+        // (I − KH) P (I − KH)ᵀ + K R Kᵀ with the identity distributed, so that no n × n
+        // product is formed (O(n²m) instead of O(n³)); the same function of any K and P:
+        //   A = (I − KH) P = P − K (H P) = P − K (P Hᵀ)ᵀ        (P symmetric)
+        //   A (I − KH)ᵀ + K R Kᵀ = A − (A Hᵀ) Kᵀ + (K R) Kᵀ = A + (K R − A Hᵀ) Kᵀ
+        let (nd, md) = k.shape_generic();
+        let (n, m) = (nd.value(), md.value());
+        let mut a = OMatrix::<T, N, N>::zeros_generic(nd, nd);
+        kernels::gemm_nt_acc(
+            a.as_mut_slice(),
+            Some(p.as_slice()),
+            -T::one(),
+            k.as_slice(),
+            pht.as_slice(),
+            n,
+            m,
+            n,
+        );
+        // E = K R − A Hᵀ
+        let mut e = OMatrix::<T, N, M>::zeros_generic(nd, md);
+        kernels::gemm_nt_acc(
+            e.as_mut_slice(),
+            None,
+            -T::one(),
+            a.as_slice(),
+            h.as_slice(),
+            n,
+            n,
+            m,
+        );
+        kernels::gemm_nn_acc(e.as_mut_slice(), k.as_slice(), r.as_slice(), n, m, m);
+        let mut out = OMatrix::<T, N, N>::zeros_generic(nd, nd);
+        kernels::gemm_nt_acc(
+            out.as_mut_slice(),
+            Some(a.as_slice()),
+            T::one(),
+            e.as_slice(),
+            k.as_slice(),
+            n,
+            m,
+            n,
+        );
+        out
     }
 }
 
@@ -120,19 +174,28 @@ impl CovarianceUpdate for DeVries {
         DefaultAllocator: Allocator<N, N> + Allocator<N, M> + Allocator<M, N> + Allocator<M, M>,
     {
         // eq. (3): G = F − K D/2
-        let g = pht - k * s * T::of(0.5);
-        let gkt = &g * k.transpose();
-        let mut out = p.clone();
-        let n = p.nrows();
-        // subtract (GKᵀ)_ij from both the ij and ji elements: P(+)_ij = P_ij − (GKᵀ)_ij − (GKᵀ)_ji
-        for j in 0..n {
-            for i in 0..=j {
-                let d = gkt[(i, j)] + gkt[(j, i)];
-                let v = p[(i, j)] - d;
-                out[(i, j)] = v;
-                out[(j, i)] = v;
-            }
-        }
+        let (nd, md) = k.shape_generic();
+        let (n, m) = (nd.value(), md.value());
+        let mut g = pht.clone();
+        kernels::gemm_nn_acc(
+            g.as_mut_slice(),
+            k.as_slice(),
+            (s * T::of(-0.5)).as_slice(),
+            n,
+            m,
+            m,
+        );
+        // subtract (GKᵀ)_ij from both the ij and ji elements: P(+)_ij = P_ij − (GKᵀ)_ij − (GKᵀ)_ji,
+        // accumulated so that the ij and ji results are bit-identical for a symmetric P
+        let mut out = OMatrix::<T, N, N>::zeros_generic(nd, nd);
+        kernels::symmetric_rank2_downdate(
+            out.as_mut_slice(),
+            p.as_slice(),
+            g.as_slice(),
+            k.as_slice(),
+            n,
+            m,
+        );
         out
     }
 }

@@ -1,7 +1,7 @@
 //! The covariance-form Kalman filter, generic over the update form.
 
 use super::{CovarianceUpdate, Filter, Gate, Joseph, UpdateReport};
-use crate::linalg::{Cholesky, ensure_finite, ensure_shape, max_asymmetry};
+use crate::linalg::{Cholesky, ensure_finite, ensure_shape, kernels, max_asymmetry};
 use crate::{EstimationError, Real, Result};
 use nalgebra::{DefaultAllocator, Dim, OMatrix, OVector, allocator::Allocator};
 
@@ -33,7 +33,7 @@ where
     DefaultAllocator: Allocator<N, N>,
 {
     ensure_shape(what, p, n, n)?;
-    ensure_finite(what, p)?;
+    ensure_finite_fast(what, p)?;
     let scale = p.amax();
     let (d, row, col) = max_asymmetry(p);
     if d > scale * T::of(1e3) * T::default_epsilon() {
@@ -45,6 +45,51 @@ where
         });
     }
     Ok(())
+}
+
+/// [`ensure_finite`] with a branch-free scan first (the common, all-finite case vectorizes);
+/// the error, when there is one, is exactly [`ensure_finite`]'s.
+fn ensure_finite_fast<T: Real, R: Dim, C: Dim>(
+    what: &'static str,
+    a: &OMatrix<T, R, C>,
+) -> Result<()>
+where
+    DefaultAllocator: Allocator<R, C>,
+{
+    if kernels::all_finite(a.as_slice()) {
+        Ok(())
+    } else {
+        ensure_finite(what, a)
+    }
+}
+
+/// The seed's eq. (1) `F = P Hᵀ` and eq. (2) `D = H F + R` (the innovation covariance `S`).
+fn innovation_terms<T: Real, N: Dim, M: Dim>(
+    p: &OMatrix<T, N, N>,
+    h: &OMatrix<T, M, N>,
+    r: &OMatrix<T, M, M>,
+) -> (OMatrix<T, N, M>, OMatrix<T, M, M>)
+where
+    DefaultAllocator: Allocator<N, N> + Allocator<M, N> + Allocator<N, M> + Allocator<M, M>,
+{
+    let (nd, md) = (p.shape_generic().0, h.shape_generic().0);
+    let (n, m) = (nd.value(), md.value());
+    let mut pht = OMatrix::<T, N, M>::zeros_generic(nd, md);
+    // P Hᵀ: column j is Σ_k P[:, k] H[j, k]
+    kernels::gemm_nt_acc(
+        pht.as_mut_slice(),
+        None,
+        T::one(),
+        p.as_slice(),
+        h.as_slice(),
+        n,
+        n,
+        m,
+    );
+    let mut s = r.clone();
+    // S = R + H (P Hᵀ)
+    kernels::gemm_nn_acc(s.as_mut_slice(), h.as_slice(), pht.as_slice(), m, n, m);
+    (pht, s)
 }
 
 impl<T: Real, N: Dim, F: CovarianceUpdate> Kalman<T, N, F>
@@ -103,13 +148,12 @@ where
         ensure_shape("measurement matrix H", h, m, n)?;
         ensure_shape("gain K", k, n, m)?;
         validate_covariance("measurement noise R", r, m)?;
-        ensure_finite("innovation", innovation)?;
-        ensure_finite("measurement matrix H", h)?;
-        ensure_finite("gain K", k)?;
-        let pht = &self.p * h.transpose();
-        let s = h * &pht + r;
+        ensure_finite_fast("innovation", innovation)?;
+        ensure_finite_fast("measurement matrix H", h)?;
+        ensure_finite_fast("gain K", k)?;
+        let (pht, s) = innovation_terms(&self.p, h, r);
         let p_new = self.form.apply(&self.p, k, h, r, &pht, &s);
-        ensure_finite("updated covariance P(+)", &p_new)?;
+        ensure_finite_fast("updated covariance P(+)", &p_new)?;
         self.x += k * innovation;
         self.p = p_new.clone();
         Ok(p_new)
@@ -144,11 +188,22 @@ where
         let n = self.x.nrows();
         ensure_shape("predicted state", &x_pred, n, 1)?;
         ensure_shape("transition matrix Φ", phi, n, n)?;
-        ensure_finite("predicted state", &x_pred)?;
-        ensure_finite("transition matrix Φ", phi)?;
+        ensure_finite_fast("predicted state", &x_pred)?;
+        ensure_finite_fast("transition matrix Φ", phi)?;
         validate_covariance("process noise Q", q, n)?;
-        let p = phi * &self.p * phi.transpose() + q;
-        ensure_finite("predicted covariance P(−)", &p)?;
+        // P(−) = Φ P Φᵀ + Q: one triangle of the second product, mirrored (exactly symmetric)
+        let (nd, _) = self.p.shape_generic();
+        let mut p = OMatrix::<T, N, N>::zeros_generic(nd, nd);
+        let mut phi_p = OMatrix::<T, N, N>::zeros_generic(nd, nd);
+        kernels::congruence_plus(
+            p.as_mut_slice(),
+            phi_p.as_mut_slice(),
+            phi.as_slice(),
+            self.p.as_slice(),
+            q.as_slice(),
+            n,
+        );
+        ensure_finite_fast("predicted covariance P(−)", &p)?;
         self.x = x_pred;
         self.p = p;
         Ok(())
@@ -167,25 +222,30 @@ where
         let n = self.x.nrows();
         let m = innovation.nrows();
         ensure_shape("measurement matrix H", h, m, n)?;
-        ensure_finite("innovation", innovation)?;
-        ensure_finite("measurement matrix H", h)?;
+        ensure_finite_fast("innovation", innovation)?;
+        ensure_finite_fast("measurement matrix H", h)?;
         validate_covariance("measurement noise R", r, m)?;
         let threshold = gate.threshold(m)?;
         // eq. (1): F = P Hᵀ ; eq. (2): D = H F + R
-        let pht = &self.p * h.transpose();
-        let s = h * &pht + r;
+        let (pht, s) = innovation_terms(&self.p, h, r);
         let chol = Cholesky::new(&s, "innovation covariance S")?;
         let mut s_inv_nu = innovation.clone();
         chol.solve_mut(&mut s_inv_nu);
         let nis = innovation.dot(&s_inv_nu);
         let accepted = threshold.is_none_or(|t| nis <= t);
         if accepted {
-            // Kᵀ = S⁻¹ (P Hᵀ)ᵀ, by the Cholesky solve (no explicit inverse)
-            let mut kt = pht.transpose();
-            chol.solve_mut(&mut kt);
-            let k = kt.transpose();
+            // K = P Hᵀ S⁻¹ = P Hᵀ L⁻ᵀ L⁻¹, by two triangular solves with the Cholesky
+            // factor S = L Lᵀ (no explicit inverse)
+            let mut k = pht.clone();
+            let (nd, md) = k.shape_generic();
+            kernels::right_solve_cholesky(
+                k.as_mut_slice(),
+                chol.l().as_slice(),
+                nd.value(),
+                md.value(),
+            );
             let p_new = self.form.apply(&self.p, &k, h, r, &pht, &s);
-            ensure_finite("updated covariance P(+)", &p_new)?;
+            ensure_finite_fast("updated covariance P(+)", &p_new)?;
             self.x += &k * innovation;
             self.p = p_new;
         }

@@ -3,6 +3,7 @@
 
 mod checks;
 mod cholesky;
+pub mod kernels;
 
 pub use checks::{ensure_finite, ensure_shape, max_asymmetry, symmetrize};
 pub use cholesky::Cholesky;

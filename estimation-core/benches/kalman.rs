@@ -1,0 +1,77 @@
+//! One predict + update step of `Kalman<f64, Const<N>, Form>` on the peers' seeded problem
+//! (`estimation_core::problems`, identical to `../shared/peers/common.py`), for
+//! n = 9, 15, 21 and m = 3, 6 and the Joseph, De Vries and conventional forms.
+//!
+//! Each iteration is exactly the peers' timed step: `x = F x`, `P = F P Fᵀ + Q`, then the
+//! update with `z[k & 1023]`, continuing one long run (as the peers do), so the covariance is
+//! in its steady state. Benchmark ids are `kalman_<form>/n<N>m<M>`; `scripts/bench_vs_peers.sh`
+//! reads `target/criterion/kalman_<form>/n<N>m<M>/new/estimates.json`.
+
+use criterion::measurement::WallTime;
+use criterion::{BenchmarkGroup, Criterion, criterion_group, criterion_main};
+use estimation_core::filter::{
+    Conventional, CovarianceUpdate, DeVries, Filter, Gate, Joseph, Kalman,
+};
+use estimation_core::problems::{NZ, peer_problem_static};
+use nalgebra::{SMatrix, SVector};
+use std::hint::black_box;
+use std::time::Duration;
+
+fn bench_case<const N: usize, const M: usize, F: CovarianceUpdate>(
+    g: &mut BenchmarkGroup<'_, WallTime>,
+    form: F,
+) {
+    let p = peer_problem_static::<N, M>();
+    let mut kf = Kalman::new(
+        SVector::<f64, N>::zeros(),
+        SMatrix::<f64, N, N>::identity(),
+        form,
+    )
+    .expect("valid initial belief");
+    let mut k = 0usize;
+    g.bench_function(format!("n{N}m{M}"), |b| {
+        b.iter(|| {
+            let x_pred = p.phi * kf.state();
+            kf.propagate(x_pred, black_box(&p.phi), black_box(&p.q))
+                .expect("predict");
+            let nu = p.z[k & (NZ - 1)] - p.h * kf.state();
+            let report = kf
+                .correct(&nu, black_box(&p.h), black_box(&p.r), Gate::None)
+                .expect("update");
+            k += 1;
+            black_box(report.nis)
+        })
+    });
+    black_box(kf.covariance_ref().trace());
+}
+
+fn sizes<F: CovarianceUpdate + Copy>(c: &mut Criterion, form: F) {
+    let mut g = c.benchmark_group(format!("kalman_{}", form.name()));
+    bench_case::<9, 3, F>(&mut g, form);
+    bench_case::<9, 6, F>(&mut g, form);
+    bench_case::<15, 3, F>(&mut g, form);
+    bench_case::<15, 6, F>(&mut g, form);
+    bench_case::<21, 3, F>(&mut g, form);
+    bench_case::<21, 6, F>(&mut g, form);
+    g.finish();
+}
+
+fn kalman(c: &mut Criterion) {
+    sizes(c, Joseph);
+    sizes(c, DeVries);
+    sizes(c, Conventional);
+}
+
+fn config() -> Criterion {
+    Criterion::default()
+        .warm_up_time(Duration::from_millis(300))
+        .measurement_time(Duration::from_millis(1000))
+        .sample_size(30)
+}
+
+criterion_group! {
+    name = benches;
+    config = config();
+    targets = kalman
+}
+criterion_main!(benches);

@@ -1,0 +1,78 @@
+#!/usr/bin/env bash
+# Sextant's Kalman step beside the peers' Eigen fixed-size C++ (and filterpy), in ONE run.
+#
+# Usage: scripts/bench_vs_peers.sh [outdir]
+#   builds and runs ../shared/peers/fma_peak.c (clock, FMA peak) and eigen_kf.cpp
+#   (g++ -O3 -march=native), optionally filterpy (venv at $HOME/.cache/peers/venv), then our
+#   criterion bench `estimation-core/benches/kalman.rs` with RUSTFLAGS="-C target-cpu=native",
+#   and prints one table.
+# Env: PEERS (peer directory), REPEATS (Eigen/filterpy repeats, default 5),
+#      CXX_TARGET_S (s per C++ repeat, default 0.5), PY_TARGET_S (default 0.5),
+#      SKIP_FILTERPY=1, VENV, BUILD.
+set -euo pipefail
+ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+if [ -z "${PEERS:-}" ]; then
+  for d in "$ROOT/../shared/peers" "$ROOT/../../shared/peers" /work/shared/peers; do
+    if [ -f "$d/eigen_kf.cpp" ]; then PEERS="$(cd "$d" && pwd)"; break; fi
+  done
+fi
+if [ -z "${PEERS:-}" ] || [ ! -f "$PEERS/eigen_kf.cpp" ]; then
+  echo "peer baselines not found: set PEERS=/path/to/shared/peers" >&2; exit 1
+fi
+VENV="${VENV:-$HOME/.cache/peers/venv}"
+BUILD="${BUILD:-$HOME/.cache/peers/build}"
+OUT="${1:-$HOME/.cache/peers/out/sextant-$(date +%Y%m%d-%H%M%S)}"
+REPEATS="${REPEATS:-5}"
+mkdir -p "$BUILD" "$OUT"
+
+# --- Eigen (installed when missing and we are root)
+if [ ! -d /usr/include/eigen3 ]; then
+  if [ "$(id -u)" = 0 ] && command -v apt-get >/dev/null; then
+    echo "+ apt-get install -y libeigen3-dev" >&2
+    apt-get install -y libeigen3-dev >/dev/null 2>&1 \
+      || { apt-get update >/dev/null && apt-get install -y libeigen3-dev >/dev/null; }
+  else
+    echo "need Eigen: apt-get update && apt-get install -y libeigen3-dev (as root)" >&2; exit 1
+  fi
+fi
+
+build() {  # build <out> <src> <cmd...>: rebuild only when the source is newer
+  local out="$1" src="$2"; shift 2
+  if [ ! -x "$out" ] || [ "$src" -nt "$out" ]; then echo "+ $*" >&2; "$@"; fi
+}
+build "$BUILD/fma_peak" "$PEERS/fma_peak.c" \
+  gcc -O2 -march=native "$PEERS/fma_peak.c" -o "$BUILD/fma_peak"
+build "$BUILD/eigen_kf" "$PEERS/eigen_kf.cpp" \
+  g++ -O3 -march=native -DNDEBUG -std=c++17 -I/usr/include/eigen3 "$PEERS/eigen_kf.cpp" -o "$BUILD/eigen_kf"
+
+# --- our benchmark binary first (so compiling does not overlap the peers' timing)
+export RUSTFLAGS="-C target-cpu=native"
+echo "# ours: RUSTFLAGS=\"$RUSTFLAGS\" (the same ISA as the peers' -march=native)" | tee "$OUT/ours.txt"
+(cd "$ROOT" && cargo bench -p estimation-core --bench kalman --no-run) 2>&1 | tail -1 >&2
+
+{
+  echo "# host: $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | xargs), $(nproc) cpus," \
+       "loadavg at start $(cut -d' ' -f1-3 /proc/loadavg)"
+} > "$OUT/env.txt"
+echo "+ fma_peak, eigen_kf" >&2
+"$BUILD/fma_peak" > "$OUT/peak.txt"
+"$BUILD/eigen_kf" --repeats "$REPEATS" --target "${CXX_TARGET_S:-0.5}" > "$OUT/eigen.txt"
+
+if [ "${SKIP_FILTERPY:-0}" != 1 ] && [ -x "$VENV/bin/python" ] \
+   && "$VENV/bin/python" -c "import filterpy, numpy" 2>/dev/null; then
+  echo "+ filterpy" >&2
+  "$VENV/bin/python" "$PEERS/filterpy_bench.py" --only filterpy_kf --repeats "$REPEATS" \
+    --target "${PY_TARGET_S:-0.5}" > "$OUT/python.txt"
+else
+  echo "# filterpy skipped (no venv with numpy+filterpy at $VENV; see $PEERS/README.md)" \
+    | tee "$OUT/python.txt"
+fi
+
+echo "+ cargo bench -p estimation-core --bench kalman" >&2
+(cd "$ROOT" && cargo bench -p estimation-core --bench kalman) > "$OUT/criterion.txt" 2>&1
+echo "# loadavg at end $(cut -d' ' -f1-3 /proc/loadavg)" >> "$OUT/env.txt"
+
+cat "$OUT/env.txt" "$OUT/ours.txt"
+CRIT="${CARGO_TARGET_DIR:-$ROOT/target}/criterion"
+python3 "$ROOT/scripts/bench_table.py" "$OUT" "$CRIT" | tee "$OUT/table.txt"
+echo "# raw output in $OUT" >&2
