@@ -28,6 +28,7 @@ pub mod layout;
 pub mod linalg;
 pub mod model;
 pub mod scalar;
+pub mod ud;
 
 pub use error::EstimationError;
 pub use layout::{Block, StateLayout};

@@ -1,0 +1,317 @@
+//! The UD filter: Bierman measurement update, Thornton time update, one `Filter` trait.
+
+use super::{UdFactors, agee_turner_update, bierman_update, factor::reconstruct, thornton_update};
+use crate::filter::{Filter, Gate, Gaussian, UpdateReport};
+use crate::linalg::{Cholesky, ensure_finite, ensure_shape, max_asymmetry};
+use crate::{EstimationError, Real, Result};
+use nalgebra::{DefaultAllocator, Dim, OMatrix, OVector, allocator::Allocator};
+
+/// The Kalman filter in UD form (Bierman–Thornton): the estimate `x̂` and the factors of
+/// `P = U D Uᵀ` (U unit upper triangular, D diagonal and non-negative).
+///
+/// - Measurement update: [`bierman_update`] on each scalar measurement; a vector
+///   measurement with correlated `R = L Lᵀ` is first decorrelated (`L⁻¹ z`, `L⁻¹ H`, unit
+///   noise) by triangular solves with [`Cholesky`]. No matrix is inverted.
+/// - Time update: [`thornton_update`] (MWGS) of `Φ U D Uᵀ Φᵀ + G Q Gᵀ`; through the
+///   [`Filter`] trait a full `Q` is UD-factored first, [`Ud::propagate_diagonal`] takes
+///   `G` and a diagonal `Q` directly.
+///
+/// `D ≥ 0` holds by construction in every step, whatever the round-off; `P` is only formed
+/// when asked for ([`Filter::covariance`]).
+///
+/// ## Requirements on the problem
+/// `R` positive definite (each scalar update divides by `α ≥ r`); `P0` and `Q` positive
+/// semi-definite.
+///
+/// ## Reference
+/// Bierman (1977), *Factorization Methods for Discrete Sequential Estimation*; Thornton
+/// (1976), *Triangular covariance factorizations for Kalman filtering*; Grewal & Andrews,
+/// *Kalman Filtering: Theory and Practice*, ch. 6; the seed's Day 3, Segment 1.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Ud<T: Real, N: Dim>
+where
+    DefaultAllocator: Allocator<N, N> + Allocator<N>,
+{
+    x: OVector<T, N>,
+    u: OMatrix<T, N, N>,
+    d: OVector<T, N>,
+}
+
+/// Square, finite and symmetric to a tolerance relative to the largest entry (as the
+/// covariance filters check).
+fn validate_symmetric<T: Real, N: Dim>(what: &'static str, p: &OMatrix<T, N, N>, n: usize) -> Result<()>
+where
+    DefaultAllocator: Allocator<N, N>,
+{
+    ensure_shape(what, p, n, n)?;
+    ensure_finite(what, p)?;
+    let (diff, row, col) = max_asymmetry(p);
+    if diff > p.amax() * T::of(1e3) * T::default_epsilon() {
+        return Err(EstimationError::NotSymmetric {
+            what,
+            row,
+            col,
+            difference: diff.to_f64_lossless(),
+        });
+    }
+    Ok(())
+}
+
+impl<T: Real, N: Dim> Ud<T, N>
+where
+    DefaultAllocator: Allocator<N, N> + Allocator<N>,
+{
+    /// A filter with initial belief `N(x0, P0)`; `P0` is UD-factored (it must be symmetric
+    /// positive semi-definite; a negative pivot is reported with its index).
+    pub fn new(x0: OVector<T, N>, p0: OMatrix<T, N, N>) -> Result<Self> {
+        let n = x0.nrows();
+        ensure_finite("initial state x0", &x0)?;
+        validate_symmetric("initial covariance P0", &p0, n)?;
+        let f = UdFactors::factor(&p0, "initial covariance P0")?;
+        Ok(Self { x: x0, u: f.u, d: f.d })
+    }
+
+    /// A filter from an estimate and given factors.
+    pub fn from_factors(x0: OVector<T, N>, factors: UdFactors<T, N>) -> Result<Self> {
+        ensure_finite("initial state x0", &x0)?;
+        ensure_shape("factor D", &factors.d, x0.nrows(), 1)?;
+        let f = UdFactors::new(factors.u, factors.d)?;
+        Ok(Self { x: x0, u: f.u, d: f.d })
+    }
+
+    /// A filter from a covariance belief (`P` is UD-factored).
+    pub fn from_gaussian(belief: &Gaussian<T, N>) -> Result<Self> {
+        Self::new(belief.x.clone(), belief.p.clone())
+    }
+
+    /// The unit upper triangular factor `U`.
+    pub fn u(&self) -> &OMatrix<T, N, N> {
+        &self.u
+    }
+
+    /// The diagonal of `D`.
+    pub fn d(&self) -> &OVector<T, N> {
+        &self.d
+    }
+
+    /// A copy of the factors.
+    pub fn factors(&self) -> UdFactors<T, N> {
+        UdFactors {
+            u: self.u.clone(),
+            d: self.d.clone(),
+        }
+    }
+
+    fn check_prediction(&self, x_pred: &OVector<T, N>, phi: &OMatrix<T, N, N>) -> Result<()> {
+        let n = self.x.nrows();
+        ensure_shape("predicted state", x_pred, n, 1)?;
+        ensure_shape("transition matrix Φ", phi, n, n)?;
+        ensure_finite("predicted state", x_pred)?;
+        ensure_finite("transition matrix Φ", phi)
+    }
+
+    fn commit(&mut self, x: OVector<T, N>, u: OMatrix<T, N, N>, d: OVector<T, N>) -> Result<()> {
+        ensure_finite("predicted factor U", &u)?;
+        ensure_finite("predicted factor D", &d)?;
+        self.x = x;
+        self.u = u;
+        self.d = d;
+        Ok(())
+    }
+
+    /// Time update with process noise `G diag(q) Gᵀ` (`q ≥ 0`): `x̂(−) = x_pred`,
+    /// `P(−) = Φ P Φᵀ + G diag(q) Gᵀ` by Thornton's MWGS, no factorization of `Q` needed.
+    pub fn propagate_diagonal<P: Dim>(
+        &mut self,
+        x_pred: OVector<T, N>,
+        phi: &OMatrix<T, N, N>,
+        g: &OMatrix<T, N, P>,
+        q: &OVector<T, P>,
+    ) -> Result<()>
+    where
+        DefaultAllocator: Allocator<N, P> + Allocator<P>,
+    {
+        self.check_prediction(&x_pred, phi)?;
+        ensure_shape("noise input matrix G", g, self.x.nrows(), q.nrows())?;
+        ensure_finite("noise input matrix G", g)?;
+        ensure_finite("process noise q", q)?;
+        if let Some(i) = (0..q.nrows()).find(|&i| q[i] < T::zero()) {
+            return Err(EstimationError::NotPositiveDefinite {
+                what: "process noise q",
+                index: i,
+                pivot: q[i].to_f64_lossless(),
+            });
+        }
+        let (u, d) = thornton_update(phi, &self.u, &self.d, g, q);
+        self.commit(x_pred, u, d)
+    }
+
+    /// Time update with process noise `G Q Gᵀ`, `Q = U_q D_q U_qᵀ` given in UD form.
+    pub fn propagate_factored<P: Dim>(
+        &mut self,
+        x_pred: OVector<T, N>,
+        phi: &OMatrix<T, N, N>,
+        g: &OMatrix<T, N, P>,
+        q: &UdFactors<T, P>,
+    ) -> Result<()>
+    where
+        DefaultAllocator: Allocator<N, P> + Allocator<P> + Allocator<P, P>,
+    {
+        ensure_shape("noise input matrix G", g, self.x.nrows(), q.dim())?;
+        let q = UdFactors::new(q.u.clone(), q.d.clone())?;
+        let g_uq = g * &q.u;
+        self.propagate_diagonal(x_pred, phi, &g_uq, &q.d)
+    }
+
+    /// Adds `c a aᵀ` (`c ≥ 0`) to `P` by the Agee–Turner rank-one update.
+    pub fn add_rank_one(&mut self, c: T, a: &OVector<T, N>) -> Result<()> {
+        let (mut u, mut d) = (self.u.clone(), self.d.clone());
+        agee_turner_update(&mut u, &mut d, c, a)?;
+        let x = self.x.clone();
+        self.commit(x, u, d)
+    }
+
+    /// Adds diagonal process noise `diag(q)` to `P` (`q ≥ 0`), one Agee–Turner rank-one
+    /// update per non-zero component. With `propagate_diagonal(x, Φ, G = [], …)` skipped,
+    /// `propagate_factored`-free: `Φ P Φᵀ` by MWGS then this.
+    pub fn add_diagonal_noise(&mut self, q: &OVector<T, N>) -> Result<()> {
+        let n = self.x.nrows();
+        ensure_shape("process noise q", q, n, 1)?;
+        ensure_finite("process noise q", q)?;
+        let (mut u, mut d) = (self.u.clone(), self.d.clone());
+        let (nn, _) = self.u.shape_generic();
+        for i in 0..n {
+            if q[i] < T::zero() {
+                return Err(EstimationError::NotPositiveDefinite {
+                    what: "process noise q",
+                    index: i,
+                    pivot: q[i].to_f64_lossless(),
+                });
+            }
+            if q[i] > T::zero() {
+                let mut e = OVector::<T, N>::zeros_generic(nn, nalgebra::Const::<1>);
+                e[i] = T::one();
+                agee_turner_update(&mut u, &mut d, q[i], &e)?;
+            }
+        }
+        let x = self.x.clone();
+        self.commit(x, u, d)
+    }
+}
+
+impl<T: Real, N: Dim> Filter<T, N> for Ud<T, N>
+where
+    DefaultAllocator: Allocator<N, N> + Allocator<N>,
+{
+    fn state(&self) -> &OVector<T, N> {
+        &self.x
+    }
+
+    fn covariance(&self) -> OMatrix<T, N, N> {
+        reconstruct(&self.u, &self.d)
+    }
+
+    fn set_state(&mut self, x: OVector<T, N>) -> Result<()> {
+        ensure_shape("state x", &x, self.x.nrows(), 1)?;
+        ensure_finite("state x", &x)?;
+        self.x = x;
+        Ok(())
+    }
+
+    fn propagate(
+        &mut self,
+        x_pred: OVector<T, N>,
+        phi: &OMatrix<T, N, N>,
+        q: &OMatrix<T, N, N>,
+    ) -> Result<()> {
+        self.check_prediction(&x_pred, phi)?;
+        validate_symmetric("process noise Q", q, self.x.nrows())?;
+        let qf = UdFactors::factor(q, "process noise Q")?;
+        let (u, d) = thornton_update(phi, &self.u, &self.d, &qf.u, &qf.d);
+        self.commit(x_pred, u, d)
+    }
+
+    fn correct<M: Dim>(
+        &mut self,
+        innovation: &OVector<T, M>,
+        h: &OMatrix<T, M, N>,
+        r: &OMatrix<T, M, M>,
+        gate: Gate<T>,
+    ) -> Result<UpdateReport<T, M>>
+    where
+        DefaultAllocator: Allocator<M> + Allocator<M, M> + Allocator<M, N> + Allocator<N, M>,
+    {
+        let n = self.x.nrows();
+        let m = innovation.nrows();
+        ensure_shape("measurement matrix H", h, m, n)?;
+        ensure_finite("innovation", innovation)?;
+        ensure_finite("measurement matrix H", h)?;
+        validate_symmetric("measurement noise R", r, m)?;
+        let threshold = gate.threshold(m)?;
+        // S = H U D Uᵀ Hᵀ + R, for the report (F = Uᵀ Hᵀ)
+        let f = self.u.transpose() * h.transpose();
+        let mut df = f.clone();
+        for i in 0..n {
+            for c in 0..m {
+                df[(i, c)] *= self.d[i];
+            }
+        }
+        let s = f.transpose() * df + r;
+        // decorrelate: R = L Lᵀ, z̃ = L⁻¹ z, H̃ = L⁻¹ H, R̃ = I; a diagonal R is used as is
+        let diagonal = (0..m).all(|j| (0..m).all(|i| i == j || r[(i, j)] == T::zero()));
+        let (h_w, nu_w, r_w) = if diagonal {
+            let mut r_w = innovation.clone();
+            for i in 0..m {
+                r_w[i] = r[(i, i)];
+            }
+            (h.clone(), innovation.clone(), r_w)
+        } else {
+            let chol = Cholesky::new(r, "measurement noise R")?;
+            let mut h_w = h.clone();
+            chol.solve_lower_mut(&mut h_w);
+            let mut nu_w = innovation.clone();
+            chol.solve_lower_mut(&mut nu_w);
+            let ones = innovation.map(|_| T::one());
+            (h_w, nu_w, ones)
+        };
+        // sequential scalar updates on working copies (the filter changes only on success)
+        let (mut x, mut u, mut d) = (self.x.clone(), self.u.clone(), self.d.clone());
+        let mut nis = T::zero();
+        for i in 0..m {
+            let h_row = h_w.row(i).transpose();
+            // innovation of the i-th decorrelated scalar given the updates so far
+            let dx = &x - &self.x;
+            let nu_i = nu_w[i] - h_row.dot(&dx);
+            let alpha = bierman_update(&mut x, &mut u, &mut d, &h_row, r_w[i], nu_i).map_err(
+                |e| match e {
+                    EstimationError::NotPositiveDefinite { index: _, pivot, .. } => {
+                        EstimationError::NotPositiveDefinite {
+                            what: "measurement noise R",
+                            index: i,
+                            pivot,
+                        }
+                    }
+                    other => other,
+                },
+            )?;
+            // νᵀ S⁻¹ ν = Σ ν_i² / α_i (the decorrelated sequential innovations are independent)
+            nis += nu_i * nu_i / alpha;
+        }
+        let accepted = threshold.is_none_or(|t| nis <= t);
+        if accepted {
+            ensure_finite("updated state", &x)?;
+            ensure_finite("updated factor U", &u)?;
+            ensure_finite("updated factor D", &d)?;
+            self.x = x;
+            self.u = u;
+            self.d = d;
+        }
+        Ok(UpdateReport {
+            innovation: innovation.clone(),
+            innovation_covariance: s,
+            nis,
+            threshold,
+            accepted,
+        })
+    }
+}
