@@ -141,20 +141,23 @@ fn batch_ud<T: Real>() -> Result<Matrix3<T>, String> {
     Ok(f.covariance())
 }
 
+fn seq_kalman<T: Real, F: CovarianceUpdate>(form: F) -> Result<Matrix3<T>, String> {
+    let f = Kalman::new(Vector3::zeros(), Matrix3::identity(), form).map_err(|e| e.to_string())?;
+    sequential(f)
+}
+
 /// Every form, batch and sequential, in precision `T`.
 pub fn table<T: Real>() -> Vec<Row> {
     let p0 = Matrix3::<T>::identity();
     let x0 = Vector3::<T>::zeros();
-    let kal = |form| Kalman::new(x0, p0, form).map_err(|e| e.to_string());
-    let seq_k = |r: Result<Kalman<T, nalgebra::U3, _>, String>| r.and_then(sequential);
     vec![
         classify::<T>("conventional", "batch", batch_kalman::<T, _>(Conventional)),
         classify::<T>("joseph", "batch", batch_kalman::<T, _>(Joseph)),
         classify::<T>("devries", "batch", batch_kalman::<T, _>(DeVries)),
         classify::<T>("ud", "batch", batch_ud::<T>()),
-        classify::<T>("conventional", "sequential", seq_k(kal(Conventional))),
-        classify::<T>("joseph", "sequential", seq_k(kal(Joseph))),
-        classify::<T>("devries", "sequential", seq_k(kal(DeVries))),
+        classify::<T>("conventional", "sequential", seq_kalman::<T, _>(Conventional)),
+        classify::<T>("joseph", "sequential", seq_kalman::<T, _>(Joseph)),
+        classify::<T>("devries", "sequential", seq_kalman::<T, _>(DeVries)),
         classify::<T>(
             "ud",
             "sequential",
