@@ -31,6 +31,7 @@ pub mod linalg;
 pub mod model;
 pub mod problems;
 pub mod scalar;
+pub mod ud;
 
 pub use error::EstimationError;
 pub use layout::{Block, StateLayout};
