@@ -18,13 +18,13 @@ fn unit_roundoff_is_half_of_matlab_eps() {
     let above = f64::from_bits(u.to_bits() + 1);
     assert!(1.0 + above > 1.0);
     // Matlab's eps
-    assert!(1.0 + f64::EPSILON > 1.0);
+    assert!(1.0 + std::hint::black_box(f64::EPSILON) > 1.0);
     assert_eq!(f64::EPSILON, 2.0 * u);
     // the same in single precision
     let u32 = f32::unit_roundoff();
     assert_eq!(1.0f32 + u32, 1.0);
     assert!(1.0f32 + f32::from_bits(u32.to_bits() + 1) > 1.0);
-    assert!(1.0f32 + f32::EPSILON > 1.0);
+    assert!(1.0f32 + std::hint::black_box(f32::EPSILON) > 1.0);
 }
 
 /// "cond(M) = λmax/λmin": true for a symmetric positive definite M (the covariance case),

@@ -69,7 +69,7 @@ pub fn chi_square_quantile(p: f64, dof: usize) -> Result<f64> {
         // density of χ²(k) at x
         let pdf = ((a - 1.0) * (x / 2.0).ln() - x / 2.0 - ln_gamma_a).exp() / 2.0;
         let mut next = if pdf > 0.0 { x - f / pdf } else { f64::NAN };
-        if !(next > lo && next < hi) || !next.is_finite() {
+        if !(next > lo && next < hi && next.is_finite()) {
             next = if hi.is_finite() {
                 0.5 * (lo + hi)
             } else {
@@ -166,7 +166,7 @@ fn normal_quantile(p: f64) -> f64 {
         -3.969683028665376e1,
         2.209460984245205e2,
         -2.759285104469687e2,
-        1.383577518672690e2,
+        1.383_577_518_672_69e2,
         -3.066479806614716e1,
         2.506628277459239,
     ];

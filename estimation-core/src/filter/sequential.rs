@@ -145,7 +145,10 @@ where
 
         // Decorrelate: with R = L Lᵀ, ν̃ = L⁻¹ ν, H̃ = L⁻¹ H, R̃ = I (triangular solves).
         let diagonal = is_diagonal(r);
-        if diagonal && let Some(i) = (0..m).find(|&i| !(r[(i, i)] > T::zero())) {
+        if diagonal
+            && let Some(i) = (0..m)
+                .find(|&i| r[(i, i)].partial_cmp(&T::zero()) != Some(std::cmp::Ordering::Greater))
+        {
             return Err(EstimationError::NotPositiveDefinite {
                 what: "measurement noise R",
                 index: i,
@@ -173,7 +176,7 @@ where
             // F = P h_iᵀ (eq. (1)); s_i = h_i F + r_i (eq. (2), a scalar)
             let pht: OMatrix<T, N, U1> = &p * h_i.transpose();
             let s_i = (&h_i * &pht)[(0, 0)] + r_i;
-            if !(s_i > T::zero()) || !s_i.is_finite() {
+            if !(s_i > T::zero() && s_i.is_finite()) {
                 return Err(EstimationError::NotPositiveDefinite {
                     what: "scalar innovation variance h P hᵀ + r in sequential update",
                     index: i,

@@ -31,7 +31,7 @@ where
             for k in 0..j {
                 d -= l[(j, k)] * l[(j, k)];
             }
-            if !(d > T::zero()) || !d.is_finite() {
+            if !(d > T::zero() && d.is_finite()) {
                 return Err(EstimationError::NotPositiveDefinite {
                     what,
                     index: j,

@@ -29,6 +29,7 @@ where
     ///
     /// so `Φ = (lower-right block)ᵀ` and `Q_d = Φ · (upper-right block)`. The result is
     /// exact for a constant `F` over the step; `Q_d` is symmetrized.
+    #[allow(clippy::type_complexity)]
     pub fn discretize(&self, dt: T) -> Result<(OMatrix<T, N, N>, OMatrix<T, N, N>)> {
         let n = self.f.nrows();
         ensure_shape("dynamics matrix F", &self.f, n, n)?;
