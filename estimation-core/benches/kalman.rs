@@ -4,7 +4,8 @@
 //!
 //! Each iteration is exactly the peers' timed step: `x = F x`, `P = F P Fᵀ + Q`, then the
 //! update with `z[k & 1023]`, continuing one long run (as the peers do), so the covariance is
-//! in its steady state. Benchmark ids are `kalman_<form>/n<N>m<M>`; `scripts/bench_vs_peers.sh`
+//! in its steady state. Time is the thread's on-CPU time (see [`ThreadClock`]; set
+//! `SEXTANT_BENCH_WALL=1` for wall time). Benchmark ids are `kalman_<form>/n<N>m<M>`; `scripts/bench_vs_peers.sh`
 //! reads `target/criterion/kalman_<form>/n<N>m<M>/new/estimates.json`.
 
 use criterion::measurement::WallTime;
@@ -15,7 +16,61 @@ use estimation_core::filter::{
 use estimation_core::problems::{NZ, peer_problem_static};
 use nalgebra::{SMatrix, SVector};
 use std::hint::black_box;
-use std::time::Duration;
+use std::time::{Duration, Instant};
+
+/// The time this thread spent on a CPU (`clock_gettime(CLOCK_THREAD_CPUTIME_ID)` on Linux),
+/// or wall time elsewhere or when `SEXTANT_BENCH_WALL` is set.
+///
+/// On a shared machine the wall time of a sample includes the time other processes held the
+/// core; the thread CPU time does not (the peers' `eigen_kf` reports the same quantity as its
+/// `cpu_median_ns`).
+enum ThreadClock {
+    OnCpu(u64),
+    Wall(Instant),
+}
+
+#[cfg(target_os = "linux")]
+fn on_cpu_ns() -> Option<u64> {
+    #[repr(C)]
+    struct Timespec {
+        tv_sec: i64,
+        tv_nsec: i64,
+    }
+    unsafe extern "C" {
+        fn clock_gettime(clock: i32, tp: *mut Timespec) -> i32;
+    }
+    const CLOCK_THREAD_CPUTIME_ID: i32 = 3;
+    let mut t = Timespec {
+        tv_sec: 0,
+        tv_nsec: 0,
+    };
+    // SAFETY: `t` is a valid, writable timespec (64-bit Linux layout); the C library is linked
+    // by std on Linux.
+    let rc = unsafe { clock_gettime(CLOCK_THREAD_CPUTIME_ID, &mut t) };
+    (rc == 0).then(|| t.tv_sec as u64 * 1_000_000_000 + t.tv_nsec as u64)
+}
+
+#[cfg(not(target_os = "linux"))]
+fn on_cpu_ns() -> Option<u64> {
+    None
+}
+
+impl ThreadClock {
+    fn start() -> Self {
+        match (std::env::var_os("SEXTANT_BENCH_WALL"), on_cpu_ns()) {
+            (None, Some(t)) => ThreadClock::OnCpu(t),
+            _ => ThreadClock::Wall(Instant::now()),
+        }
+    }
+    fn elapsed(&self) -> Duration {
+        match self {
+            ThreadClock::OnCpu(t0) => {
+                Duration::from_nanos(on_cpu_ns().unwrap_or(*t0).saturating_sub(*t0))
+            }
+            ThreadClock::Wall(t0) => t0.elapsed(),
+        }
+    }
+}
 
 fn bench_case<const N: usize, const M: usize, F: CovarianceUpdate>(
     g: &mut BenchmarkGroup<'_, WallTime>,
@@ -30,16 +85,20 @@ fn bench_case<const N: usize, const M: usize, F: CovarianceUpdate>(
     .expect("valid initial belief");
     let mut k = 0usize;
     g.bench_function(format!("n{N}m{M}"), |b| {
-        b.iter(|| {
-            let x_pred = p.phi * kf.state();
-            kf.propagate(x_pred, black_box(&p.phi), black_box(&p.q))
-                .expect("predict");
-            let nu = p.z[k & (NZ - 1)] - p.h * kf.state();
-            let report = kf
-                .correct(&nu, black_box(&p.h), black_box(&p.r), Gate::None)
-                .expect("update");
-            k += 1;
-            black_box(report.nis)
+        b.iter_custom(|iters| {
+            let clock = ThreadClock::start();
+            for _ in 0..iters {
+                let x_pred = p.phi * kf.state();
+                kf.propagate(x_pred, black_box(&p.phi), black_box(&p.q))
+                    .expect("predict");
+                let nu = p.z[k & (NZ - 1)] - p.h * kf.state();
+                let report = kf
+                    .correct(&nu, black_box(&p.h), black_box(&p.r), Gate::None)
+                    .expect("update");
+                k += 1;
+                black_box(report.nis);
+            }
+            clock.elapsed()
         })
     });
     black_box(kf.covariance_ref().trace());

@@ -34,9 +34,10 @@ where
 {
     ensure_shape(what, p, n, n)?;
     ensure_finite_fast(what, p)?;
-    let scale = p.amax();
-    let (d, row, col) = max_asymmetry(p);
+    // fast scan first; the located error (row, col) only when the check fails
+    let (scale, d) = kernels::amax_and_asymmetry(p.as_slice(), n);
     if d > scale * T::of(1e3) * T::default_epsilon() {
+        let (d, row, col) = max_asymmetry(p);
         return Err(EstimationError::NotSymmetric {
             what,
             row,

@@ -26,11 +26,75 @@ pub fn mul_add<T: Real>(a: T, b: T, c: T) -> T {
     }
 }
 
-/// `out[:, 0..cols] (+)= a · bᵀ`-style product: `out = c + a · op(b)` where column `j` of the
-/// result is `c[:, j] + Σ_k a[:, k] · coef(j, k)`.
+/// Rows per register block: two 256-bit (or one 512-bit) vectors of `f64`.
+const ROW_BLOCK: usize = 8;
+/// Output columns per register block.
+const COL_BLOCK: usize = 4;
+
+/// The register-blocked micro-kernel: rows `i0 .. i0 + W` of columns `j0 .. j0 + JB` of
+/// `out` accumulate `Σ_k a[i, k] · coef(j, k)`, with the `W × JB` block held in local arrays
+/// (registers) for the whole `k` loop: `JB · W` independent multiply-add chains, one load of
+/// `a` per `k` shared by `JB` broadcasts.
+#[inline(always)]
+fn block<T: Real, const W: usize, const JB: usize>(
+    out: &mut [T],
+    a: &[T],
+    rows: usize,
+    inner: usize,
+    i0: usize,
+    j0: usize,
+    coef: &mut impl FnMut(usize, usize) -> T,
+) {
+    let mut acc = [[T::zero(); W]; JB];
+    for (jj, acc_col) in acc.iter_mut().enumerate() {
+        let o = i0 + (j0 + jj) * rows;
+        acc_col.copy_from_slice(&out[o..o + W]);
+    }
+    for k in 0..inner {
+        let o = i0 + k * rows;
+        let a_seg = &a[o..o + W];
+        for (jj, acc_col) in acc.iter_mut().enumerate() {
+            let b = coef(j0 + jj, k);
+            for (s, &x) in acc_col.iter_mut().zip(a_seg) {
+                *s = mul_add(x, b, *s);
+            }
+        }
+    }
+    for (jj, acc_col) in acc.iter().enumerate() {
+        let o = i0 + (j0 + jj) * rows;
+        out[o..o + W].copy_from_slice(acc_col);
+    }
+}
+
+/// One row block of height `W` across output columns `0 .. cols`.
+#[inline(always)]
+fn row_block<T: Real, const W: usize>(
+    out: &mut [T],
+    a: &[T],
+    rows: usize,
+    inner: usize,
+    cols: usize,
+    i0: usize,
+    coef: &mut impl FnMut(usize, usize) -> T,
+) {
+    let mut j0 = 0;
+    while j0 + COL_BLOCK <= cols {
+        block::<T, W, COL_BLOCK>(out, a, rows, inner, i0, j0, coef);
+        j0 += COL_BLOCK;
+    }
+    while j0 < cols {
+        block::<T, W, 1>(out, a, rows, inner, i0, j0, coef);
+        j0 += 1;
+    }
+}
+
+/// `out[:, j] += Σ_k a[:, k] · coef(j, k)` for `a` (`rows × inner`) and `out`
+/// (`rows × cols`): `coef(j, k)` supplies the `(k, j)` entry of the right factor (so
+/// transposed and untransposed right factors share one kernel).
 ///
-/// `a` is `rows × inner`, `out` is `rows × cols`; `coef(j, k)` supplies the `(k, j)` entry of
-/// the right factor (so transposed or untransposed right factors share one loop).
+/// With `lower_only`, a row block starting at row `i0` stops at column `i0 + 8`: every
+/// element on or below the diagonal is computed (and a few just above it), the rest of the
+/// upper triangle is left untouched, for products known to be symmetric.
 #[inline(always)]
 fn axpy_product<T: Real>(
     out: &mut [T],
@@ -38,20 +102,27 @@ fn axpy_product<T: Real>(
     rows: usize,
     inner: usize,
     cols: usize,
+    lower_only: bool,
     mut coef: impl FnMut(usize, usize) -> T,
 ) {
     debug_assert_eq!(a.len(), rows * inner);
     debug_assert_eq!(out.len(), rows * cols);
-    if rows == 0 {
-        return;
+    let width = |i0: usize, w: usize| if lower_only { cols.min(i0 + w) } else { cols };
+    let mut i0 = 0;
+    while i0 + ROW_BLOCK <= rows {
+        row_block::<T, ROW_BLOCK>(out, a, rows, inner, width(i0, ROW_BLOCK), i0, &mut coef);
+        i0 += ROW_BLOCK;
     }
-    for (j, out_col) in out.chunks_exact_mut(rows).enumerate() {
-        for (k, a_col) in a.chunks_exact(rows).enumerate() {
-            let b = coef(j, k);
-            for (o, &x) in out_col.iter_mut().zip(a_col) {
-                *o = mul_add(x, b, *o);
-            }
-        }
+    if i0 + 4 <= rows {
+        row_block::<T, 4>(out, a, rows, inner, width(i0, 4), i0, &mut coef);
+        i0 += 4;
+    }
+    if i0 + 2 <= rows {
+        row_block::<T, 2>(out, a, rows, inner, width(i0, 2), i0, &mut coef);
+        i0 += 2;
+    }
+    if i0 < rows {
+        row_block::<T, 1>(out, a, rows, inner, width(i0, 1), i0, &mut coef);
     }
 }
 
@@ -60,14 +131,14 @@ fn axpy_product<T: Real>(
 pub fn gemm_nn<T: Real>(out: &mut [T], a: &[T], b: &[T], r: usize, k: usize, c: usize) {
     debug_assert_eq!(b.len(), k * c);
     out.fill(T::zero());
-    axpy_product(out, a, r, k, c, |j, l| b[l + j * k]);
+    axpy_product(out, a, r, k, c, false, |j, l| b[l + j * k]);
 }
 
 /// `out += a · b` for `a` (`r × k`) and `b` (`k × c`), all column-major.
 #[inline(always)]
 pub fn gemm_nn_acc<T: Real>(out: &mut [T], a: &[T], b: &[T], r: usize, k: usize, c: usize) {
     debug_assert_eq!(b.len(), k * c);
-    axpy_product(out, a, r, k, c, |j, l| b[l + j * k]);
+    axpy_product(out, a, r, k, c, false, |j, l| b[l + j * k]);
 }
 
 /// `out = c0 + s · a · bᵀ` for `a` (`r × k`), `b` (`c × k`) and `c0` (`r × c`).
@@ -90,15 +161,15 @@ pub fn gemm_nt_acc<T: Real>(
         Some(c0) => out.copy_from_slice(c0),
         None => out.fill(T::zero()),
     }
-    axpy_product(out, a, r, k, c, |j, l| s * b[j + l * c]);
+    axpy_product(out, a, r, k, c, false, |j, l| s * b[j + l * c]);
 }
 
 /// `out = Φ P Φᵀ + Q` for `n × n` matrices, with `P` and `Q` symmetric; `tmp` (`n × n`) is
 /// scratch for `Φ P`.
 ///
-/// Only the lower triangle of the second product is computed, column by column from the
-/// first row block (of `LANES` rows) that reaches the diagonal, and then mirrored, so the
-/// result is exactly symmetric and the second product costs about two thirds of a full one.
+/// Only the lower triangle of the second product is computed (row blocks stop at the
+/// diagonal block) and then mirrored, so the result is exactly symmetric and the second
+/// product costs a little over half of a full one.
 #[inline(always)]
 pub fn congruence_plus<T: Real>(
     out: &mut [T],
@@ -108,26 +179,11 @@ pub fn congruence_plus<T: Real>(
     q: &[T],
     n: usize,
 ) {
-    /// Rows per block: one 512-bit vector of f64.
-    const LANES: usize = 8;
     debug_assert!(phi.len() == n * n && p.len() == n * n && q.len() == n * n);
     gemm_nn(tmp, phi, p, n, n, n);
-    if n == 0 {
-        return;
-    }
-    // out[i, j] = q[i, j] + Σ_k tmp[i, k] Φ[j, k]   for i ≥ start(j)
-    for (j, out_col) in out.chunks_exact_mut(n).enumerate() {
-        let start = j - j % LANES;
-        let q_col = &q[j * n..(j + 1) * n];
-        let out_part = &mut out_col[start..];
-        out_part.copy_from_slice(&q_col[start..]);
-        for (k, t_col) in tmp.chunks_exact(n).enumerate() {
-            let b = phi[j + k * n];
-            for (o, &x) in out_part.iter_mut().zip(&t_col[start..]) {
-                *o = mul_add(x, b, *o);
-            }
-        }
-    }
+    // out[i, j] = q[i, j] + Σ_k tmp[i, k] Φ[j, k], on and below the diagonal
+    out.copy_from_slice(q);
+    axpy_product(out, tmp, n, n, n, true, |j, k| phi[j + k * n]);
     mirror_lower(out, n);
 }
 
@@ -141,15 +197,53 @@ pub fn mirror_lower<T: Real>(a: &mut [T], n: usize) {
     }
 }
 
-/// `true` when every element is finite, without an early exit (so the loop vectorizes):
-/// `x · 0` is `0` for finite `x` and NaN for NaN or ±∞.
+/// `true` when every element is finite; no early exit and no floating-point chain, so the
+/// scan vectorizes.
 #[inline(always)]
 pub fn all_finite<T: Real>(a: &[T]) -> bool {
-    let mut acc = T::zero();
+    let mut ok = true;
     for &x in a {
-        acc += x * T::zero();
+        ok &= x.is_finite();
     }
-    acc == T::zero()
+    ok
+}
+
+/// `(max_ij |a_ij|, max_{i<j} |a_ij − a_ji|)` of the `n × n` matrix `a` (finite entries
+/// assumed), the two numbers the symmetry check compares; the first with eight independent
+/// running maxima so that it vectorizes.
+#[inline(always)]
+pub fn amax_and_asymmetry<T: Real>(a: &[T], n: usize) -> (T, T) {
+    debug_assert_eq!(a.len(), n * n);
+    let mut lanes = [T::zero(); 8];
+    let mut chunks = a.chunks_exact(8);
+    for c in &mut chunks {
+        for (l, &x) in lanes.iter_mut().zip(c) {
+            let v = x.abs();
+            if v > *l {
+                *l = v;
+            }
+        }
+    }
+    for (l, &x) in lanes.iter_mut().zip(chunks.remainder()) {
+        let v = x.abs();
+        if v > *l {
+            *l = v;
+        }
+    }
+    let amax = lanes
+        .iter()
+        .fold(T::zero(), |m, &v| if v > m { v } else { m });
+    let mut asym = T::zero();
+    for j in 0..n {
+        let col = &a[j * n..j * n + j];
+        for (i, &x) in col.iter().enumerate() {
+            let d = (x - a[j + i * n]).abs();
+            if d > asym {
+                asym = d;
+            }
+        }
+    }
+    (amax, asym)
 }
 
 /// `out = P − g kᵀ − (g kᵀ)ᵀ` for `n × n` symmetric `P` and `n × m` `g`, `k`: element
