@@ -7,8 +7,14 @@
 mod ud_common;
 
 fn main() {
-    println!("exact posterior of the f32 problem:{}", ud_common::exact_posterior::<f32>());
-    println!("exact posterior of the f64 problem:{}", ud_common::exact_posterior::<f64>());
+    println!(
+        "exact posterior of the f32 problem:{}",
+        ud_common::exact_posterior::<f32>()
+    );
+    println!(
+        "exact posterior of the f64 problem:{}",
+        ud_common::exact_posterior::<f64>()
+    );
     let mut rows = ud_common::table::<f32>();
     rows.extend(ud_common::table::<f64>());
     print!("{}", ud_common::markdown(&rows));

@@ -3,9 +3,9 @@
 
 mod ud_common;
 
+use estimation_core::EstimationError;
 use estimation_core::filter::{Filter, Gate, Gaussian, Joseph, Kalman};
 use estimation_core::ud::{Ud, UdFactors};
-use estimation_core::EstimationError;
 use nalgebra::{DMatrix, DVector, SMatrix, SVector};
 use ud_common::Rng;
 
@@ -66,10 +66,18 @@ fn ud_agrees_with_joseph_in_f64_const_and_dyn() {
             let rj = joseph.correct(&nu, &pr.h, &pr.r, Gate::None).unwrap();
             let ru = ud.correct(&nu, &pr.h, &pr.r, Gate::None).unwrap();
             let rd = ud_dyn
-                .correct(&DVector::from_column_slice(nu.as_slice()), &dmat(&pr.h), &dmat(&pr.r), Gate::None)
+                .correct(
+                    &DVector::from_column_slice(nu.as_slice()),
+                    &dmat(&pr.h),
+                    &dmat(&pr.r),
+                    Gate::None,
+                )
                 .unwrap();
             worst = worst.max(rel(ru.nis, rj.nis)).max(rel(rd.nis, rj.nis));
-            worst = worst.max((ru.innovation_covariance - rj.innovation_covariance).norm() / rj.innovation_covariance.norm());
+            worst = worst.max(
+                (ru.innovation_covariance - rj.innovation_covariance).norm()
+                    / rj.innovation_covariance.norm(),
+            );
             let pj = joseph.covariance();
             for (p, x) in [
                 (ud.covariance(), ud.state().clone()),
@@ -82,7 +90,10 @@ fn ud_agrees_with_joseph_in_f64_const_and_dyn() {
                 worst = worst.max((x - joseph.state()).norm() / joseph.state().norm().max(1.0));
             }
         }
-        assert!(worst < 1e-9, "seed {seed}: worst relative difference {worst:e}");
+        assert!(
+            worst < 1e-9,
+            "seed {seed}: worst relative difference {worst:e}"
+        );
         // and the difference is not trivially zero: two different algorithms
         assert_ne!(ud.covariance(), joseph.covariance());
     }
@@ -123,7 +134,10 @@ fn gating_and_nis_match_the_covariance_filter() {
     assert!(!rj.accepted && !ru.accepted);
     assert_eq!(ru.threshold, rj.threshold);
     assert!(rel(ru.nis, rj.nis) < 1e-12);
-    assert_eq!(ud, before, "a gated measurement leaves the filter unchanged");
+    assert_eq!(
+        ud, before,
+        "a gated measurement leaves the filter unchanged"
+    );
     let small = SVector::<f64, M>::new(0.1, 0.05);
     let rj = joseph.correct(&small, &pr.h, &pr.r, gate).unwrap();
     let ru = ud.correct(&small, &pr.h, &pr.r, gate).unwrap();
@@ -139,26 +153,40 @@ fn failed_operations_leave_the_filter_unchanged() {
     let nu = SVector::<f64, M>::new(f64::NAN, 0.0);
     assert!(matches!(
         ud.correct(&nu, &pr.h, &pr.r, Gate::None),
-        Err(EstimationError::NotFinite { what: "innovation", .. })
+        Err(EstimationError::NotFinite {
+            what: "innovation",
+            ..
+        })
     ));
     // R indefinite (correlated): the Cholesky of R reports it
     let bad_r = SMatrix::<f64, M, M>::new(1.0, 2.0, 2.0, 1.0);
     assert!(matches!(
         ud.correct(&SVector::zeros(), &pr.h, &bad_r, Gate::None),
-        Err(EstimationError::NotPositiveDefinite { what: "measurement noise R", index: 1, .. })
+        Err(EstimationError::NotPositiveDefinite {
+            what: "measurement noise R",
+            index: 1,
+            ..
+        })
     ));
     // R diagonal with a zero: scalar update 1 is refused
     let zero_r = SMatrix::<f64, M, M>::new(1.0, 0.0, 0.0, 0.0);
     assert!(matches!(
         ud.correct(&SVector::zeros(), &pr.h, &zero_r, Gate::None),
-        Err(EstimationError::NotPositiveDefinite { what: "measurement noise R", index: 1, .. })
+        Err(EstimationError::NotPositiveDefinite {
+            what: "measurement noise R",
+            index: 1,
+            ..
+        })
     ));
     // Q indefinite: factorization reports the pivot
     let mut bad_q = pr.q;
     bad_q[(0, 0)] = -1.0;
     assert!(matches!(
         ud.propagate(SVector::zeros(), &pr.phi, &bad_q),
-        Err(EstimationError::NotPositiveDefinite { what: "process noise Q", .. })
+        Err(EstimationError::NotPositiveDefinite {
+            what: "process noise Q",
+            ..
+        })
     ));
     assert!(ud.add_rank_one(-1.0, &SVector::zeros()).is_err());
     assert_eq!(ud, before);
@@ -177,7 +205,8 @@ fn diagonal_factored_and_rank_one_propagation_agree_with_the_full_form() {
     diag.propagate_diagonal(x0, &pr.phi, &g, &qd).unwrap();
     let mut fact = Ud::new(x0, pr.p0).unwrap();
     let q3 = SMatrix::<f64, 3, 3>::new(0.2, 0.05, 0.0, 0.05, 0.1, 0.01, 0.0, 0.01, 0.3);
-    fact.propagate_factored(x0, &pr.phi, &g, &UdFactors::factor(&q3, "Q").unwrap()).unwrap();
+    fact.propagate_factored(x0, &pr.phi, &g, &UdFactors::factor(&q3, "Q").unwrap())
+        .unwrap();
     let expected = pr.phi * pr.p0 * pr.phi.transpose() + gqg;
     assert!((full.covariance() - expected).norm() < 1e-12 * expected.norm());
     assert!((diag.covariance() - expected).norm() < 1e-12 * expected.norm());
@@ -186,8 +215,13 @@ fn diagonal_factored_and_rank_one_propagation_agree_with_the_full_form() {
     // Agee–Turner: Φ P Φᵀ by MWGS without noise, then diagonal noise one component at a time
     let q_diag = pr.q.diagonal();
     let mut at = Ud::new(x0, pr.p0).unwrap();
-    at.propagate_diagonal(x0, &pr.phi, &SMatrix::<f64, N, 0>::zeros(), &SVector::<f64, 0>::zeros())
-        .unwrap();
+    at.propagate_diagonal(
+        x0,
+        &pr.phi,
+        &SMatrix::<f64, N, 0>::zeros(),
+        &SVector::<f64, 0>::zeros(),
+    )
+    .unwrap();
     at.add_diagonal_noise(&q_diag).unwrap();
     let expected = pr.phi * pr.p0 * pr.phi.transpose() + SMatrix::from_diagonal(&q_diag);
     assert!((at.covariance() - expected).norm() < 1e-12 * expected.norm());
@@ -196,7 +230,10 @@ fn diagonal_factored_and_rank_one_propagation_agree_with_the_full_form() {
 #[test]
 fn conversions_between_ud_and_covariance_beliefs() {
     let pr = problem(9);
-    let belief = Gaussian { x: SVector::<f64, N>::from_element(1.5), p: pr.p0 };
+    let belief = Gaussian {
+        x: SVector::<f64, N>::from_element(1.5),
+        p: pr.p0,
+    };
     let ud = Ud::from_gaussian(&belief).unwrap();
     let back = ud.belief();
     assert_eq!(back.x, belief.x);
@@ -211,6 +248,10 @@ fn conversions_between_ud_and_covariance_beliefs() {
     f.d[2] = -1.0;
     assert!(matches!(
         Ud::from_factors(belief.x, f),
-        Err(EstimationError::NotPositiveDefinite { what: "factor D", index: 2, .. })
+        Err(EstimationError::NotPositiveDefinite {
+            what: "factor D",
+            index: 2,
+            ..
+        })
     ));
 }

@@ -44,10 +44,17 @@ fn negative_pivot_reports_index_and_value() {
     let p = Matrix2::new(1.0f64, 2.0, 2.0, 2.0);
     assert_eq!(
         UdFactors::factor(&p, "P"),
-        Err(EstimationError::NotPositiveDefinite { what: "P", index: 0, pivot: -1.0 })
+        Err(EstimationError::NotPositiveDefinite {
+            what: "P",
+            index: 0,
+            pivot: -1.0
+        })
     );
     let nan = Matrix2::new(1.0f64, 0.0, 0.0, f64::NAN);
-    assert!(matches!(UdFactors::factor(&nan, "P"), Err(EstimationError::NotFinite { .. })));
+    assert!(matches!(
+        UdFactors::factor(&nan, "P"),
+        Err(EstimationError::NotFinite { .. })
+    ));
 }
 
 fn check(p: &DMatrix<f64>, f: &UdFactors<f64, nalgebra::Dyn>) -> Result<(), TestCaseError> {
@@ -60,7 +67,10 @@ fn check(p: &DMatrix<f64>, f: &UdFactors<f64, nalgebra::Dyn>) -> Result<(), Test
         }
     }
     let err = (f.reconstruct() - p).norm() / p.norm();
-    prop_assert!(err < 1e2 * n as f64 * f64::EPSILON, "‖UDUᵀ − P‖/‖P‖ = {err:e}");
+    prop_assert!(
+        err < 1e2 * n as f64 * f64::EPSILON,
+        "‖UDUᵀ − P‖/‖P‖ = {err:e}"
+    );
     Ok(())
 }
 

@@ -13,7 +13,9 @@ use nalgebra::{Matrix3, Vector2, Vector3};
 use ud_common::{Outcome, Row, exact_posterior, problem, table};
 
 fn row<'a>(rows: &'a [Row], form: &str, mode: &str) -> &'a Row {
-    rows.iter().find(|r| r.form == form && r.mode == mode).unwrap()
+    rows.iter()
+        .find(|r| r.form == form && r.mode == mode)
+        .unwrap()
 }
 
 fn is_s_failure(r: &Row) -> bool {
@@ -37,19 +39,37 @@ fn check_precision<T: Real>(ud_tolerance: f64, joseph_error_at_least: f64) {
     // round-off; conventional and De Vries then meet a negative scalar S at the second row
     for form in ["conventional", "devries"] {
         let r = row(&rows, form, "sequential");
-        assert!(is_s_failure(r), "{} sequential {form}: {:?}", T::NAME, r.outcome);
+        assert!(
+            is_s_failure(r),
+            "{} sequential {form}: {:?}",
+            T::NAME,
+            r.outcome
+        );
     }
     // Joseph survives the second row but its huge gain (~1/δ) amplifies round-off: an
     // indefinite, asymmetric, wrong P
     let j = row(&rows, "joseph", "sequential");
     assert_eq!(j.outcome, Outcome::NegativeEigenvalue, "{} {j:?}", T::NAME);
-    assert!(j.relative_error > joseph_error_at_least, "{} {j:?}", T::NAME);
+    assert!(
+        j.relative_error > joseph_error_at_least,
+        "{} {j:?}",
+        T::NAME
+    );
     assert!(j.asymmetry > 0.0);
     // UD: semi-definite and close to the exact posterior, batch and sequential alike
     for mode in ["batch", "sequential"] {
         let r = row(&rows, "ud", mode);
-        assert_eq!(r.outcome, Outcome::SemiDefinite, "{} ud {mode}: {r:?}", T::NAME);
-        assert!(r.relative_error < ud_tolerance, "{} ud {mode}: {r:?}", T::NAME);
+        assert_eq!(
+            r.outcome,
+            Outcome::SemiDefinite,
+            "{} ud {mode}: {r:?}",
+            T::NAME
+        );
+        assert!(
+            r.relative_error < ud_tolerance,
+            "{} ud {mode}: {r:?}",
+            T::NAME
+        );
         assert_eq!(r.asymmetry, 0.0);
     }
 }

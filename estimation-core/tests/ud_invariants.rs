@@ -85,7 +85,10 @@ fn run(n: usize, seed: u64, steps: usize) -> Result<(), TestCaseError> {
         worst = worst.max((ud.covariance() - &pj).norm() / pj.norm());
         worst = worst.max((ud.state() - joseph.state()).norm() / joseph.state().norm().max(1.0));
     }
-    prop_assert!(worst < 1e-8, "worst relative difference from Joseph {worst:e}");
+    prop_assert!(
+        worst < 1e-8,
+        "worst relative difference from Joseph {worst:e}"
+    );
     Ok(())
 }
 

@@ -1,18 +1,44 @@
-//! The long-run round-off experiment, shortened to run by default in debug builds (the full
-//! 10⁶-step version is `examples/roundoff_long_run.rs`, figures in the book chapter
-//! "Numerical stability").
+//! The long-run round-off experiment, shortened to 20 000 steps so it runs by default in
+//! debug builds (the 10⁶-step version is `examples/roundoff_long_run.rs`; figures in the
+//! book chapter "Numerical stability"). The assertions record the behaviour observed.
 
 mod ud_common;
 
-use ud_common::long_run::{System, markdown, run};
+use ud_common::long_run::{Summary, System, markdown, run};
+
+fn form<'a>(rows: &'a [Summary], name: &str) -> &'a Summary {
+    rows.iter().find(|r| r.form == name).unwrap()
+}
 
 #[test]
-fn ud_stays_stable_in_f32_over_a_long_run() {
+fn f32_forms_over_a_slowly_observed_long_run() {
     let rows = run(System::default(), 20_000, 2026);
     println!("{}", markdown(&rows));
-    let ud = rows.iter().find(|r| r.form == "ud").unwrap();
+    // conventional: the first fix (P/r ≈ 10⁶ > 1/ε of f32) already leaves a negative
+    // variance, and a later update meets a negative innovation variance
+    let conv = form(&rows, "conventional");
+    assert_eq!(conv.first_negative_diagonal, Some(100));
+    assert!(
+        matches!(&conv.failed, Some((_, e)) if e.starts_with("innovation covariance S is not positive definite"))
+    );
+    // De Vries: an indefinite P after the first fix (it recovers under later updates)
+    let dv = form(&rows, "devries");
+    assert!(dv.failed.is_none());
+    assert_eq!(dv.first_negative_eigenvalue, Some(100));
+    // Joseph: positive semi-definite throughout, error ~1e-4 relative
+    let jo = form(&rows, "joseph");
+    assert!(jo.failed.is_none());
+    assert_eq!(jo.first_negative_eigenvalue, None);
+    // UD: never fails, never indefinite, and more than ten times closer to the f64
+    // reference than Joseph
+    let ud = form(&rows, "ud");
     assert!(ud.failed.is_none());
     assert_eq!(ud.first_negative_diagonal, None);
     assert_eq!(ud.first_negative_eigenvalue, None);
-    assert!(ud.max_relative_error < 1e-3, "{ud:?}");
+    assert!(ud.max_relative_error < 1e-5, "{ud:?}");
+    assert!(
+        ud.max_relative_error * 10.0 < jo.max_relative_error,
+        "{ud:?} {jo:?}"
+    );
+    assert!(ud.max_state_drift_sigma < 0.5, "{ud:?}");
 }

@@ -120,7 +120,10 @@ where
 }
 
 /// `U D Uᵀ`, computed entry by entry over the upper triangle and mirrored (exactly symmetric).
-pub(crate) fn reconstruct<T: Real, N: Dim>(u: &OMatrix<T, N, N>, d: &OVector<T, N>) -> OMatrix<T, N, N>
+pub(crate) fn reconstruct<T: Real, N: Dim>(
+    u: &OMatrix<T, N, N>,
+    d: &OVector<T, N>,
+) -> OMatrix<T, N, N>
 where
     DefaultAllocator: Allocator<N, N> + Allocator<N>,
 {

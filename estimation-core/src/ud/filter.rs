@@ -39,7 +39,11 @@ where
 
 /// Square, finite and symmetric to a tolerance relative to the largest entry (as the
 /// covariance filters check).
-fn validate_symmetric<T: Real, N: Dim>(what: &'static str, p: &OMatrix<T, N, N>, n: usize) -> Result<()>
+fn validate_symmetric<T: Real, N: Dim>(
+    what: &'static str,
+    p: &OMatrix<T, N, N>,
+    n: usize,
+) -> Result<()>
 where
     DefaultAllocator: Allocator<N, N>,
 {
@@ -68,7 +72,11 @@ where
         ensure_finite("initial state x0", &x0)?;
         validate_symmetric("initial covariance P0", &p0, n)?;
         let f = UdFactors::factor(&p0, "initial covariance P0")?;
-        Ok(Self { x: x0, u: f.u, d: f.d })
+        Ok(Self {
+            x: x0,
+            u: f.u,
+            d: f.d,
+        })
     }
 
     /// A filter from an estimate and given factors.
@@ -76,7 +84,11 @@ where
         ensure_finite("initial state x0", &x0)?;
         ensure_shape("factor D", &factors.d, x0.nrows(), 1)?;
         let f = UdFactors::new(factors.u, factors.d)?;
-        Ok(Self { x: x0, u: f.u, d: f.d })
+        Ok(Self {
+            x: x0,
+            u: f.u,
+            d: f.d,
+        })
     }
 
     /// A filter from a covariance belief (`P` is UD-factored).
@@ -284,13 +296,13 @@ where
             let nu_i = nu_w[i] - h_row.dot(&dx);
             let alpha = bierman_update(&mut x, &mut u, &mut d, &h_row, r_w[i], nu_i).map_err(
                 |e| match e {
-                    EstimationError::NotPositiveDefinite { index: _, pivot, .. } => {
-                        EstimationError::NotPositiveDefinite {
-                            what: "measurement noise R",
-                            index: i,
-                            pivot,
-                        }
-                    }
+                    EstimationError::NotPositiveDefinite {
+                        index: _, pivot, ..
+                    } => EstimationError::NotPositiveDefinite {
+                        what: "measurement noise R",
+                        index: i,
+                        pivot,
+                    },
                     other => other,
                 },
             )?;

@@ -6,18 +6,24 @@
 use super::Rng;
 use estimation_core::Real;
 use estimation_core::filter::{Conventional, DeVries, Filter, Gate, Joseph, Kalman};
+use estimation_core::model::ContinuousLinear;
 use estimation_core::ud::Ud;
 use nalgebra::{Matrix1, Matrix3, RowVector3, SymmetricEigen, Vector1, Vector3};
 
-/// The system: a constant-acceleration track `x = [p, v, a]` with step `dt`, white jerk of
-/// intensity `qj`, and a very precise position fix once every `every` steps.
+/// The system: a horizontal INS error channel in the Schuler loop, `x = [δp, δv, b]`
+/// (position error m, velocity error m/s, accelerometer bias m/s²):
+/// `δṗ = δv`, `δv̇ = −ω_s² δp + b`, `ḃ = −b/τ + w` (first-order Gauss–Markov bias), with a
+/// precise position fix once every `every` steps. Stationary, so the state stays bounded
+/// and f32 can represent it over any run length; only the covariance arithmetic differs.
 #[derive(Debug, Clone, Copy)]
 pub struct System {
     /// Time step (s).
     pub dt: f64,
-    /// Jerk power spectral density.
-    pub qj: f64,
-    /// Position-fix variance.
+    /// Bias standard deviation (m/s²).
+    pub sigma_b: f64,
+    /// Bias correlation time (s).
+    pub tau: f64,
+    /// Position-fix variance (m²).
     pub r: f64,
     /// Steps between fixes.
     pub every: usize,
@@ -25,23 +31,29 @@ pub struct System {
 
 impl Default for System {
     fn default() -> Self {
-        Self { dt: 0.1, qj: 1e-6, r: 1e-4, every: 100 }
+        Self {
+            dt: 1.0,
+            sigma_b: 1e-4,
+            tau: 3600.0,
+            r: 1e-4,
+            every: 100,
+        }
     }
 }
 
 impl System {
-    /// `Φ` (f64).
-    pub fn phi(&self) -> Matrix3<f64> {
-        let t = self.dt;
-        Matrix3::new(1.0, t, t * t / 2.0, 0.0, 1.0, t, 0.0, 0.0, 1.0)
-    }
-    /// `Q` of white jerk (f64, the exact discretization).
-    pub fn q(&self) -> Matrix3<f64> {
-        let t = self.dt;
-        let (t2, t3, t4, t5) = (t * t, t * t * t, t.powi(4), t.powi(5));
-        Matrix3::new(
-            t5 / 20.0, t4 / 8.0, t3 / 6.0, t4 / 8.0, t3 / 3.0, t2 / 2.0, t3 / 6.0, t2 / 2.0, t,
-        ) * self.qj
+    /// Schuler frequency `√(g/R)` (rad/s).
+    pub const OMEGA_S: f64 = 1.240_6e-3;
+
+    /// `(Φ, Q)` (f64) by Van Loan's method.
+    pub fn discretize(&self) -> (Matrix3<f64>, Matrix3<f64>) {
+        let w2 = Self::OMEGA_S * Self::OMEGA_S;
+        let model = ContinuousLinear {
+            f: Matrix3::new(0.0, 1.0, 0.0, -w2, 0.0, 1.0, 0.0, 0.0, -1.0 / self.tau),
+            g: Vector3::new(0.0, 0.0, 1.0),
+            qc: Matrix1::new(2.0 * self.sigma_b * self.sigma_b / self.tau),
+        };
+        model.discretize(self.dt).unwrap()
     }
 }
 
@@ -80,7 +92,9 @@ impl<F: Filter<f32, nalgebra::U3>> Track for F {
     }
     fn fix(&mut self, z: f32, h: &RowVector3<f32>, r: f32) -> Result<(), String> {
         let nu = Vector1::new(z - (h * self.state())[0]);
-        self.correct(&nu, h, &Matrix1::new(r), Gate::None).map(|_| ()).map_err(|e| e.to_string())
+        self.correct(&nu, h, &Matrix1::new(r), Gate::None)
+            .map(|_| ())
+            .map_err(|e| e.to_string())
     }
     fn p(&self) -> Matrix3<f32> {
         self.covariance()
@@ -94,25 +108,37 @@ impl<F: Filter<f32, nalgebra::U3>> Track for F {
 /// generator; returns one summary per f32 form (conventional, Joseph, De Vries, UD).
 pub fn run(sys: System, steps: usize, seed: u64) -> Vec<Summary> {
     let mut rng = Rng::new(seed);
-    let (phi, q) = (sys.phi(), sys.q());
+    let (phi, q) = sys.discretize();
     let (phi32, q32) = (phi.map(|v| v as f32), q.map(|v| v as f32));
     let h = RowVector3::new(1.0, 0.0, 0.0);
     let h32 = h.map(|v| v as f32);
-    let p0 = Matrix3::from_diagonal(&Vector3::new(1.0, 0.1, 0.01));
+    let p0 = Matrix3::from_diagonal(&Vector3::new(100.0, 1.0, sys.sigma_b * sys.sigma_b));
     let p0_32 = p0.map(|v| v as f32);
     let mut reference = Kalman::new(Vector3::zeros(), p0, Joseph).unwrap();
     let mut filters: Vec<(&'static str, Box<dyn Track>)> = vec![
-        ("conventional", Box::new(Kalman::new(Vector3::zeros(), p0_32, Conventional).unwrap())),
-        ("joseph", Box::new(Kalman::new(Vector3::zeros(), p0_32, Joseph).unwrap())),
-        ("devries", Box::new(Kalman::new(Vector3::zeros(), p0_32, DeVries).unwrap())),
+        (
+            "conventional",
+            Box::new(Kalman::new(Vector3::zeros(), p0_32, Conventional).unwrap()),
+        ),
+        (
+            "joseph",
+            Box::new(Kalman::new(Vector3::zeros(), p0_32, Joseph).unwrap()),
+        ),
+        (
+            "devries",
+            Box::new(Kalman::new(Vector3::zeros(), p0_32, DeVries).unwrap()),
+        ),
         ("ud", Box::new(Ud::new(Vector3::zeros(), p0_32).unwrap())),
     ];
     let mut out: Vec<Summary> = filters
         .iter()
-        .map(|(form, _)| Summary { form, ..Summary::default() })
+        .map(|(form, _)| Summary {
+            form,
+            ..Summary::default()
+        })
         .collect();
-    let mut truth = Vector3::<f64>::zeros();
     let chol_q = q.cholesky().map(|c| c.l()).unwrap_or(Matrix3::zeros());
+    let mut truth = Vector3::new(3.0, 0.1, sys.sigma_b);
     for k in 1..=steps {
         let w = Vector3::new(rng.normal(), rng.normal(), rng.normal());
         truth = phi * truth + chol_q * w;
@@ -130,7 +156,9 @@ pub fn run(sys: System, steps: usize, seed: u64) -> Vec<Summary> {
         }
         let z = (h * truth)[0] + sys.r.sqrt() * rng.normal();
         let nu = Vector1::new(z - (h * reference.state())[0]);
-        reference.correct(&nu, &h, &Matrix1::new(sys.r), Gate::None).unwrap();
+        reference
+            .correct(&nu, &h, &Matrix1::new(sys.r), Gate::None)
+            .unwrap();
         let p_ref = reference.covariance();
         for ((_, f), s) in filters.iter_mut().zip(out.iter_mut()) {
             if s.failed.is_some() {
@@ -146,7 +174,9 @@ pub fn run(sys: System, steps: usize, seed: u64) -> Vec<Summary> {
             if s.first_negative_diagonal.is_none() && p.diagonal().min() < 0.0 {
                 s.first_negative_diagonal = Some(k);
             }
-            if s.first_negative_eigenvalue.is_none() && SymmetricEigen::new(sym).eigenvalues.min() < 0.0 {
+            if s.first_negative_eigenvalue.is_none()
+                && SymmetricEigen::new(sym).eigenvalues.min() < 0.0
+            {
                 s.first_negative_eigenvalue = Some(k);
             }
             let e = (p - p_ref).norm() / p_ref.norm();
@@ -154,7 +184,9 @@ pub fn run(sys: System, steps: usize, seed: u64) -> Vec<Summary> {
             s.final_relative_error = e;
             let dx = f.x().map(|v| v as f64) - reference.state();
             for i in 0..3 {
-                s.max_state_drift_sigma = s.max_state_drift_sigma.max(dx[i].abs() / p_ref[(i, i)].sqrt());
+                s.max_state_drift_sigma = s
+                    .max_state_drift_sigma
+                    .max(dx[i].abs() / p_ref[(i, i)].sqrt());
             }
         }
     }
@@ -173,7 +205,10 @@ pub fn markdown(rows: &[Summary]) -> String {
     );
     let opt = |v: Option<usize>| v.map_or("never".to_string(), |k| format!("step {k}"));
     for r in rows {
-        let failed = r.failed.as_ref().map_or("no".to_string(), |(k, e)| format!("step {k}: {e}"));
+        let failed = r
+            .failed
+            .as_ref()
+            .map_or("no".to_string(), |(k, e)| format!("step {k}: {e}"));
         s += &format!(
             "| {} | {} | {} | {} | {:.2e} | {:.2e} | {:.2e} |\n",
             r.form,

@@ -5,13 +5,21 @@
 #![allow(dead_code)]
 
 use estimation_core::Real;
-use estimation_core::filter::{Conventional, CovarianceUpdate, DeVries, Filter, Gate, Joseph, Kalman};
+use estimation_core::filter::{
+    Conventional, CovarianceUpdate, DeVries, Filter, Gate, Joseph, Kalman,
+};
 use estimation_core::ud::Ud;
-use nalgebra::{Matrix1, Matrix1x3, Matrix2, Matrix2x3, Matrix3, SymmetricEigen, Vector1, Vector2, Vector3};
+use nalgebra::{
+    Matrix1, Matrix1x3, Matrix2, Matrix2x3, Matrix3, SymmetricEigen, Vector1, Vector2, Vector3,
+};
 
 /// The δ used in each precision: `δ² < u` (unit round-off) so `1 + δ² = 1`, while `1 + δ ≠ 1`.
 pub fn delta<T: Real>() -> T {
-    if T::NAME == "f32" { T::of(1e-4) } else { T::of(1e-9) }
+    if T::NAME == "f32" {
+        T::of(1e-4)
+    } else {
+        T::of(1e-9)
+    }
 }
 
 /// The problem in precision `T`: `(P0, H, R)`.
@@ -120,7 +128,8 @@ fn classify<T: Real>(form: &'static str, mode: &'static str, p: Result<Matrix3<T
 fn batch_kalman<T: Real, F: CovarianceUpdate>(form: F) -> Result<Matrix3<T>, String> {
     let (p0, h, r) = problem::<T>();
     let mut f = Kalman::new(Vector3::zeros(), p0, form).map_err(|e| e.to_string())?;
-    f.correct(&Vector2::zeros(), &h, &r, Gate::None).map_err(|e| e.to_string())?;
+    f.correct(&Vector2::zeros(), &h, &r, Gate::None)
+        .map_err(|e| e.to_string())?;
     Ok(f.covariance())
 }
 
@@ -129,7 +138,8 @@ fn sequential<T: Real, Fi: Filter<T, nalgebra::U3>>(mut f: Fi) -> Result<Matrix3
     for i in 0..2 {
         let hi = Matrix1x3::from_row_slice(&[h[(i, 0)], h[(i, 1)], h[(i, 2)]]);
         let ri = Matrix1::new(r[(i, i)]);
-        f.correct(&Vector1::zeros(), &hi, &ri, Gate::None).map_err(|e| e.to_string())?;
+        f.correct(&Vector1::zeros(), &hi, &ri, Gate::None)
+            .map_err(|e| e.to_string())?;
     }
     Ok(f.covariance())
 }
@@ -137,7 +147,8 @@ fn sequential<T: Real, Fi: Filter<T, nalgebra::U3>>(mut f: Fi) -> Result<Matrix3
 fn batch_ud<T: Real>() -> Result<Matrix3<T>, String> {
     let (p0, h, r) = problem::<T>();
     let mut f = Ud::new(Vector3::zeros(), p0).map_err(|e| e.to_string())?;
-    f.correct(&Vector2::zeros(), &h, &r, Gate::None).map_err(|e| e.to_string())?;
+    f.correct(&Vector2::zeros(), &h, &r, Gate::None)
+        .map_err(|e| e.to_string())?;
     Ok(f.covariance())
 }
 
@@ -155,13 +166,19 @@ pub fn table<T: Real>() -> Vec<Row> {
         classify::<T>("joseph", "batch", batch_kalman::<T, _>(Joseph)),
         classify::<T>("devries", "batch", batch_kalman::<T, _>(DeVries)),
         classify::<T>("ud", "batch", batch_ud::<T>()),
-        classify::<T>("conventional", "sequential", seq_kalman::<T, _>(Conventional)),
+        classify::<T>(
+            "conventional",
+            "sequential",
+            seq_kalman::<T, _>(Conventional),
+        ),
         classify::<T>("joseph", "sequential", seq_kalman::<T, _>(Joseph)),
         classify::<T>("devries", "sequential", seq_kalman::<T, _>(DeVries)),
         classify::<T>(
             "ud",
             "sequential",
-            Ud::new(x0, p0).map_err(|e| e.to_string()).and_then(sequential),
+            Ud::new(x0, p0)
+                .map_err(|e| e.to_string())
+                .and_then(sequential),
         ),
     ]
 }
@@ -180,7 +197,14 @@ pub fn markdown(rows: &[Row]) -> String {
         };
         s += &format!(
             "| {} | {} | {} | {} | {:.3e} | {:.3e} | {:.3e} | {:.1e} |\n",
-            r.precision, r.form, r.mode, outcome, r.min_eigenvalue, r.min_diagonal, r.relative_error, r.asymmetry
+            r.precision,
+            r.form,
+            r.mode,
+            outcome,
+            r.min_eigenvalue,
+            r.min_diagonal,
+            r.relative_error,
+            r.asymmetry
         );
     }
     s
