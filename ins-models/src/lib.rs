@@ -5,3 +5,5 @@
 #![warn(missing_docs)]
 
 pub mod earth;
+pub mod alignment;
+pub mod error_model;
