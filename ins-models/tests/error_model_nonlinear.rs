@@ -10,7 +10,7 @@
 //! printed cross-product matrix do not converge: evidence for the errata.
 
 use ins_models::earth::{EARTH_RATE, GM, SEMI_MAJOR_AXIS, c_enu_to_ecef};
-use ins_models::error_model::cross::{skew_symmetric, vee};
+use ins_models::error_model::cross::skew_symmetric;
 use ins_models::error_model::*;
 use nalgebra::{Matrix3, Rotation3, SVector, Vector3};
 
