@@ -152,6 +152,7 @@ fn linear_rates(
 struct Run {
     nonlinear: SVector<f64, 9>,
     linear: SVector<f64, 9>,
+    nav_end: NavPoint<f64>,
 }
 
 /// Flies `duration` seconds with RK4 (step `h`), initial psi errors `scale · x0`.
@@ -224,6 +225,7 @@ fn fly(variant: Variant, scale: f64, duration: f64) -> Run {
     Run {
         nonlinear,
         linear: x,
+        nav_end: nav_at(&truth, &f_b, &w_b),
     }
 }
 
@@ -275,16 +277,20 @@ fn notes_as_printed_do_not_match() {
     assert!(printed > 10.0 * psi);
 }
 
-/// The transformation ψ = φ − e, δv_ψ = δv_φ + e × v maps the phi-form solution onto the
-/// psi-form solution.
+/// The transformation ψ = φ − e, δv_ψ = δv_φ + e × v maps the phi-form linear solution
+/// onto the psi-form linear solution (both started from the same pair of whole states).
 #[test]
 fn phi_and_psi_solutions_are_related_by_the_position_angle() {
     let duration = 300.0;
     let psi_run = fly(Variant::Psi, 0.1, duration);
     let phi_run = fly(Variant::Phi, 0.1, duration);
-    // both started from the same whole states; compare nonlinear-truth-referenced mapping
-    let r = (psi_run.linear - psi_run.nonlinear).norm() / psi_run.nonlinear.norm();
-    let q = (phi_run.linear - phi_run.nonlinear).norm() / phi_run.nonlinear.norm();
-    println!("300 s: psi {r:.2e}, phi {q:.2e}");
-    assert!(r < 1e-2 && q < 1e-2);
+    let mapped = phi_to_psi(&phi_run.linear, &phi_run.nav_end);
+    let r = (mapped - psi_run.linear).norm() / psi_run.linear.norm();
+    let back = psi_to_phi(&mapped, &phi_run.nav_end);
+    println!("300 s: |phi_to_psi(x_φ) − x_ψ| / |x_ψ| = {r:.2e}");
+    assert!(r < 1e-3, "{r}");
+    assert!((back - phi_run.linear).norm() < 1e-12 * phi_run.linear.norm());
+    // without the transformation the two differ at first order
+    let raw = (phi_run.linear - psi_run.linear).norm() / psi_run.linear.norm();
+    assert!(raw > 10.0 * r, "{raw} vs {r}");
 }
