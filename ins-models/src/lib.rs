@@ -4,6 +4,6 @@
 //! the psi-angle error-state models, written once, generic over the scalar.
 #![warn(missing_docs)]
 
-pub mod earth;
 pub mod alignment;
+pub mod earth;
 pub mod error_model;

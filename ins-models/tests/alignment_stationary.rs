@@ -77,7 +77,11 @@ impl Scenario {
     }
 
     /// The same with given (residual) body-frame biases.
-    fn textbook_psi_with(&self, gyro_bias: &Vector3<f64>, accel_bias: &Vector3<f64>) -> Vector3<f64> {
+    fn textbook_psi_with(
+        &self,
+        gyro_bias: &Vector3<f64>,
+        accel_bias: &Vector3<f64>,
+    ) -> Vector3<f64> {
         let g = normal_gravity(self.lat, 0.0);
         let b = self.c_b_l * accel_bias;
         let e = self.c_b_l * gyro_bias;
@@ -97,13 +101,24 @@ fn psi_of(c_hat: &Matrix3<f64>, c: &Matrix3<f64>) -> Vector3<f64> {
 fn coarse(s: &Scenario, samples: &[ImuSample], duration: f64) -> CoarseAlignment {
     let f: Vec<_> = samples.iter().map(|x| x.specific_force_b).collect();
     let w: Vec<_> = samples.iter().map(|x| x.angular_rate_b).collect();
-    let lev = coarse_level(&mean_vector(&f, "accelerometer").unwrap(), normal_gravity(s.lat, 0.0))
-        .unwrap();
+    let lev = coarse_level(
+        &mean_vector(&f, "accelerometer").unwrap(),
+        normal_gravity(s.lat, 0.0),
+    )
+    .unwrap();
     let unc = GyroUncertainty {
         bias_sigma: 0.05 * DEG_H,
         angle_random_walk: s.arw,
     };
-    gyrocompass(&lev, &mean_vector(&w, "gyro").unwrap(), s.lat, duration, &unc, 0.1).unwrap()
+    gyrocompass(
+        &lev,
+        &mean_vector(&w, "gyro").unwrap(),
+        s.lat,
+        duration,
+        &unc,
+        0.1,
+    )
+    .unwrap()
 }
 
 #[test]
@@ -180,7 +195,10 @@ fn fine_alignment_filter_converges_to_the_textbook_accuracy() {
     assert!((psi.xy() - residual.xy()).norm() < 0.15 * book.xy().norm());
     assert!(psi.xy().norm() < 1.05 * book.xy().norm());
     // heading: ψ_U = −ε_E/(Ω cos φ) + tan φ b_E/g
-    assert!((psi[2] - book[2]).abs() < 0.1 * book[2].abs(), "{psi} vs {book}");
+    assert!(
+        (psi[2] - book[2]).abs() < 0.1 * book[2].abs(),
+        "{psi} vs {book}"
+    );
     // the filter's own σ for heading is of the textbook size, not smaller than the error
     assert!(sigma[2] > 0.3 * (psi[2] - book[2]).abs());
 }
@@ -193,13 +211,23 @@ fn gyrocompassing_refuses_with_consumer_mems() {
     let samples = s.samples(60.0, 9);
     let f: Vec<_> = samples.iter().map(|x| x.specific_force_b).collect();
     let w: Vec<_> = samples.iter().map(|x| x.angular_rate_b).collect();
-    let lev = coarse_level(&mean_vector(&f, "accelerometer").unwrap(), normal_gravity(s.lat, 0.0))
-        .unwrap();
+    let lev = coarse_level(
+        &mean_vector(&f, "accelerometer").unwrap(),
+        normal_gravity(s.lat, 0.0),
+    )
+    .unwrap();
     let consumer = GyroUncertainty {
         bias_sigma: 30.0 * DEG_H,
         angle_random_walk: s.arw,
     };
-    let r = gyrocompass(&lev, &mean_vector(&w, "gyro").unwrap(), s.lat, 60.0, &consumer, 0.1);
+    let r = gyrocompass(
+        &lev,
+        &mean_vector(&w, "gyro").unwrap(),
+        s.lat,
+        60.0,
+        &consumer,
+        0.1,
+    );
     println!("{r:?}");
     assert!(matches!(r, Err(AlignmentError::HeadingUnobservable { .. })));
     // leveling still works and reaches b/g
@@ -210,8 +238,18 @@ fn gyrocompassing_refuses_with_consumer_mems() {
         bias_sigma: 0.01 * DEG_H,
         angle_random_walk: 1e-7,
     };
-    let polar = gyrocompass(&lev, &mean_vector(&w, "gyro").unwrap(), 89.99f64.to_radians(), 600.0, &nav, 0.01);
-    assert!(matches!(polar, Err(AlignmentError::HeadingUnobservable { .. })));
+    let polar = gyrocompass(
+        &lev,
+        &mean_vector(&w, "gyro").unwrap(),
+        89.99f64.to_radians(),
+        600.0,
+        &nav,
+        0.01,
+    );
+    assert!(matches!(
+        polar,
+        Err(AlignmentError::HeadingUnobservable { .. })
+    ));
 }
 
 #[test]
@@ -221,7 +259,10 @@ fn bad_input_is_a_typed_error() {
         Err(AlignmentError::NoSamples { .. })
     ));
     assert!(matches!(
-        mean_vector(&[Vector3::zeros(), Vector3::new(f64::NAN, 0.0, 0.0)], "gyro"),
+        mean_vector(
+            &[Vector3::zeros(), Vector3::new(f64::NAN, 0.0, 0.0)],
+            "gyro"
+        ),
         Err(AlignmentError::NotFinite { index: 1, .. })
     ));
     assert!(matches!(
@@ -250,7 +291,10 @@ fn bad_input_is_a_typed_error() {
     assert!(fa.process(&bad).is_err());
     bad.dt = 0.01;
     bad.angular_rate_b[1] = f64::INFINITY;
-    assert!(matches!(fa.process(&bad), Err(AlignmentError::NotFinite { .. })));
+    assert!(matches!(
+        fa.process(&bad),
+        Err(AlignmentError::NotFinite { .. })
+    ));
     assert_eq!(fa.attitude(), before);
     let mut cfg = config;
     cfg.update_interval = 0.0;

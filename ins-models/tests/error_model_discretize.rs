@@ -47,7 +47,12 @@ fn series_agrees_with_van_loan_at_imu_rate_with_the_expected_order() {
         let (phi, qd) = discretize_van_loan(&f, &q, dt).unwrap();
         let (phi1, qd1) = discretize_series(&f, &q, dt, SeriesOrder::First);
         let (phi2, qd2) = discretize_series(&f, &q, dt, SeriesOrder::Second);
-        let e = (rel(&phi1, &phi), rel(&phi2, &phi), rel(&qd1, &qd), rel(&qd2, &qd));
+        let e = (
+            rel(&phi1, &phi),
+            rel(&phi2, &phi),
+            rel(&qd1, &qd),
+            rel(&qd2, &qd),
+        );
         println!(
             "dt = {dt}: Φ first {:.2e}, second {:.2e}; Q_d first {:.2e}, second {:.2e}",
             e.0, e.1, e.2, e.3
@@ -75,9 +80,10 @@ fn accumulated_series_matches_one_van_loan_second() {
     let q = model.noise_density(&nav);
     let (phi_1s, qd_1s) = discretize_van_loan(&f, &q, 1.0).unwrap();
     let (phi, qd) = discretize_series(&f, &q, 0.005, SeriesOrder::Second);
-    let p0 = SMatrix::<f64, 21, 21>::from_diagonal(&nalgebra::SVector::<f64, 21>::from_fn(
-        |i, _| 10f64.powi(-(i as i32 % 7)),
-    ));
+    let p0 =
+        SMatrix::<f64, 21, 21>::from_diagonal(&nalgebra::SVector::<f64, 21>::from_fn(|i, _| {
+            10f64.powi(-(i as i32 % 7))
+        }));
     let mut p = p0;
     let mut acc = SMatrix::<f64, 21, 21>::identity();
     for _ in 0..200 {
@@ -103,9 +109,12 @@ fn accumulated_series_matches_one_van_loan_second() {
 fn gauss_markov_block_matches_its_closed_form() {
     let model = model21();
     let nav = flying();
-    let (phi, qd) =
-        discretize_van_loan(&model.dynamics_matrix(&nav), &model.noise_density(&nav), 100.0)
-            .unwrap();
+    let (phi, qd) = discretize_van_loan(
+        &model.dynamics_matrix(&nav),
+        &model.noise_density(&nav),
+        100.0,
+    )
+    .unwrap();
     let i = model.layout().range("gyro_bias").unwrap().start;
     let (sigma, tau) = (1e-6f64, 3600.0f64);
     assert!((phi[(i, i)] - (-100.0 / tau).exp()).abs() < 1e-12);

@@ -153,7 +153,9 @@ proptest! {
 fn seventh_row_worked_answer_stationary() {
     let lat = 45f64.to_radians();
     let nav = NavPoint::stationary_wgs84(lat, 0.0, Matrix3::identity());
-    let f = NineStateModel::canonical(noise()).unwrap().dynamics_matrix(&nav);
+    let f = NineStateModel::canonical(noise())
+        .unwrap()
+        .dynamics_matrix(&nav);
     let expected = [
         0.0,
         0.0,
@@ -172,7 +174,10 @@ fn seventh_row_worked_answer_stationary() {
 
 #[test]
 fn wrong_state_count_is_a_typed_error() {
-    let r = ErrorModel::<12>::new(Augmentation::biases(StochasticModel::RandomConstant), noise());
+    let r = ErrorModel::<12>::new(
+        Augmentation::biases(StochasticModel::RandomConstant),
+        noise(),
+    );
     assert_eq!(
         r.unwrap_err(),
         ErrorModelError::StateCount {

@@ -107,6 +107,7 @@ enum Variant {
     Phi,
     NotesEq26AsPrinted,
     NotesPrintedCrossMatrix,
+    NotesBodySpecificForce,
 }
 
 fn linear_rates(
@@ -128,6 +129,16 @@ fn linear_rates(
                 .cross(&nav.velocity_l);
             for i in 0..3 {
                 out[3 + i] += extra[i];
+            }
+            out
+        }
+        Variant::NotesBodySpecificForce => {
+            // eqs. (23′), (26) as printed: a_sf^B × ψ instead of a_sf^L × ψ
+            let mut out = psi_rates(x, nav, err);
+            let psi = Vector3::new(x[6], x[7], x[8]);
+            let d = (nav.specific_force_b - nav.specific_force_l()).cross(&psi);
+            for i in 0..3 {
+                out[3 + i] += d[i];
             }
             out
         }
@@ -160,8 +171,8 @@ fn fly(variant: Variant, scale: f64, duration: f64) -> Run {
     let h = 0.5;
     let lat0 = 40f64.to_radians();
     let lon0 = 10f64.to_radians();
-    let r0 = Vector3::new(lat0.cos() * lon0.cos(), lat0.cos() * lon0.sin(), lat0.sin())
-        * (R + 1000.0);
+    let r0 =
+        Vector3::new(lat0.cos() * lon0.cos(), lat0.cos() * lon0.sin(), lat0.sin()) * (R + 1000.0);
     let (cel, _) = c_e_l(&r0);
     let c_b_l = *Rotation3::from_euler_angles(0.03, -0.02, 1.1).matrix();
     let v_l = Vector3::new(150.0, 100.0, 0.0);
@@ -271,9 +282,16 @@ fn notes_as_printed_do_not_match() {
     let eq26 = misfit(&fly(Variant::NotesEq26AsPrinted, 0.1, duration));
     let eq26_small = misfit(&fly(Variant::NotesEq26AsPrinted, 0.01, duration));
     let printed = misfit(&fly(Variant::NotesPrintedCrossMatrix, 0.1, duration));
-    println!("600 s, ×0.1 errors: psi {psi:.3e}, eq. (26) as printed {eq26:.3e} (×0.01: {eq26_small:.3e}), printed Ω {printed:.3e}");
+    let body_force = misfit(&fly(Variant::NotesBodySpecificForce, 0.1, duration));
+    println!(
+        "600 s, ×0.1 errors: psi {psi:.3e}, eq. (26) as printed {eq26:.3e} (×0.01: {eq26_small:.3e}), printed Ω {printed:.3e}, a_sf^B × ψ {body_force:.3e}"
+    );
+    assert!(body_force > 10.0 * psi);
     assert!(eq26 > 10.0 * psi);
-    assert!(eq26_small > 0.5 * eq26, "first-order misfit must not shrink");
+    assert!(
+        eq26_small > 0.5 * eq26,
+        "first-order misfit must not shrink"
+    );
     assert!(printed > 10.0 * psi);
 }
 

@@ -25,7 +25,9 @@ fn stationary_eigenvalues_show_schuler_foucault_earth_rate_and_vertical_instabil
     for lat_deg in [10.0f64, 45.0, 70.0] {
         let lat = lat_deg.to_radians();
         let nav = NavPoint::stationary_wgs84(lat, 0.0, level_north());
-        let f = NineStateModel::canonical(noise()).unwrap().dynamics_matrix(&nav);
+        let f = NineStateModel::canonical(noise())
+            .unwrap()
+            .dynamics_matrix(&nav);
         let mut f_h = f;
         for k in [2, 5] {
             for j in 0..9 {
@@ -142,7 +144,9 @@ fn gyro_bias_response_over_a_day_follows_the_earth_rate_closed_forms() {
                 );
             }
         }
-        println!("{name}: worst ψ misfit {worst_psi:.2e} (rel.), worst position misfit {worst_pos:.2} ripple units");
+        println!(
+            "{name}: worst ψ misfit {worst_psi:.2e} (rel.), worst position misfit {worst_pos:.2} ripple units"
+        );
         assert!(worst_psi < 1e-5, "{name}: {worst_psi}");
         assert!(worst_pos < 1.0, "{name}: {worst_pos}");
     }
@@ -188,7 +192,9 @@ fn north_gyro_bias_short_term_position_error() {
 fn vertical_channel_diverges_with_the_textbook_time_constant() {
     let lat = 45f64.to_radians();
     let nav = NavPoint::stationary_wgs84(lat, 0.0, level_north());
-    let f = NineStateModel::canonical(noise()).unwrap().dynamics_matrix(&nav);
+    let f = NineStateModel::canonical(noise())
+        .unwrap()
+        .dynamics_matrix(&nav);
     let (phi, _) = discretize_van_loan(&f, &SMatrix::<f64, 9, 9>::zeros(), 600.0).unwrap();
     let mut x = SVector::<f64, 9>::zeros();
     x[2] = 1.0;

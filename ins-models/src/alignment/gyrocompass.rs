@@ -75,8 +75,7 @@ pub fn gyrocompass(
         });
     }
     let horizontal = EARTH_RATE * latitude.cos().abs();
-    let uncertainty =
-        (gyro.bias_sigma.powi(2) + gyro.angle_random_walk.powi(2) / duration).sqrt();
+    let uncertainty = (gyro.bias_sigma.powi(2) + gyro.angle_random_walk.powi(2) / duration).sqrt();
     // small-angle σ; beyond ~1 rad the heading is simply unknown
     let heading_sigma = if horizontal > 0.0 {
         (uncertainty / horizontal).min(std::f64::consts::PI)

@@ -22,7 +22,10 @@ pub struct Leveling {
 }
 
 /// The mean of a sequence of vectors; typed errors for an empty or non-finite input.
-pub fn mean_vector(samples: &[Vector3<f64>], what: &'static str) -> Result<Vector3<f64>, AlignmentError> {
+pub fn mean_vector(
+    samples: &[Vector3<f64>],
+    what: &'static str,
+) -> Result<Vector3<f64>, AlignmentError> {
     if samples.is_empty() {
         return Err(AlignmentError::NoSamples { what });
     }
@@ -38,7 +41,10 @@ pub fn mean_vector(samples: &[Vector3<f64>], what: &'static str) -> Result<Vecto
 
 /// Roll and pitch from the mean specific force. `gravity` is the expected local gravity;
 /// a mean more than 5 % away from it is refused (not stationary).
-pub fn coarse_level(mean_specific_force: &Vector3<f64>, gravity: f64) -> Result<Leveling, AlignmentError> {
+pub fn coarse_level(
+    mean_specific_force: &Vector3<f64>,
+    gravity: f64,
+) -> Result<Leveling, AlignmentError> {
     if !mean_specific_force.iter().all(|x| x.is_finite()) {
         return Err(AlignmentError::NotFinite {
             what: "mean specific force",

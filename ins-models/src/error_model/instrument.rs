@@ -55,12 +55,7 @@ impl StochasticModel {
 
     /// Checks the parameters (finite, `psd ≥ 0`, `σ ≥ 0`, `τ > 0`).
     pub fn validate(&self, block: &'static str) -> Result<(), ErrorModelError> {
-        let bad = |reason| {
-            Err(ErrorModelError::InvalidStochasticModel {
-                block,
-                reason,
-            })
-        };
+        let bad = |reason| Err(ErrorModelError::InvalidStochasticModel { block, reason });
         match *self {
             Self::RandomConstant => Ok(()),
             Self::RandomWalk { psd } if !(psd.is_finite() && psd >= 0.0) => {
@@ -120,7 +115,11 @@ impl Augmentation {
 
     /// The blocks present, in layout order.
     pub(crate) fn blocks(&self) -> Vec<BlockSpec> {
-        let all: [(&'static str, &'static [&'static str], Option<StochasticModel>); 6] = [
+        let all: [(
+            &'static str,
+            &'static [&'static str],
+            Option<StochasticModel>,
+        ); 6] = [
             ("gyro_bias", &["ΔB_gx", "ΔB_gy", "ΔB_gz"], self.gyro_bias),
             ("accel_bias", &["ΔB_ax", "ΔB_ay", "ΔB_az"], self.accel_bias),
             (
@@ -157,7 +156,11 @@ impl Augmentation {
 
     /// Number of states: 9 plus the blocks present.
     pub fn state_count(&self) -> usize {
-        9 + self.blocks().iter().map(|b| b.components.len()).sum::<usize>()
+        9 + self
+            .blocks()
+            .iter()
+            .map(|b| b.components.len())
+            .sum::<usize>()
     }
 }
 
@@ -176,7 +179,11 @@ pub fn instrument_error<S: Scalar>(
     }
     if let Some(t) = misalignment {
         let (x, y, z) = (input[0], input[1], input[2]);
-        e += Vector3::new(t[0] * y + t[1] * z, t[2] * z + t[3] * x, t[4] * x + t[5] * y);
+        e += Vector3::new(
+            t[0] * y + t[1] * z,
+            t[2] * z + t[3] * x,
+            t[4] * x + t[5] * y,
+        );
     }
     e
 }

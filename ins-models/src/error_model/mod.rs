@@ -29,8 +29,7 @@ pub use explicit::nine_state_dynamics_matrix;
 pub use instrument::{Augmentation, StochasticModel, instrument_error};
 pub use model::{
     ErrorModel, FIFTEEN_STATES, FifteenStateModel, NINE_STATES, NineStateModel,
-    THIRTY_THREE_STATES, ThirtyThreeStateModel, TWENTY_ONE_STATES, TwentyOneStateModel,
-    WhiteNoise,
+    THIRTY_THREE_STATES, TWENTY_ONE_STATES, ThirtyThreeStateModel, TwentyOneStateModel, WhiteNoise,
 };
 pub use nav_point::{EarthShape, NavPoint};
 pub use phi::{phi_rates, phi_to_psi, psi_to_phi, transport_rate_error};

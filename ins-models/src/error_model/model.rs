@@ -129,9 +129,8 @@ impl<const N: usize> ErrorModel<N> {
     /// (`0` or `−x/τ`).
     pub fn rates<S: Scalar>(&self, x: &SVector<S, N>, nav: &NavPoint<S>) -> SVector<S, N> {
         let v3 = |o: Option<usize>| o.map(|i| Vector3::new(x[i], x[i + 1], x[i + 2]));
-        let m6 = |o: Option<usize>| {
-            o.map(|i| [x[i], x[i + 1], x[i + 2], x[i + 3], x[i + 4], x[i + 5]])
-        };
+        let m6 =
+            |o: Option<usize>| o.map(|i| [x[i], x[i + 1], x[i + 2], x[i + 3], x[i + 4], x[i + 5]]);
         let o = &self.offsets;
         let gyro_b = instrument_error(
             &nav.angular_rate_b,
