@@ -27,6 +27,7 @@ pub mod jacobian;
 pub mod layout;
 pub mod linalg;
 pub mod model;
+pub mod observability;
 pub mod scalar;
 
 pub use error::EstimationError;

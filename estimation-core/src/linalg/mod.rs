@@ -3,6 +3,8 @@
 
 mod checks;
 mod cholesky;
+mod faer_bridge;
 
 pub use checks::{ensure_finite, ensure_shape, max_asymmetry, symmetrize};
 pub use cholesky::Cholesky;
+pub use faer_bridge::{faer_view, to_dmatrix, to_faer};

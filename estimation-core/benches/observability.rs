@@ -1,0 +1,151 @@
+//! Observability benchmarks: rank and null space of the 21-state observability matrix
+//! (63×21 for m = 3, 126×21 for m = 6) and of the stack over 1,000 epochs, on the peers'
+//! seeded problem (`../shared/peers/common.py`), for comparison with numpy's SVD
+//! (`scripts/obs_vs_numpy.sh` runs both in the same session).
+//!
+//! Run: `cargo bench -p estimation-core --bench observability`.
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use estimation_core::StateLayout;
+use estimation_core::observability::{
+    Analyzer, Epoch, StackedObservability, StateScaling, SvdRank, Tolerance, numerical_rank,
+    observability_matrix, stacked_observability_matrix,
+};
+use nalgebra::DMatrix;
+use std::hint::black_box;
+
+/// The splitmix64 stream of the peers' `common.py` (same constants, same order of draws),
+/// so that `F` and `H` are bit-identical to the ones numpy sees.
+struct SplitMix64(u64);
+
+impl SplitMix64 {
+    fn next_u64(&mut self) -> u64 {
+        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^ (z >> 31)
+    }
+    fn uniform(&mut self) -> f64 {
+        (self.next_u64() >> 11) as f64 * (2.0 / 9_007_199_254_740_992.0) - 1.0
+    }
+    /// `r × c`, drawn row by row as `common.py`'s `mat`.
+    fn mat(&mut self, r: usize, c: usize) -> DMatrix<f64> {
+        let mut m = DMatrix::zeros(r, c);
+        for i in 0..r {
+            for j in 0..c {
+                m[(i, j)] = self.uniform();
+            }
+        }
+        m
+    }
+}
+
+/// `common.py`'s `problem(n, m)`, the `F` and `H` part: `F = 0.95 I + (0.02/√n) A`.
+fn peer_problem(n: usize, m: usize) -> (DMatrix<f64>, DMatrix<f64>) {
+    let mut g = SplitMix64(12345 + 1000 * n as u64 + m as u64);
+    let a = g.mat(n, n);
+    let _b = g.mat(n, n); // Q's factor, drawn to keep the stream aligned
+    let h = g.mat(m, n);
+    let f = DMatrix::<f64>::identity(n, n) * 0.95 + a * (0.02 / (n as f64).sqrt());
+    (f, h)
+}
+
+fn bench(c: &mut Criterion) {
+    let n = 21;
+    for m in [3usize, 6] {
+        let (f, h) = peer_problem(n, m);
+        let o = observability_matrix(&f, &h).unwrap();
+        let (rank, s) = numerical_rank(&o, Tolerance::Default).unwrap();
+        eprintln!(
+            "# obsv {}x{}: rank {rank}, sigma_max {:.6e}, sigma_min {:.6e}, sum(O) {:.12e}",
+            o.nrows(),
+            o.ncols(),
+            s[0],
+            s[s.len() - 1],
+            o.sum()
+        );
+        let tag = format!("{}x{}", m * n, n);
+        c.bench_function(&format!("obsv_build/{tag}"), |b| {
+            b.iter(|| observability_matrix(black_box(&f), black_box(&h)).unwrap())
+        });
+        c.bench_function(&format!("obsv_svd_rank/{tag}"), |b| {
+            b.iter(|| numerical_rank(black_box(&o), Tolerance::Default).unwrap().0)
+        });
+        c.bench_function(&format!("obsv_build+svd_rank/{tag}"), |b| {
+            b.iter(|| {
+                let o = observability_matrix(black_box(&f), black_box(&h)).unwrap();
+                numerical_rank(&o, Tolerance::Default).unwrap().0
+            })
+        });
+        c.bench_function(&format!("obsv_build+null_space/{tag}"), |b| {
+            b.iter(|| {
+                let o = observability_matrix(black_box(&f), black_box(&h)).unwrap();
+                SvdRank::new(&o, Tolerance::Default).unwrap().null_space()
+            })
+        });
+        let analyzer = Analyzer::new(StateLayout::numbered(n));
+        c.bench_function(&format!("obsv_analyze_named/{tag}"), |b| {
+            b.iter(|| {
+                analyzer
+                    .analyze_pair(black_box(&f), black_box(&h))
+                    .unwrap()
+                    .rank()
+            })
+        });
+        // the stack over 1,000 epochs of the same pair: [H; HF; …; HF^999]
+        let epochs: Vec<Epoch> = (0..1000)
+            .map(|_| Epoch::new(f.clone(), h.clone()))
+            .collect();
+        let stacked = stacked_observability_matrix(&epochs).unwrap();
+        let (rank, s) = numerical_rank(&stacked, Tolerance::Default).unwrap();
+        eprintln!(
+            "# stack 1000 epochs {}x{}: rank {rank}, sigma_max {:.6e}, sigma_min {:.6e}",
+            stacked.nrows(),
+            n,
+            s[0],
+            s[s.len() - 1]
+        );
+        let tag = format!("{}x{}", 1000 * m, n);
+        c.bench_function(&format!("stack1000_svd_rank/{tag}"), |b| {
+            b.iter(|| {
+                numerical_rank(black_box(&stacked), Tolerance::Default)
+                    .unwrap()
+                    .0
+            })
+        });
+        c.bench_function(&format!("stack1000_build+svd_rank/{tag}"), |b| {
+            b.iter(|| {
+                let o = stacked_observability_matrix(black_box(&epochs)).unwrap();
+                numerical_rank(&o, Tolerance::Default).unwrap().0
+            })
+        });
+        c.bench_function(&format!("stack1000_build+null_space/{tag}"), |b| {
+            b.iter(|| {
+                let o = stacked_observability_matrix(black_box(&epochs)).unwrap();
+                SvdRank::new(&o, Tolerance::Default).unwrap().null_space()
+            })
+        });
+        c.bench_function(&format!("stack1000_incremental_qr/{tag}"), |b| {
+            b.iter(|| {
+                let mut s = StackedObservability::new(n, StateScaling::none()).unwrap();
+                for e in black_box(&epochs) {
+                    s.push(e).unwrap();
+                }
+                SvdRank::with_row_count(s.factor(), s.stacked_rows(), Tolerance::Default)
+                    .unwrap()
+                    .rank()
+            })
+        });
+    }
+}
+
+criterion_group! {
+    name = benches;
+    config = Criterion::default()
+        .sample_size(20)
+        .warm_up_time(std::time::Duration::from_secs(1))
+        .measurement_time(std::time::Duration::from_secs(3));
+    targets = bench
+}
+criterion_main!(benches);
