@@ -17,12 +17,13 @@ if [ ! -x "$venv/bin/python" ]; then
     "$venv/bin/pip" install -q numpy
 fi
 cd "$root"
+target="${CARGO_TARGET_DIR:-$root/target}"
 if [ "${SKIP_RUST:-0}" != 1 ]; then
     cargo bench -p estimation-core --bench observability -- --noplot 2>&1 \
         | grep -E '^(# |[a-z0-9_+]+/[0-9x]+ *$|[a-z0-9_+/x]+ +time:|\s+time:)' || true
 fi
 echo "# host: $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | xargs), $(nproc) cpus, loadavg $(cut -d' ' -f1-3 /proc/loadavg)"
-"$venv/bin/python" - "$root/target/criterion" <<'PY'
+"$venv/bin/python" - "$target/criterion" <<'PY'
 import json, os, sys, time
 import numpy as np
 

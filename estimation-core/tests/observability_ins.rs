@@ -169,8 +169,8 @@ fn analytic_null_with_earth_rate() -> DMatrix<f64> {
 }
 
 /// 15 states with earth rate: 3 unobservable directions, the analytic ones; the east
-/// gyro bias becomes inseparable from the azimuth (the gyrocompassing balance), the
-/// vertical gyro bias becomes observable.
+/// gyro bias becomes inseparable from the azimuth (the gyrocompassing balance) and the
+/// vertical gyro bias, no longer unobservable on its own, from the east tilt.
 #[test]
 fn fifteen_states_with_earth_rate_match_the_analytic_subspace() {
     let f = f_matrix(true, true, 0.0);
@@ -184,13 +184,15 @@ fn fifteen_states_with_earth_rate_match_the_analytic_subspace() {
     assert_eq!(r.rank(), 12, "{r}");
     let angle = largest_principal_angle(&r.null_space(), &z).unwrap();
     assert!(angle < 1e-8, "angle {angle:e}\n{r}");
-    assert!(
-        r.states
-            .iter()
-            .find(|s| s.name == "b_gz")
-            .unwrap()
-            .is_observable()
-    );
+    let state = |name: &str| r.states.iter().find(|s| s.name == name).unwrap();
+    for name in ["δr_E", "δv_U", "b_az"] {
+        assert!(state(name).is_observable(), "{name}");
+    }
+    // b_gz no longer stands alone: it is tied to ψ_E (b_gz = a·ψ_E), as b_gx to ψ_U
+    for name in ["b_gz", "b_gx", "ψ_U"] {
+        let f = state(name).unobservable_fraction;
+        assert!(f > 0.01 && f < 0.999, "{name}: {f}");
+    }
     for d in &r.unobservable {
         let states: Vec<&str> = d.terms.iter().map(|(n, _)| n.as_str()).collect();
         assert!(

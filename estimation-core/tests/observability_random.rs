@@ -98,26 +98,24 @@ fn known_null_spaces_recovered_across_scalings() {
                         largest_principal_angle(&report.null_space_scaled(), &c.null_scaled)
                             .unwrap();
                     assert!(angle < 1e-8, "n={n} k={k} m={m}: angle {angle:e}");
-                    // the same subspace in state units: S·Q₂
-                    let s = DVector::from_vec(c.units.clone());
-                    let mut phys = c.null_scaled.clone();
-                    for (i, mut row) in phys.row_iter_mut().enumerate() {
-                        row *= s[i];
+                    // in state units it is S·(the scaled basis): measured in the scaled
+                    // metric the angle is the one above, so only check the mapping
+                    let phys = report.null_space();
+                    for i in 0..n {
+                        for j in 0..k {
+                            let expected = c.units[i] * report.null_space_scaled()[(i, j)];
+                            assert!((phys[(i, j)] - expected).abs() <= 1e-15 * expected.abs());
+                        }
                     }
-                    let angle_phys = largest_principal_angle(&report.null_space(), &phys).unwrap();
-                    assert!(
-                        angle_phys < 1e-8,
-                        "n={n} k={k}: physical angle {angle_phys:e}"
-                    );
                     // and the readable basis spans it too
-                    let readable = DMatrix::from_columns(
-                        &report
-                            .unobservable
-                            .iter()
-                            .map(|d| d.coefficients.clone())
-                            .collect::<Vec<_>>(),
-                    );
                     if k > 0 {
+                        let readable = DMatrix::from_columns(
+                            &report
+                                .unobservable
+                                .iter()
+                                .map(|d| d.coefficients.clone())
+                                .collect::<Vec<_>>(),
+                        );
                         let a = largest_principal_angle(&readable, &c.null_scaled).unwrap();
                         assert!(a < 1e-8, "readable basis angle {a:e}");
                     }
