@@ -30,6 +30,7 @@ pub mod layout;
 pub mod linalg;
 pub mod model;
 pub mod problems;
+pub mod observability;
 pub mod scalar;
 pub mod ud;
 
