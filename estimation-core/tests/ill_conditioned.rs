@@ -98,7 +98,13 @@ fn outcome<T: Real, F: Filter<T, nalgebra::Const<3>>>(
     let one = T::one();
     let h = Matrix2x3::new(one, one, one, one, one, one + delta);
     let r = Matrix2::identity() * (delta * delta);
-    match f.correct(&Vector2::zeros(), &h, &r, Gate::None) {
+    let result = f.correct(&Vector2::zeros(), &h, &r, Gate::None);
+    if result.is_err() {
+        // a failed update leaves the filter exactly as it was
+        assert_eq!(f.covariance(), Matrix3::identity());
+        assert_eq!(f.state(), &Vector3::zeros());
+    }
+    match result {
         Err(estimation_core::EstimationError::NotPositiveDefinite { what, index, .. }) => {
             Outcome::Failed(what.to_string(), index)
         }
