@@ -284,3 +284,127 @@ fn linear_model_gives_the_same_result_both_ways() {
         assert!((a.nis - b.nis).abs() < 1e-9 * a.nis.max(1.0));
     }
 }
+
+/// A pendulum, explicit Euler: `θ' = θ + Δt ω`, `ω' = ω − Δt (g/L) sin θ`, process noise on
+/// ω only; measured by the bob's horizontal position `sin θ` (L = 1). Both the process and
+/// the measurement are nonlinear.
+struct Pendulum;
+
+const G_OVER_L: f64 = 9.81;
+const PENDULUM_DT: f64 = 0.01;
+const PENDULUM_Q: f64 = 1e-4;
+
+impl Process<2, 0> for Pendulum {
+    fn transition<S: Scalar>(
+        &self,
+        x: &SVector<S, 2>,
+        _u: &SVector<f64, 0>,
+        dt: f64,
+    ) -> SVector<S, 2> {
+        let dt = S::from_f64(dt);
+        Vector2::new(
+            x[0] + dt * x[1],
+            x[1] - dt * S::from_f64(G_OVER_L) * x[0].sin(),
+        )
+    }
+    fn process_noise(
+        &self,
+        _x: &SVector<f64, 2>,
+        _u: &SVector<f64, 0>,
+        _dt: f64,
+    ) -> SMatrix<f64, 2, 2> {
+        Matrix2::new(0.0, 0.0, 0.0, PENDULUM_Q)
+    }
+}
+
+struct Horizontal;
+
+impl Measurement<2, 1> for Horizontal {
+    fn predict<S: Scalar>(&self, x: &SVector<S, 2>) -> SVector<S, 1> {
+        SVector::<S, 1>::new(x[0].sin())
+    }
+    fn noise_covariance(&self) -> SMatrix<f64, 1, 1> {
+        SMatrix::<f64, 1, 1>::new(0.05f64.powi(2))
+    }
+}
+
+fn pendulum_run<T: AutodiffReal>(linearized: bool, seed: u64) -> (f64, f64) {
+    let mut g = SplitMix64(seed);
+    let steps = 500;
+    let mut x = Vector2::new(0.5, 0.0);
+    let mut truth = Vec::new();
+    let mut z = Vec::new();
+    for _ in 0..steps {
+        let prev = x;
+        x = Pendulum.transition(&x, &SVector::zeros(), PENDULUM_DT)
+            + Vector2::new(0.0, PENDULUM_Q.sqrt() * g.normal());
+        truth.push((prev, x));
+        z.push(Horizontal.predict(&x) + SVector::<f64, 1>::new(0.05 * g.normal()));
+    }
+    let x0 = Vector2::new(0.3, 0.5).map(T::of);
+    let p0 = Matrix2::new(0.1, 0.0, 0.0, 1.0).map(T::of);
+    let filter = Kalman::new(x0, p0, Joseph).unwrap();
+    let mut ekf = Extended::new(filter.clone());
+    let mut lkf = Linearized::new(filter);
+    let mut nees = Vec::new();
+    for k in 0..steps {
+        let (prev, now) = (truth[k].0.map(T::of), truth[k].1.map(T::of));
+        if linearized {
+            lkf.predict(&Pendulum, &prev, &SVector::zeros(), PENDULUM_DT)
+                .unwrap();
+            lkf.update(&Horizontal, &now, &z[k], Gate::None).unwrap();
+        } else {
+            ekf.predict(&Pendulum, &SVector::zeros(), PENDULUM_DT)
+                .unwrap();
+            ekf.update(&Horizontal, &z[k], Gate::None).unwrap();
+        }
+        let f = if linearized {
+            lkf.filter()
+        } else {
+            ekf.filter()
+        };
+        let e = (now - f.state()).map(|v| v.to_f64_lossless());
+        if k >= steps / 2 {
+            nees.push(
+                estimation_core::consistency::nees(
+                    &e,
+                    &f.covariance().map(|v| v.to_f64_lossless()),
+                )
+                .unwrap(),
+            );
+        }
+    }
+    let f = if linearized {
+        lkf.filter()
+    } else {
+        ekf.filter()
+    };
+    let e = (truth[steps - 1].1.map(T::of) - f.state()).map(|v| v.to_f64_lossless());
+    (
+        e[0].abs(),
+        estimation_core::consistency::average(&nees).unwrap(),
+    )
+}
+
+fn pendulum_check<T: AutodiffReal>() {
+    for seed in [11u64, 12, 13] {
+        for linearized in [false, true] {
+            let (angle_error, mean_nees) = pendulum_run::<T>(linearized, seed);
+            let label = format!("{} seed {seed} linearized {linearized}", T::NAME);
+            // started 0.2 rad off; ends within a few hundredths of a radian
+            assert!(angle_error < 0.05, "{label}: angle error {angle_error}");
+            // consistent on average (χ²(2) has mean 2)
+            assert!(mean_nees < 6.0, "{label}: mean NEES {mean_nees}");
+        }
+    }
+}
+
+#[test]
+fn pendulum_converges_f64() {
+    pendulum_check::<f64>();
+}
+
+#[test]
+fn pendulum_converges_f32() {
+    pendulum_check::<f32>();
+}
