@@ -1,4 +1,9 @@
 //! A filter chosen at run time (`nav lkf --filter …`).
+//!
+//! Adding a filter (the UD filter) takes one line in each of: the [`FilterKind`] enum,
+//! [`FilterKind::ALL`], [`FilterKind::name`], the [`AnyFilter`] enum, [`AnyFilter::new`],
+//! [`AnyFilter::kind`] and the `dispatch!` macro. The parser and its error message follow
+//! from `ALL`.
 
 use super::{CovarianceForm, Filter, Gate, Kalman, Sequential, UpdateReport};
 use crate::{Real, Result};
@@ -58,10 +63,12 @@ impl fmt::Display for FilterKind {
 
 /// A filter name that [`FilterKind::from_str`] does not know.
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
-#[error("unknown filter `{name}`: expected one of conventional, joseph, devries, sequential")]
+#[error("unknown filter `{name}`: expected one of {expected}")]
 pub struct UnknownFilterKind {
     /// The name given.
     pub name: String,
+    /// The known names, comma separated.
+    pub expected: String,
 }
 
 impl FromStr for FilterKind {
@@ -71,7 +78,10 @@ impl FromStr for FilterKind {
         FilterKind::ALL
             .into_iter()
             .find(|k| k.name() == s)
-            .ok_or_else(|| UnknownFilterKind { name: s.to_owned() })
+            .ok_or_else(|| UnknownFilterKind {
+                name: s.to_owned(),
+                expected: FilterKind::ALL.map(FilterKind::name).join(", "),
+            })
     }
 }
 
@@ -170,6 +180,9 @@ mod tests {
             assert_eq!(f.kind(), k);
         }
         let err = "kalman".parse::<FilterKind>().unwrap_err();
-        assert!(err.to_string().contains("`kalman`"));
+        assert_eq!(
+            err.to_string(),
+            "unknown filter `kalman`: expected one of conventional, joseph, devries, sequential"
+        );
     }
 }
