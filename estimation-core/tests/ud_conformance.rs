@@ -54,7 +54,7 @@ fn ud_agrees_with_joseph_in_f64_const_and_dyn() {
         let mut joseph = Kalman::new(x0, pr.p0, Joseph).unwrap();
         let mut ud = Ud::new(x0, pr.p0).unwrap();
         let mut ud_dyn = Ud::new(DVector::from_column_slice(x0.as_slice()), dmat(&pr.p0)).unwrap();
-        let mut worst = 0.0f64;
+        let (mut worst, mut worst_nis, mut worst_x) = (0.0f64, 0.0f64, 0.0f64);
         for _ in 0..300 {
             let xp = pr.phi * joseph.state();
             joseph.propagate(xp, &pr.phi, &pr.q).unwrap();
@@ -73,7 +73,12 @@ fn ud_agrees_with_joseph_in_f64_const_and_dyn() {
                     Gate::None,
                 )
                 .unwrap();
-            worst = worst.max(rel(ru.nis, rj.nis)).max(rel(rd.nis, rj.nis));
+            // NIS compared relative to its expected size m (a near-zero NIS has no relative
+            // accuracy in either filter)
+            let nis_scale = rj.nis.max(M as f64);
+            worst_nis = worst_nis
+                .max((ru.nis - rj.nis).abs() / nis_scale)
+                .max((rd.nis - rj.nis).abs() / nis_scale);
             worst = worst.max(
                 (ru.innovation_covariance - rj.innovation_covariance).norm()
                     / rj.innovation_covariance.norm(),
@@ -87,13 +92,13 @@ fn ud_agrees_with_joseph_in_f64_const_and_dyn() {
                 ),
             ] {
                 worst = worst.max((p - pj).norm() / pj.norm());
-                worst = worst.max((x - joseph.state()).norm() / joseph.state().norm().max(1.0));
+                worst_x = worst_x.max((x - joseph.state()).norm() / joseph.state().norm().max(1.0));
             }
         }
-        assert!(
-            worst < 1e-9,
-            "seed {seed}: worst relative difference {worst:e}"
-        );
+        println!("seed {seed}: P, S {worst:e}; NIS {worst_nis:e}; x {worst_x:e}");
+        assert!(worst < 1e-9, "seed {seed}: P, S {worst:e}");
+        assert!(worst_nis < 1e-9, "seed {seed}: NIS {worst_nis:e}");
+        assert!(worst_x < 1e-9, "seed {seed}: x {worst_x:e}");
         // and the difference is not trivially zero: two different algorithms
         assert_ne!(ud.covariance(), joseph.covariance());
     }

@@ -287,14 +287,15 @@ where
             (h_w, nu_w, ones)
         };
         // sequential scalar updates on working copies (the filter changes only on success)
-        let (mut x, mut u, mut d) = (self.x.clone(), self.u.clone(), self.d.clone());
+        // the correction δx is accumulated on its own (not as x − x̂(−), which would cancel
+        // catastrophically when |x̂| ≫ |δx|)
+        let (mut dx, mut u, mut d) = (self.x.map(|_| T::zero()), self.u.clone(), self.d.clone());
         let mut nis = T::zero();
         for i in 0..m {
             let h_row = h_w.row(i).transpose();
             // innovation of the i-th decorrelated scalar given the updates so far
-            let dx = &x - &self.x;
             let nu_i = nu_w[i] - h_row.dot(&dx);
-            let alpha = bierman_update(&mut x, &mut u, &mut d, &h_row, r_w[i], nu_i).map_err(
+            let alpha = bierman_update(&mut dx, &mut u, &mut d, &h_row, r_w[i], nu_i).map_err(
                 |e| match e {
                     EstimationError::NotPositiveDefinite {
                         index: _, pivot, ..
@@ -311,6 +312,7 @@ where
         }
         let accepted = threshold.is_none_or(|t| nis <= t);
         if accepted {
+            let x = &self.x + dx;
             ensure_finite("updated state", &x)?;
             ensure_finite("updated factor U", &u)?;
             ensure_finite("updated factor D", &d)?;
