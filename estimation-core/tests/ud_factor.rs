@@ -100,10 +100,19 @@ proptest! {
         let a = DMatrix::from_fn(n, rank, |_, _| (rng.uniform() * 7.0).floor() - 3.0);
         let p = &a * a.transpose();
         prop_assume!(p.norm() > 0.0);
-        let f = UdFactors::factor(&p, "P").unwrap();
-        check(&p, &f)?;
-        let zeros = f.d.iter().filter(|&&d| d == 0.0).count();
-        let small = f.d.iter().filter(|&&d| d < 1e-9 * p.norm()).count();
-        prop_assert!(small >= n - rank, "{zeros} exact zeros, {small} tiny pivots, rank {rank}");
+        match UdFactors::factor(&p, "P") {
+            Ok(f) => {
+                check(&p, &f)?;
+                let small = f.d.iter().filter(|&&d| d < 1e-9 * p.norm()).count();
+                prop_assert!(small >= n - rank, "{small} tiny pivots, rank {rank}");
+            }
+            // known limitation (book, "The UD filter"): with several zero pivots, round-off in
+            // earlier columns can push a zero pivot below −n ε P_jj; it is reported, and only
+            // at the round-off level of P
+            Err(EstimationError::NotPositiveDefinite { pivot, .. }) => {
+                prop_assert!(pivot.abs() < 1e-10 * p.norm(), "pivot {pivot:e}, ‖P‖ {}", p.norm());
+            }
+            Err(e) => prop_assert!(false, "unexpected {e:?}"),
+        }
     }
 }
