@@ -85,7 +85,7 @@ fn ud_agrees_with_joseph_in_f64_const_and_dyn() {
             );
             let pj = joseph.covariance();
             for (p, x) in [
-                (ud.covariance(), ud.state().clone()),
+                (ud.covariance(), *ud.state()),
                 (
                     SMatrix::<f64, N, N>::from_column_slice(ud_dyn.covariance().as_slice()),
                     SVector::<f64, N>::from_column_slice(ud_dyn.state().as_slice()),

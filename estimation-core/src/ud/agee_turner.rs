@@ -29,7 +29,7 @@ pub fn agee_turner_update<T: Real, N: Dim>(
 where
     DefaultAllocator: Allocator<N, N> + Allocator<N>,
 {
-    if !(c >= T::zero()) || !c.is_finite() {
+    if !c.is_finite() || c < T::zero() {
         return Err(EstimationError::InvalidParameter {
             what: "rank-one weight c",
             reason: "must be finite and non-negative",

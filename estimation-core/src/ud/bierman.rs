@@ -35,7 +35,7 @@ pub fn bierman_update<T: Real, N: Dim>(
 where
     DefaultAllocator: Allocator<N, N> + Allocator<N>,
 {
-    if !(r > T::zero()) || !r.is_finite() {
+    if !r.is_finite() || r <= T::zero() {
         return Err(EstimationError::NotPositiveDefinite {
             what: "measurement noise variance r",
             index: 0,
@@ -58,7 +58,7 @@ where
         let vj = d[j] * f[j];
         let alpha_prev = alpha;
         alpha += f[j] * vj;
-        d[j] = d[j] * (alpha_prev / alpha);
+        d[j] *= alpha_prev / alpha;
         let lambda = -f[j] / alpha_prev;
         for i in 0..j {
             let uij = u[(i, j)];

@@ -56,7 +56,8 @@ where
             wb[l] = b[(j, l)] * q[l];
             sigma += b[(j, l)] * wb[l];
         }
-        if !(sigma > T::zero()) {
+        // (a non-finite σ from overflow passes on to D̄ and is caught by the caller)
+        if sigma.is_finite() && sigma <= T::zero() {
             // zero weighted norm: D̄_j = 0, column j of Ū stays e_j
             d_new[j] = T::zero();
             continue;

@@ -145,10 +145,10 @@ pub fn run(sys: System, steps: usize, seed: u64) -> Vec<Summary> {
         let xp = phi * reference.state();
         reference.propagate(xp, &phi, &q).unwrap();
         for ((_, f), s) in filters.iter_mut().zip(out.iter_mut()) {
-            if s.failed.is_none() {
-                if let Err(e) = f.step(&phi32, &q32) {
-                    s.failed = Some((k, e));
-                }
+            if s.failed.is_none()
+                && let Err(e) = f.step(&phi32, &q32)
+            {
+                s.failed = Some((k, e));
             }
         }
         if k % sys.every != 0 {
