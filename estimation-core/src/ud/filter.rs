@@ -184,8 +184,9 @@ where
     }
 
     /// Adds diagonal process noise `diag(q)` to `P` (`q ≥ 0`), one Agee–Turner rank-one
-    /// update per non-zero component. With `propagate_diagonal(x, Φ, G = [], …)` skipped,
-    /// `propagate_factored`-free: `Φ P Φᵀ` by MWGS then this.
+    /// update (`a = e_i`, `c = q_i`) per non-zero component. Together with a noise-free
+    /// [`Ud::propagate_diagonal`] (an `n × 0` `G`) it is a second route to
+    /// `Φ P Φᵀ + diag(q)`.
     pub fn add_diagonal_noise(&mut self, q: &OVector<T, N>) -> Result<()> {
         let n = self.x.nrows();
         ensure_shape("process noise q", q, n, 1)?;
