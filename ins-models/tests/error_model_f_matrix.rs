@@ -32,7 +32,7 @@ prop_compose! {
 fn config() -> ProptestConfig {
     ProptestConfig {
         cases: 64,
-        rng_seed: RngSeed::Fixed(0x5e57_a47),
+        rng_seed: RngSeed::Fixed(0x05e5_7a47),
         failure_persistence: None,
         ..ProptestConfig::default()
     }

@@ -7,10 +7,9 @@
 //! the true frame, `C_t^c = I − [e×]`) is a function of `ΔR` ([`NavPoint::position_angle`]).
 //!
 //! $$ \Delta\dot R = \delta v_\phi + e\times v - \omega_{EL}\times\Delta R $$
-//! $$ \delta\dot v_\phi = C_B^L\delta a + a_{sf}^L\times\phi - (2\omega_{IE}+\omega_{EL})\times\delta v_\phi
-//!    - (\delta\omega_{EL} - 2e\times\omega_{IE})\times v + \tfrac{2g}{R}\Delta R_U u_R + \delta g \qquad (23') $$
-//! $$ \dot\phi = -(\omega_{IE}+\omega_{EL})\times\phi - C_B^L\delta\omega + \omega_{IE}\times e + \delta\omega_{EL}
-//!    \qquad (23) $$
+//! $$ \delta\dot v_\phi = C_B^L\delta a + a_{sf}^L\times\phi - (2\omega_{IE}+\omega_{EL})\times\delta v_\phi - (\delta\omega_{EL} - 2e\times\omega_{IE})\times v + \tfrac{2g}{R}\Delta R_U u_R + \delta g \qquad (23') $$
+//!
+//! $$ \dot\phi = -(\omega_{IE}+\omega_{EL})\times\phi - C_B^L\delta\omega + \omega_{IE}\times e + \delta\omega_{EL} \qquad (23) $$
 //!
 //! with `δω_EL` the first-order change of the geographic transport rate (eq. (23)'s
 //! `(u_R × δv)/R − (δh/R²)(u_R × v) + δρ_R u_R`), latitude derivative of the radii neglected.

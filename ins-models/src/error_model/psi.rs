@@ -6,9 +6,7 @@
 //! computed body-to-level DCM, `Ĉ_B^L = (I − [ψ×]) C_B^L`.
 //!
 //! $$ \Delta\dot R = \delta v - \omega_{EL}\times\Delta R \qquad (25) $$
-//! $$ \delta\dot v = C_B^L\,\delta a + a_{sf}^L\times\psi - \tfrac{g}{R}\Delta R_H
-//!    + \tfrac{2g}{R}\Delta R_U\,u_R - (2\omega_{IE}+\omega_{EL})\times\delta v + \delta g
-//!    \qquad (26) $$
+//! $$ \delta\dot v = C_B^L\,\delta a + a_{sf}^L\times\psi - \tfrac{g}{R}\Delta R_H + \tfrac{2g}{R}\Delta R_U\,u_R - (2\omega_{IE}+\omega_{EL})\times\delta v + \delta g \qquad (26) $$
 //! $$ \dot\psi = -(\omega_{IE}+\omega_{EL})\times\psi - C_B^L\,\delta\omega \qquad (27) $$
 //!
 //! Errors follow eq. (18), `δA = Â − A`: `δa`, `δω` are the instrument errors (measured minus
