@@ -1,4 +1,58 @@
-//! The `nav` command.
-fn main() {
-    println!("nav: under construction");
+//! `nav`: Sextant's filters and navigation models from the command line.
+//!
+//! This file holds only the command table and the one exit point. Each subcommand lives in
+//! its own module with an `Args` struct (clap derive; its doc comment is the command's
+//! help) and `pub fn run(args: Args) -> Result<(), CliError>`. Adding a subcommand is one
+//! line in [`commands!`] below plus its module file.
+
+use clap::Parser;
+use std::process::ExitCode;
+
+mod error;
+mod filters;
+mod health;
+
+use error::CliError;
+
+/// Declares the subcommand modules, the clap enum [`Cli`] and its dispatch from one list of
+/// `Variant => module` lines.
+macro_rules! commands {
+    ($($variant:ident => $module:ident),* $(,)?) => {
+        $(mod $module;)*
+
+        /// Sextant navigation and estimation tools.
+        #[derive(Debug, Parser)]
+        #[command(name = "nav", version)]
+        enum Cli {
+            $($variant($module::Args),)*
+        }
+
+        impl Cli {
+            fn run(self) -> Result<(), CliError> {
+                match self {
+                    $(Cli::$variant(args) => $module::run(args),)*
+                }
+            }
+        }
+    };
+}
+
+commands! {
+    Demo => demo,
+    Lkf => lkf,
+}
+
+fn main() -> ExitCode {
+    match Cli::parse().run() {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(error) => {
+            eprintln!("error: {error}");
+            let mut source = std::error::Error::source(&error);
+            while let Some(cause) = source {
+                eprintln!("  caused by: {cause}");
+                source = cause.source();
+            }
+            ExitCode::FAILURE
+        }
+    }
 }

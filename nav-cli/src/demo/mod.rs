@@ -1,0 +1,78 @@
+//! `nav demo`: the built-in problems through every available filter, in `f64` and `f32`.
+//!
+//! The problems are a seeded constant-velocity tracking simulation and the classic
+//! ill-conditioned measurement problem (as one 2-vector update and as two scalar updates).
+//! The filters are every [`FilterChoice`] that [`build`](crate::filters::build) provides,
+//! so a filter wired in there appears here without a change to this module.
+
+mod evaluate;
+mod rng;
+mod scenario;
+mod table;
+
+use crate::error::CliError;
+use crate::filters::{FilterChoice, Precision};
+use clap::ValueEnum;
+use estimation_core::Real;
+use evaluate::evaluate;
+use scenario::{Scenario, ill_conditioning_delta};
+use table::Row;
+
+/// Run the built-in problems through every available filter and print one table.
+#[derive(Debug, clap::Args)]
+pub struct Args {
+    /// Seed of the simulations.
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+}
+
+/// The problems for precision `T` (the ill-conditioned one depends on its round-off).
+fn scenarios<T: Real>(seed: u64) -> Vec<Scenario> {
+    let delta = ill_conditioning_delta(T::unit_roundoff().to_f64_lossless());
+    vec![
+        Scenario::tracking(seed),
+        Scenario::ill_conditioned(delta, true, seed + 1),
+        Scenario::ill_conditioned(delta, false, seed + 1),
+    ]
+}
+
+fn rows<T: Real>(seed: u64) -> Result<Vec<Row>, CliError> {
+    let mut rows = Vec::new();
+    for (problem_index, scenario) in scenarios::<T>(seed).into_iter().enumerate() {
+        for &choice in FilterChoice::all() {
+            if let Some(outcome) = evaluate::<T>(&scenario, choice)? {
+                rows.push(Row {
+                    problem_index,
+                    problem: scenario.name.clone(),
+                    filter: choice.name(),
+                    precision: T::NAME,
+                    outcome,
+                });
+            }
+        }
+    }
+    Ok(rows)
+}
+
+/// Runs `nav demo`.
+pub fn run(args: Args) -> Result<(), CliError> {
+    let mut all = Vec::new();
+    for precision in Precision::value_variants() {
+        all.extend(match precision {
+            Precision::F64 => rows::<f64>(args.seed)?,
+            Precision::F32 => rows::<f32>(args.seed)?,
+        });
+    }
+    // problem-major order: each problem's rows together, f64 then f32
+    all.sort_by_key(|r| r.problem_index);
+    let unavailable: Vec<_> = FilterChoice::all()
+        .iter()
+        .filter(|c| !all.iter().any(|r| r.filter == c.name()))
+        .map(|c| c.name())
+        .collect();
+    let mut out = std::io::stdout().lock();
+    table::print(&mut out, &all, &unavailable).map_err(|source| CliError::Write {
+        target: "standard output".to_string(),
+        source,
+    })
+}
