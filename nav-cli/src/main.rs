@@ -6,6 +6,7 @@
 //! line in [`commands!`] below plus its module file.
 
 use clap::Parser;
+use std::io::Write;
 use std::process::ExitCode;
 
 mod error;
@@ -43,13 +44,25 @@ commands! {
 }
 
 fn main() -> ExitCode {
-    match Cli::parse().run() {
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        // usage errors, --help and --version: clap prints them, with its exit status (2, 0)
+        Err(usage) => {
+            let status = u8::try_from(usage.exit_code()).unwrap_or(2);
+            // a failed print (closed stdout) changes nothing about the status
+            let _ = usage.print();
+            return ExitCode::from(status);
+        }
+    };
+    match cli.run() {
         Ok(()) => ExitCode::SUCCESS,
         Err(error) => {
-            eprintln!("error: {error}");
+            // the error chain, outermost first; a closed stderr leaves only the status
+            let mut stderr = std::io::stderr().lock();
+            let _ = writeln!(stderr, "error: {error}");
             let mut source = std::error::Error::source(&error);
             while let Some(cause) = source {
-                eprintln!("  caused by: {cause}");
+                let _ = writeln!(stderr, "  caused by: {cause}");
                 source = cause.source();
             }
             ExitCode::FAILURE

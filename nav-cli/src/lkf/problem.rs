@@ -6,6 +6,7 @@
 
 use super::json_text::{non_finite, quote_non_finite};
 use crate::error::CliError;
+use estimation_core::EstimationError;
 use estimation_core::linalg::{Cholesky, max_asymmetry};
 use nalgebra::{DMatrix, DVector};
 use serde_json::{Map, Value};
@@ -133,8 +134,11 @@ fn matrix(
     let mut width = cols;
     for (i, row) in row_values.iter().enumerate() {
         let items = array(row, key, None, &format!("row {i}"))?;
+        if items.is_empty() {
+            return Err(problem(key, None, format!("row {i} is empty")));
+        }
         let w = *width.get_or_insert(items.len());
-        if items.len() != w || w == 0 {
+        if items.len() != w {
             return Err(problem(
                 key,
                 None,
@@ -164,13 +168,18 @@ fn check_symmetric(key: &'static str, a: &DMatrix<f64>) -> Fallible<()> {
 
 fn check_positive_definite(key: &'static str, a: &DMatrix<f64>) -> Fallible<()> {
     check_symmetric(key, a)?;
-    Cholesky::new(a, key).map(|_| ()).map_err(|e| {
-        problem(
+    match Cholesky::new(a, key) {
+        Ok(_) => Ok(()),
+        Err(EstimationError::NotPositiveDefinite { index, pivot, .. }) => Err(problem(
             key,
             None,
-            format!("must be positive definite ({e})"),
-        )
-    })
+            format!(
+                "must be positive definite, but its Cholesky factorization fails at pivot \
+                 {index} ({pivot:e})"
+            ),
+        )),
+        Err(e) => Err(problem(key, None, format!("must be positive definite ({e})"))),
+    }
 }
 
 fn check_positive_semidefinite(key: &'static str, a: &DMatrix<f64>) -> Fallible<()> {
