@@ -3,7 +3,7 @@
 //! This file holds only the command table and the one exit point. Each subcommand lives in
 //! its own module with an `Args` struct (clap derive; its doc comment is the command's
 //! help) and `pub fn run(args: Args) -> Result<(), CliError>`. Adding a subcommand is one
-//! line in [`commands!`] below plus its module file.
+//! line in `commands!` below plus its module file.
 
 use clap::Parser;
 use std::io::Write;
@@ -15,7 +15,7 @@ mod health;
 
 use error::CliError;
 
-/// Declares the subcommand modules, the clap enum [`Cli`] and its dispatch from one list of
+/// Declares the subcommand modules, the clap enum `Cli` and its dispatch from one list of
 /// `Variant => module` lines.
 macro_rules! commands {
     ($($variant:ident => $module:ident),* $(,)?) => {

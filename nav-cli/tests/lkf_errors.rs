@@ -187,3 +187,21 @@ fn every_filter_name_runs_or_fails_cleanly() {
         }
     }
 }
+
+/// A covariance positive definite in f64 but singular once rounded to f32 is rejected in
+/// f32 only.
+#[test]
+fn positive_definiteness_is_checked_in_the_working_precision() {
+    // det = 1e-10 in f64; 1 - 1e-10 rounds to 1 in f32, making P0 singular
+    let text = with("P0", json!([[1.0, 0.99999999995], [0.99999999995, 1.0]]));
+    let path = write_problem("p0-f32", &text);
+    let p = path.to_str().unwrap();
+    assert!(nav(&["lkf", p]).status.success());
+    let out = nav(&["lkf", p, "--precision", "f32"]);
+    assert!(!out.status.success());
+    assert!(
+        stderr(&out).contains("`P0`") && stderr(&out).contains("f32"),
+        "{}",
+        stderr(&out)
+    );
+}

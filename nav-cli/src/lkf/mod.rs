@@ -16,6 +16,7 @@ use crate::filters::{FilterChoice, Precision, build};
 use crate::health::Health;
 use estimation_core::Real;
 use estimation_core::filter::{Gate, chi_square_quantile};
+use estimation_core::linalg::Cholesky;
 use nalgebra::{DMatrix, DVector};
 use std::io::Write;
 use std::path::PathBuf;
@@ -105,6 +106,15 @@ fn narrow<T: Real>(
     }
 }
 
+/// A matrix positive definite in `f64` may lose it when rounded to `f32`.
+fn positive_definite_in<T: Real>(key: &'static str, m: &DMatrix<T>) -> Result<(), CliError> {
+    Cholesky::new(m, key).map(|_| ()).map_err(|e| CliError::Problem {
+        key,
+        step: None,
+        reason: format!("is not positive definite once rounded to {} ({e})", T::NAME),
+    })
+}
+
 fn narrow_vector<T: Real>(
     key: &'static str,
     step: Option<usize>,
@@ -127,6 +137,8 @@ fn run_steps<T: Real>(
     let h = narrow::<T>("H", None, &problem.h)?;
     let r = narrow::<T>("R", None, &problem.r)?;
     let p0 = narrow::<T>("P0", None, &problem.p0)?;
+    positive_definite_in::<T>("P0", &p0)?;
+    positive_definite_in::<T>("R", &r)?;
     let x0 = narrow_vector::<T>("x0", None, &problem.x0)?;
     let b = match &problem.input {
         Some((b, _)) => Some(narrow::<T>("B", None, b)?),
