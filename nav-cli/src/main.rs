@@ -1,32 +1,73 @@
-//! The `nav` command.
-use clap::{Parser, Subcommand};
+//! `nav`: Sextant's filters and navigation models from the command line.
+//!
+//! This file holds only the command table and the one exit point. Each subcommand lives in
+//! its own module with an `Args` struct (clap derive; its doc comment is the command's
+//! help) and `pub fn run(args: Args) -> Result<(), E>` with `CliError: From<E>`. Adding a
+//! subcommand is one line in [`commands!`] below plus its module file.
+
+use clap::Parser;
+use std::io::Write;
 use std::process::ExitCode;
 
+mod demo;
+mod error;
+mod filters;
+mod health;
+mod lkf;
 mod observability;
 
-/// Sextant's filters and navigation models from the command line.
-#[derive(Debug, Parser)]
-#[command(name = "nav", version, about)]
-struct Cli {
-    #[command(subcommand)]
-    command: Command,
+use error::CliError;
+
+/// Declares the clap enum [`Cli`] and its dispatch from one list of `Variant => module`
+/// lines.
+macro_rules! commands {
+    ($($variant:ident => $($module:ident)::+),* $(,)?) => {
+        /// Sextant navigation and estimation tools.
+        #[derive(Debug, Parser)]
+        #[command(name = "nav", version)]
+        enum Cli {
+            $($variant($($module)::+::Args),)*
+        }
+
+        impl Cli {
+            fn run(self) -> Result<(), CliError> {
+                match self {
+                    $(Cli::$variant(args) => $($module)::+::run(args).map_err(CliError::from),)*
+                }
+            }
+        }
+    };
 }
 
-#[derive(Debug, Subcommand)]
-enum Command {
-    /// Observability of a linear problem: rank, singular values, unobservable directions.
-    Observability(observability::ObservabilityArgs),
+commands! {
+    Demo => demo,
+    Lkf => lkf,
+    Observability => observability,
+    Evaluate => nav_cli::evaluate_cmd,
 }
 
 fn main() -> ExitCode {
-    let cli = Cli::parse();
-    let result = match cli.command {
-        Command::Observability(args) => observability::run(&args).map_err(|e| e.to_string()),
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        // usage errors, --help and --version: clap prints them, with its exit status (2, 0)
+        Err(usage) => {
+            let status = u8::try_from(usage.exit_code()).unwrap_or(2);
+            // a failed print (closed stdout) changes nothing about the status
+            let _ = usage.print();
+            return ExitCode::from(status);
+        }
     };
-    match result {
+    match cli.run() {
         Ok(()) => ExitCode::SUCCESS,
-        Err(e) => {
-            eprintln!("nav: {e}");
+        Err(error) => {
+            // the error chain, outermost first; a closed stderr leaves only the status
+            let mut stderr = std::io::stderr().lock();
+            let _ = writeln!(stderr, "error: {error}");
+            let mut source = std::error::Error::source(&error);
+            while let Some(cause) = source {
+                let _ = writeln!(stderr, "  caused by: {cause}");
+                source = cause.source();
+            }
             ExitCode::FAILURE
         }
     }

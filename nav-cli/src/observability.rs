@@ -15,7 +15,7 @@ use std::path::PathBuf;
 
 /// Options of `nav observability`.
 #[derive(Debug, Clone, Args)]
-pub struct ObservabilityArgs {
+pub struct Args {
     /// Linear problem file (`nav lkf` JSON: keys `F`, `H`, optional `P0`, `states`).
     pub problem: PathBuf,
     /// Print the report as one JSON object.
@@ -109,7 +109,7 @@ fn matrix(
 }
 
 /// The analysis of a problem file with the given options (what `run` prints).
-pub fn analyze(args: &ObservabilityArgs) -> Result<ObservabilityReport, ObservabilityCliError> {
+pub fn analyze(args: &Args) -> Result<ObservabilityReport, ObservabilityCliError> {
     let path = &args.problem;
     let text = std::fs::read_to_string(path).map_err(|source| ObservabilityCliError::Read {
         path: path.clone(),
@@ -191,8 +191,8 @@ pub fn to_json(r: &ObservabilityReport) -> Value {
 }
 
 /// Runs `nav observability` and prints the report (text, or JSON with `--json`).
-pub fn run(args: &ObservabilityArgs) -> Result<(), ObservabilityCliError> {
-    let report = analyze(args)?;
+pub fn run(args: Args) -> Result<(), ObservabilityCliError> {
+    let report = analyze(&args)?;
     if args.json {
         println!("{}", to_json(&report));
     } else {
@@ -211,8 +211,8 @@ mod tests {
         path
     }
 
-    fn args(path: PathBuf, scale: Scale) -> ObservabilityArgs {
-        ObservabilityArgs {
+    fn args(path: PathBuf, scale: Scale) -> Args {
+        Args {
             problem: path,
             json: true,
             scale,
