@@ -1,0 +1,144 @@
+//! KF-GINS GNSS text file: one epoch per line,
+//! `sow lat lon h σN σE σD` (7 columns) or, with velocity,
+//! `sow lat lon h σN σE σD vN vE vD σvN σvE σvD` (13 columns).
+//! Seconds of GPS week; latitude and longitude in degrees; ellipsoidal height [m]; standard
+//! deviations [m] and [m/s]; velocity north/east/down [m/s].
+
+use std::path::{Path, PathBuf};
+
+use nalgebra::Vector3;
+
+use super::IoError;
+use super::text::{Fields, Lines, check_time};
+
+/// GNSS velocity and its standard deviation, north/east/down.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct GnssVelocity {
+    /// Velocity north, east, down [m/s].
+    pub velocity_ned: Vector3<f64>,
+    /// Standard deviations [m/s].
+    pub std_ned: Vector3<f64>,
+}
+
+/// One GNSS epoch of a KF-GINS GNSS file.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct GnssFix {
+    /// GPS seconds of week [s].
+    pub time: f64,
+    /// Geodetic latitude [deg].
+    pub latitude_deg: f64,
+    /// Longitude [deg].
+    pub longitude_deg: f64,
+    /// Ellipsoidal height [m].
+    pub height: f64,
+    /// Position standard deviations north, east, down [m].
+    pub std_ned: Vector3<f64>,
+    /// Velocity, in the 13-column variant.
+    pub velocity: Option<GnssVelocity>,
+}
+
+const NAMES: [&str; 13] = [
+    "time", "lat", "lon", "height", "std_n", "std_e", "std_d", "v_n", "v_e", "v_d", "std_vn",
+    "std_ve", "std_vd",
+];
+
+/// Streaming reader of a KF-GINS GNSS file (plain or gzip). Times must strictly increase;
+/// every line must have the column count of the first.
+pub struct KfGinsGnssReader {
+    lines: Lines,
+    previous: Option<f64>,
+    columns: Option<usize>,
+    failed: bool,
+}
+
+impl KfGinsGnssReader {
+    /// Opens `path`.
+    pub fn open(path: impl AsRef<Path>) -> Result<Self, IoError> {
+        Ok(Self {
+            lines: Lines::open(path)?,
+            previous: None,
+            columns: None,
+            failed: false,
+        })
+    }
+
+    fn parse(&mut self, path: &Path, line: u64, text: &str) -> Result<GnssFix, IoError> {
+        let mut buf = [""; 14];
+        let mut n = 0;
+        for f in text.split_whitespace() {
+            if n < buf.len() {
+                buf[n] = f;
+            }
+            n += 1;
+        }
+        let fields = Fields {
+            path,
+            line,
+            fields: &buf[..n.min(buf.len())],
+        };
+        let expected = match self.columns {
+            Some(7) => "7",
+            Some(_) => "13",
+            None => "7 or 13",
+        };
+        if !(n == 7 || n == 13) || self.columns.is_some_and(|c| c != n) {
+            return Err(IoError::FieldCount {
+                path: path.to_path_buf(),
+                line,
+                expected,
+                found: n,
+            });
+        }
+        let mut v = [0.0; 13];
+        for i in 0..n {
+            v[i] = fields.float(i, NAMES[i])?;
+        }
+        for i in [4, 5, 6, 10, 11, 12] {
+            if i < n && v[i] < 0.0 {
+                return Err(fields.error(i, NAMES[i], "negative standard deviation", buf[i]));
+            }
+        }
+        if v[1].abs() > 90.0 {
+            return Err(fields.error(1, NAMES[1], "latitude out of range", buf[1]));
+        }
+        self.columns = Some(n);
+        Ok(GnssFix {
+            time: v[0],
+            latitude_deg: v[1],
+            longitude_deg: v[2],
+            height: v[3],
+            std_ned: Vector3::new(v[4], v[5], v[6]),
+            velocity: (n == 13).then(|| GnssVelocity {
+                velocity_ned: Vector3::new(v[7], v[8], v[9]),
+                std_ned: Vector3::new(v[10], v[11], v[12]),
+            }),
+        })
+    }
+}
+
+impl Iterator for KfGinsGnssReader {
+    type Item = Result<GnssFix, IoError>;
+
+    fn next(&mut self) -> Option<Self::Item> {
+        if self.failed {
+            return None;
+        }
+        let path: PathBuf = self.lines.path().to_path_buf();
+        let (line, text) = match self.lines.next_data(&['#', '%'])? {
+            Err(e) => {
+                self.failed = true;
+                return Some(Err(e));
+            }
+            Ok((line, text)) => (line, text.to_string()),
+        };
+        let result = self.parse(&path, line, &text).and_then(|s| {
+            check_time(&path, line, self.previous, s.time, true)?;
+            Ok(s)
+        });
+        match &result {
+            Ok(s) => self.previous = Some(s.time),
+            Err(_) => self.failed = true,
+        }
+        Some(result)
+    }
+}

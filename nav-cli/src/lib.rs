@@ -1,0 +1,7 @@
+//! Sextant's `nav` command as a library: data readers and writers ([`io`]), the evaluation
+//! protocol ([`evaluate`]) and the `nav evaluate` command ([`evaluate_cmd`]).
+#![warn(missing_docs)]
+
+pub mod evaluate;
+pub mod evaluate_cmd;
+pub mod io;
