@@ -33,7 +33,10 @@ fn run(solution: &str, outages: bool) -> Evaluation {
 /// |ours − theirs| ≤ tol, with a message naming the figure.
 fn close(what: &str, ours: f64, theirs: &Value, tol: f64) {
     let theirs = theirs.as_f64().unwrap_or_else(|| panic!("{what} missing"));
-    assert!((ours - theirs).abs() <= tol, "{what}: ours {ours}, peer {theirs}");
+    assert!(
+        (ours - theirs).abs() <= tol,
+        "{what}: ours {ours}, peer {theirs}"
+    );
 }
 
 const MM: f64 = 1e-3;
@@ -51,7 +54,10 @@ fn outage_run_reproduces_eval_outage_json() {
     close("rmsV", a.rms_v, &pa["rmsV"], MM);
     close("maxV", a.max_v, &pa["maxV"], MM);
     close("rmsVel3", a.rms_vel3.unwrap(), &pa["rmsVel3"], MM);
-    for (key, o) in [("outages_all", e.outages_all.unwrap()), ("outages_excl_first", e.outages_excl_first.unwrap())] {
+    for (key, o) in [
+        ("outages_all", e.outages_all.unwrap()),
+        ("outages_excl_first", e.outages_excl_first.unwrap()),
+    ] {
         let po = &p[key];
         assert_eq!(o.n as u64, po["n"].as_u64().unwrap());
         close("rms_of_maxH", o.rms_of_max_h, &po["rms_of_maxH"], MM);
@@ -67,11 +73,36 @@ fn outage_run_reproduces_eval_outage_json() {
     // The peer rounds per-outage figures to 1 mm: agree to rounding.
     for (ours, theirs) in e.per_outage.iter().zip(per) {
         let k = ours.k;
-        close(&format!("outage {k} start"), ours.start, &theirs["start"], MM);
-        close(&format!("outage {k} maxH"), ours.max_h, &theirs["maxH"], 0.5 * MM + 1e-9);
-        close(&format!("outage {k} maxV"), ours.max_v, &theirs["maxV"], 0.5 * MM + 1e-9);
-        close(&format!("outage {k} endH"), ours.end_h, &theirs["endH"], 0.5 * MM + 1e-9);
-        close(&format!("outage {k} dist"), ours.dist.unwrap(), &theirs["dist"], 0.5 * MM + 1e-9);
+        close(
+            &format!("outage {k} start"),
+            ours.start,
+            &theirs["start"],
+            MM,
+        );
+        close(
+            &format!("outage {k} maxH"),
+            ours.max_h,
+            &theirs["maxH"],
+            0.5 * MM + 1e-9,
+        );
+        close(
+            &format!("outage {k} maxV"),
+            ours.max_v,
+            &theirs["maxV"],
+            0.5 * MM + 1e-9,
+        );
+        close(
+            &format!("outage {k} endH"),
+            ours.end_h,
+            &theirs["endH"],
+            0.5 * MM + 1e-9,
+        );
+        close(
+            &format!("outage {k} dist"),
+            ours.dist.unwrap(),
+            &theirs["dist"],
+            0.5 * MM + 1e-9,
+        );
     }
     let g = e.gnss_on_after_skip.unwrap();
     close("gnss_on rmsH", g.rms_h, &p["gnss_on_after100s"]["rmsH"], MM);
@@ -108,7 +139,11 @@ fn lever_arm_is_needed_to_reproduce() {
     };
     let solution = NavResultReader::open(path("kf-gins-reference/navresult_full.nav.gz")).unwrap();
     let e = evaluate(solution, &reference, None, &config).unwrap();
-    assert!(e.all_after_skip.rms_h - 0.098_093_779 > 0.01, "{}", e.all_after_skip.rms_h);
+    assert!(
+        e.all_after_skip.rms_h - 0.098_093_779 > 0.01,
+        "{}",
+        e.all_after_skip.rms_h
+    );
 }
 
 /// With the KF-GINS GNSS file as reference (no quality flag, so the 8 float epochs count,
@@ -117,8 +152,15 @@ fn lever_arm_is_needed_to_reproduce() {
 fn kfgins_gnss_reference_differs_slightly() {
     let reference = Reference::from_file(path("kf-gins-format/gnss_kfgins_full.txt")).unwrap();
     let outages = Outages::from_json_file(path("kf-gins-format/info.json")).unwrap();
-    let solution = NavResultReader::open(path("kf-gins-reference/navresult_outage.nav.gz")).unwrap();
-    let e = evaluate(solution, &reference, Some(&outages), &EvaluationConfig::default()).unwrap();
+    let solution =
+        NavResultReader::open(path("kf-gins-reference/navresult_outage.nav.gz")).unwrap();
+    let e = evaluate(
+        solution,
+        &reference,
+        Some(&outages),
+        &EvaluationConfig::default(),
+    )
+    .unwrap();
     let o = e.outages_all.unwrap();
     println!(
         "KF-GINS GNSS reference: epochs {}, rms_of_maxH {:.4}, rms_of_maxV {:.4}, outage 0 maxH {:.3} ({} epochs)",
@@ -138,5 +180,8 @@ fn outage_file_errors_are_reported() {
     assert!(e.ends_with("outage 0: invalid window [10, 5]"), "{e}");
     std::fs::write(&bad, r#"{"outages": [[1, 5], [4, 8]]}"#).unwrap();
     let e = Outages::from_json_file(&bad).unwrap_err().to_string();
-    assert!(e.ends_with("outage 1: starts before the previous one ends"), "{e}");
+    assert!(
+        e.ends_with("outage 1: starts before the previous one ends"),
+        "{e}"
+    );
 }

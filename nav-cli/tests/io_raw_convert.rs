@@ -59,13 +59,21 @@ fn increments_match_kfgins_file() {
         max_dv = max_dv.max((ours.delta_velocity - theirs.delta_velocity).amax());
         n += 1;
     }
-    println!("samples {n}: max |Δt| {max_dt:e} s, max |Δθ diff| {max_da:e} rad, max |Δv diff| {max_dv:e} m/s");
+    println!(
+        "samples {n}: max |Δt| {max_dt:e} s, max |Δθ diff| {max_da:e} rad, max |Δv diff| {max_dv:e} m/s"
+    );
     assert_eq!(n, 54_857);
-    assert!(max_dt <= 5.1e-7, "time {max_dt}");
+    // 0.5 µs of printing (6 decimals) plus the peer's round-off of an f64 count of seconds
+    // since 1970 (2.4e-7 s resolution).
+    assert!(max_dt < 1e-6, "time {max_dt}");
     assert!(max_da < 1e-10, "angle {max_da}");
     assert!(max_dv < 1e-9, "velocity {max_dv}");
     // The counter runs fast against the logging computer by 292 ppm.
-    assert!((clock.scale - 1.000_291_7).abs() < 1e-7, "scale {}", clock.scale);
+    assert!(
+        (clock.scale - 1.000_291_7).abs() < 1e-7,
+        "scale {}",
+        clock.scale
+    );
 }
 
 /// Reading the tag time as UTC (adding 18 leap seconds) would put every sample 18 s late.
@@ -73,7 +81,12 @@ fn increments_match_kfgins_file() {
 fn utc_reading_of_the_tag_is_18_s_off() {
     let mut conversion = RawImuConversion::drive_0708();
     conversion.tag_time = TagTimeSystem::Utc;
-    let first = log(conversion).increments().unwrap().next().unwrap().unwrap();
+    let first = log(conversion)
+        .increments()
+        .unwrap()
+        .next()
+        .unwrap()
+        .unwrap();
     let reference = KfGinsImuReader::open(format!("{DATA}/kf-gins-format/imu_kfgins.txt"))
         .unwrap()
         .next()

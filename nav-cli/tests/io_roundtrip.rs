@@ -18,16 +18,16 @@ fn dir() -> PathBuf {
 
 fn runner() -> TestRunner {
     TestRunner::new_with_rng(
-        Config { cases: 64, ..Config::default() },
+        Config {
+            cases: 64,
+            ..Config::default()
+        },
         TestRng::from_seed(RngAlgorithm::ChaCha, &[7; 32]),
     )
 }
 
 fn nav_record() -> impl Strategy<Value = (f64, [f64; 9])> {
-    (
-        1e-6_f64..1.0,
-        prop::array::uniform9(-1e4_f64..1e4),
-    )
+    (1e-6_f64..1.0, prop::array::uniform9(-1e4_f64..1e4))
 }
 
 #[test]
@@ -57,7 +57,10 @@ fn nav_result_round_trip_is_exact() {
                 written.push(r);
             }
             w.finish().unwrap();
-            let read: Vec<NavRecord> = NavResultReader::open(&path).unwrap().map(Result::unwrap).collect();
+            let read: Vec<NavRecord> = NavResultReader::open(&path)
+                .unwrap()
+                .map(Result::unwrap)
+                .collect();
             prop_assert_eq!(read, written);
             Ok(())
         })
@@ -85,7 +88,10 @@ fn imu_round_trip_is_exact() {
                     written.push(s);
                 }
                 w.finish().unwrap();
-                let read: Vec<ImuIncrement> = KfGinsImuReader::open(&path).unwrap().map(Result::unwrap).collect();
+                let read: Vec<ImuIncrement> = KfGinsImuReader::open(&path)
+                    .unwrap()
+                    .map(Result::unwrap)
+                    .collect();
                 prop_assert_eq!(read, written);
                 Ok(())
             },
@@ -121,22 +127,34 @@ fn failed_write_leaves_no_file_and_keeps_the_old_one() {
         let e = w.write(&bad).unwrap_err();
         assert!(matches!(e, IoError::BadRecord { record: 2, .. }), "{e}");
         let e = w.write(&sample_record(0.5)).unwrap_err();
-        assert!(e.to_string().ends_with("record 2: time 0.5 does not follow 1"), "{e}");
+        assert!(
+            e.to_string()
+                .ends_with("record 2: time 0.5 does not follow 1"),
+            "{e}"
+        );
         // Dropped without finish: abandoned.
     }
-    assert_eq!(std::fs::read_to_string(&path).unwrap(), "previous contents\n");
+    assert_eq!(
+        std::fs::read_to_string(&path).unwrap(),
+        "previous contents\n"
+    );
     assert!(!dir().join("atomic.nav.partial").exists());
     // Only finish makes the new file appear.
     let mut w = NavResultWriter::create(&path).unwrap();
     w.write(&sample_record(1.0)).unwrap();
-    assert_eq!(std::fs::read_to_string(&path).unwrap(), "previous contents\n");
+    assert_eq!(
+        std::fs::read_to_string(&path).unwrap(),
+        "previous contents\n"
+    );
     w.finish().unwrap();
     assert_eq!(NavResultReader::open(&path).unwrap().count(), 1);
 }
 
 #[test]
 fn writer_into_missing_directory_fails_cleanly() {
-    let e = NavResultWriter::create("/nonexistent/dir/out.nav").err().unwrap();
+    let e = NavResultWriter::create("/nonexistent/dir/out.nav")
+        .err()
+        .unwrap();
     assert!(matches!(e, IoError::Open { .. }), "{e}");
 }
 
@@ -149,7 +167,12 @@ fn csv_writer_writes_header_and_rows() {
     assert_eq!(w.records(), 2);
     w.finish().unwrap();
     let mut reader = csv::Reader::from_path(&path).unwrap();
-    let headers: Vec<String> = reader.headers().unwrap().iter().map(str::to_string).collect();
+    let headers: Vec<String> = reader
+        .headers()
+        .unwrap()
+        .iter()
+        .map(str::to_string)
+        .collect();
     assert_eq!(headers[..3], ["week", "time", "latitude_deg"]);
     let rows: Vec<csv::StringRecord> = reader.records().map(Result::unwrap).collect();
     assert_eq!(rows.len(), 2);
@@ -167,10 +190,19 @@ fn gzip_solution_reads_like_plain() {
     }
     w.finish().unwrap();
     let gz = dir().join("plain.nav.gz");
-    let mut e = flate2::write::GzEncoder::new(std::fs::File::create(&gz).unwrap(), flate2::Compression::default());
+    let mut e = flate2::write::GzEncoder::new(
+        std::fs::File::create(&gz).unwrap(),
+        flate2::Compression::default(),
+    );
     e.write_all(&std::fs::read(&plain).unwrap()).unwrap();
     e.finish().unwrap();
-    let a: Vec<_> = NavResultReader::open(&plain).unwrap().map(Result::unwrap).collect();
-    let b: Vec<_> = NavResultReader::open(&gz).unwrap().map(Result::unwrap).collect();
+    let a: Vec<_> = NavResultReader::open(&plain)
+        .unwrap()
+        .map(Result::unwrap)
+        .collect();
+    let b: Vec<_> = NavResultReader::open(&gz)
+        .unwrap()
+        .map(Result::unwrap)
+        .collect();
     assert_eq!(a, b);
 }

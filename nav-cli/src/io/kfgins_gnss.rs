@@ -90,8 +90,8 @@ impl KfGinsGnssReader {
             });
         }
         let mut v = [0.0; 13];
-        for i in 0..n {
-            v[i] = fields.float(i, NAMES[i])?;
+        for (i, x) in v.iter_mut().enumerate().take(n) {
+            *x = fields.float(i, NAMES[i])?;
         }
         for i in [4, 5, 6, 10, 11, 12] {
             if i < n && v[i] < 0.0 {

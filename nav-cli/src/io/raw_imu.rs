@@ -96,8 +96,8 @@ impl RawImuReader {
                     return Err(IoError::TimeBackwards {
                         path: path.to_path_buf(),
                         line,
-                        previous: p as f64 * 1e-3,
-                        current: next as f64 * 1e-3,
+                        previous: p as f64 / 1000.0,
+                        current: next as f64 / 1000.0,
                     });
                 }
             }

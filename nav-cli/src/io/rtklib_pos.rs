@@ -157,8 +157,8 @@ impl PosReader {
         }
         let time = self.time(&fields, &buf)?;
         let mut v = [0.0; 24];
-        for i in 2..n {
-            v[i] = fields.float(i, NAMES[i])?;
+        for (i, x) in v.iter_mut().enumerate().take(n).skip(2) {
+            *x = fields.float(i, NAMES[i])?;
         }
         let quality = fields.whole(5, NAMES[5], 255.0)? as u8;
         let satellites = fields.whole(6, NAMES[6], 1000.0)?;
