@@ -163,8 +163,15 @@ fn kfgins_gnss_reference_differs_slightly() {
     .unwrap();
     let o = e.outages_all.unwrap();
     println!(
-        "KF-GINS GNSS reference: epochs {}, rms_of_maxH {:.4}, rms_of_maxV {:.4}, outage 0 maxH {:.3} ({} epochs)",
-        e.n_eval_gnss, o.rms_of_max_h, o.rms_of_max_v, e.per_outage[0].max_h, e.per_outage[0].n
+        "KF-GINS GNSS reference: epochs {}, rmsH {:.6}, rmsV {:.6}, rms_of_maxH {:.6}, rms_of_maxV {:.6}, rmsH_in {:.6}, outage 0 maxH {:.4} ({} epochs)",
+        e.n_eval_gnss,
+        e.all_after_skip.rms_h,
+        e.all_after_skip.rms_v,
+        o.rms_of_max_h,
+        o.rms_of_max_v,
+        o.rms_h_in,
+        e.per_outage[0].max_h,
+        e.per_outage[0].n
     );
     assert_eq!(e.n_eval_gnss, 2182);
     assert!(e.all_after_skip.rms_vel3.is_none());

@@ -36,7 +36,7 @@ where
 }
 
 fn imu(name: &str, content: &str) -> String {
-    first_error(name, content, |p| KfGinsImuReader::open(p))
+    first_error(name, content, KfGinsImuReader::open)
 }
 
 const IMU_OK: &str =
@@ -131,8 +131,7 @@ fn missing_file_is_an_open_error() {
 
 #[test]
 fn gnss_cases() {
-    let gnss =
-        |name: &str, content: &str| first_error(name, content, |p| KfGinsGnssReader::open(p));
+    let gnss = |name: &str, content: &str| first_error(name, content, KfGinsGnssReader::open);
     let ok = "10.0 40.0 -105.0 1600.0 0.01 0.01 0.02\n";
     assert_eq!(
         gnss(
@@ -169,14 +168,14 @@ fn gnss_cases() {
         "g5.txt:2: expected 13 fields, found 7"
     );
     assert_eq!(
-        gnss("g6.txt", &format!("{}", v.replace(" 2 ", " 2x "))),
+        gnss("g6.txt", &v.replace(" 2 ", " 2x ")),
         "g6.txt:1: field 9 (v_e): invalid float '2x'"
     );
 }
 
 #[test]
 fn nav_cases() {
-    let nav = |name: &str, content: &str| first_error(name, content, |p| NavResultReader::open(p));
+    let nav = |name: &str, content: &str| first_error(name, content, NavResultReader::open);
     let ok = "0 10.0 40.0 -105.0 1600.0 1 2 3 0.1 0.2 350.0\n";
     assert_eq!(
         nav(
@@ -210,7 +209,7 @@ const POS_LINE: &str = "2025/07/08 19:34:18.499 40.0966268 -105.1474483 1601.474
 
 #[test]
 fn pos_cases() {
-    let pos = |name: &str, content: &str| first_error(name, content, |p| PosReader::open(p));
+    let pos = |name: &str, content: &str| first_error(name, content, PosReader::open);
     let next = POS_LINE.replace("18.499", "18.749");
     assert_eq!(
         pos("p1.pos", &format!("{POS_HEADER}{POS_LINE}{}", &next[..60])),

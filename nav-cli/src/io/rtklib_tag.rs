@@ -170,7 +170,7 @@ impl TagReader {
             });
         }
         let body = length - TAG_HEADER_LEN;
-        if body % 8 != 0 {
+        if !body.is_multiple_of(8) {
             return Err(IoError::Binary {
                 path: path.to_path_buf(),
                 offset: length - body % 8,
