@@ -19,13 +19,13 @@ pub struct Args {
     /// Reference: RTKLIB .pos (Q = 1 epochs are used) or a KF-GINS GNSS file.
     #[arg(long)]
     pub reference: PathBuf,
-    /// JSON file with an `outages` array of [start, end] GPS seconds of week (e.g. info.json).
+    /// JSON file with an `outages` array of \[start, end\] GPS seconds of week (e.g. info.json).
     #[arg(long)]
     pub outages: Option<PathBuf>,
     /// Print the figures as JSON instead of a table.
     #[arg(long)]
     pub json: bool,
-    /// Antenna lever arm in the vehicle frame, forward,right,down [m].
+    /// Antenna lever arm in the vehicle frame, forward,right,down \[m\].
     #[arg(long, value_delimiter = ',', num_args = 3, default_values_t = [0.0, -0.05, 0.0], allow_hyphen_values = true)]
     pub lever_arm: Vec<f64>,
     /// Seconds after the first reference epoch left out of the all-epoch figures.

@@ -6,18 +6,18 @@ use nalgebra::Vector3;
 use crate::io::kfgins_nav::NavRecord;
 use crate::io::raw_convert::euler_zyx_dcm;
 
-/// Geodetic position [rad, rad, m] with the record's velocity, at the record's time.
+/// Geodetic position \[rad, rad, m\] with the record's velocity, at the record's time.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct AntennaEpoch {
-    /// GPS seconds of week [s].
+    /// GPS seconds of week \[s\].
     pub time: f64,
-    /// Latitude [rad].
+    /// Latitude \[rad\].
     pub latitude: f64,
-    /// Longitude [rad].
+    /// Longitude \[rad\].
     pub longitude: f64,
-    /// Ellipsoidal height [m].
+    /// Ellipsoidal height \[m\].
     pub height: f64,
-    /// Velocity north/east/down of the IMU [m/s] (the lever-arm rotation term is not added,
+    /// Velocity north/east/down of the IMU \[m/s\] (the lever-arm rotation term is not added,
     /// as in the peer evaluation).
     pub velocity_ned: Vector3<f64>,
 }

@@ -33,7 +33,7 @@ use std::path::PathBuf;
 
 use crate::io::IoError;
 
-/// Boundary tolerance [s] for outage windows and the initial skip.
+/// Boundary tolerance \[s\] for outage windows and the initial skip.
 pub const TIME_TOLERANCE: f64 = 1e-3;
 
 /// Why an evaluation could not be made.
@@ -53,9 +53,9 @@ pub enum EvaluationError {
     /// No reference epoch falls inside the solution's time span (after the skip).
     #[error("no reference epoch inside the solution's time span {first}..{last} s")]
     NoOverlap {
-        /// First solution time [s of week].
+        /// First solution time \[s of week\].
         first: f64,
-        /// Last solution time [s of week].
+        /// Last solution time \[s of week\].
         last: f64,
     },
     /// The solution has fewer than two epochs.

@@ -12,15 +12,15 @@ use crate::io::kfgins_nav::NavRecord;
 /// Settings of the protocol.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct EvaluationConfig {
-    /// Antenna lever arm in the vehicle frame (forward-right-down) [m].
+    /// Antenna lever arm in the vehicle frame (forward-right-down) \[m\].
     pub lever_arm: Vector3<f64>,
     /// Epochs earlier than this after the first reference epoch are left out of the
-    /// all-epoch figures [s].
+    /// all-epoch figures \[s\].
     pub skip: f64,
 }
 
 impl Default for EvaluationConfig {
-    /// drive_0708: lever arm [0, −0.05, 0] m, skip 100 s.
+    /// drive_0708: lever arm \[0, −0.05, 0\] m, skip 100 s.
     fn default() -> Self {
         Self {
             lever_arm: Vector3::new(0.0, -0.05, 0.0),
@@ -34,19 +34,19 @@ impl Default for EvaluationConfig {
 pub struct ErrorSummary {
     /// Number of epochs.
     pub n: usize,
-    /// RMS horizontal error [m].
+    /// RMS horizontal error \[m\].
     #[serde(rename = "rmsH")]
     pub rms_h: f64,
-    /// Maximum horizontal error [m].
+    /// Maximum horizontal error \[m\].
     #[serde(rename = "maxH")]
     pub max_h: f64,
-    /// RMS vertical error [m].
+    /// RMS vertical error \[m\].
     #[serde(rename = "rmsV")]
     pub rms_v: f64,
-    /// Maximum vertical error [m].
+    /// Maximum vertical error \[m\].
     #[serde(rename = "maxV")]
     pub max_v: f64,
-    /// RMS of the 3-D velocity error [m/s], when the reference has velocity.
+    /// RMS of the 3-D velocity error \[m/s\], when the reference has velocity.
     #[serde(rename = "rmsVel3")]
     pub rms_vel3: Option<f64>,
 }
@@ -60,17 +60,17 @@ pub struct OutageResult {
     pub start: f64,
     /// Number of reference epochs inside.
     pub n: usize,
-    /// Maximum horizontal error inside [m].
+    /// Maximum horizontal error inside \[m\].
     #[serde(rename = "maxH")]
     pub max_h: f64,
-    /// Maximum vertical error inside [m].
+    /// Maximum vertical error inside \[m\].
     #[serde(rename = "maxV")]
     pub max_v: f64,
-    /// Horizontal error at the last epoch inside [m].
+    /// Horizontal error at the last epoch inside \[m\].
     #[serde(rename = "endH")]
     pub end_h: f64,
     /// Distance travelled inside, Σ |v_H| Δt over the reference epochs with Δt the GNSS
-    /// interval [m] (when the reference has velocity).
+    /// interval \[m\] (when the reference has velocity).
     pub dist: Option<f64>,
 }
 
@@ -79,25 +79,25 @@ pub struct OutageResult {
 pub struct OutageSummary {
     /// Number of outages with at least one reference epoch.
     pub n: usize,
-    /// RMS over outages of the per-outage maximum horizontal error [m].
+    /// RMS over outages of the per-outage maximum horizontal error \[m\].
     #[serde(rename = "rms_of_maxH")]
     pub rms_of_max_h: f64,
-    /// Largest per-outage maximum horizontal error [m].
+    /// Largest per-outage maximum horizontal error \[m\].
     #[serde(rename = "max_maxH")]
     pub max_max_h: f64,
-    /// RMS over outages of the per-outage maximum vertical error [m].
+    /// RMS over outages of the per-outage maximum vertical error \[m\].
     #[serde(rename = "rms_of_maxV")]
     pub rms_of_max_v: f64,
-    /// Largest per-outage maximum vertical error [m].
+    /// Largest per-outage maximum vertical error \[m\].
     #[serde(rename = "max_maxV")]
     pub max_max_v: f64,
-    /// RMS horizontal error over all in-outage epochs [m].
+    /// RMS horizontal error over all in-outage epochs \[m\].
     #[serde(rename = "rmsH_in")]
     pub rms_h_in: f64,
-    /// RMS vertical error over all in-outage epochs [m].
+    /// RMS vertical error over all in-outage epochs \[m\].
     #[serde(rename = "rmsV_in")]
     pub rms_v_in: f64,
-    /// RMS 3-D velocity error over all in-outage epochs [m/s].
+    /// RMS 3-D velocity error over all in-outage epochs \[m/s\].
     #[serde(rename = "rmsVel3_in")]
     pub rms_vel3_in: Option<f64>,
 }

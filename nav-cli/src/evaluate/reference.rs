@@ -11,15 +11,15 @@ use crate::io::rtklib_pos::{PosReader, Q_FIX};
 /// One reference epoch.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ReferenceEpoch {
-    /// GPS seconds of week [s].
+    /// GPS seconds of week \[s\].
     pub time: f64,
-    /// Latitude [rad].
+    /// Latitude \[rad\].
     pub latitude: f64,
-    /// Longitude [rad].
+    /// Longitude \[rad\].
     pub longitude: f64,
-    /// Ellipsoidal height [m].
+    /// Ellipsoidal height \[m\].
     pub height: f64,
-    /// Velocity north/east/down [m/s], when the reference has velocities.
+    /// Velocity north/east/down \[m/s\], when the reference has velocities.
     pub velocity_ned: Option<Vector3<f64>>,
 }
 
@@ -28,10 +28,10 @@ pub struct ReferenceEpoch {
 pub struct Reference {
     /// The fixed epochs, in time order.
     pub epochs: Vec<ReferenceEpoch>,
-    /// Time of the first epoch of the file, of any quality [s of week]: the origin of the
+    /// Time of the first epoch of the file, of any quality \[s of week\]: the origin of the
     /// initial skip and of the outage start times.
     pub first_time: f64,
-    /// Median spacing of all the file's epochs [s] (the GNSS interval).
+    /// Median spacing of all the file's epochs \[s\] (the GNSS interval).
     pub interval: f64,
 }
 

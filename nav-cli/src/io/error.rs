@@ -62,9 +62,9 @@ pub enum IoError {
         path: PathBuf,
         /// The line.
         line: u64,
-        /// The previous record's time [s].
+        /// The previous record's time \[s\].
         previous: f64,
-        /// This record's time [s].
+        /// This record's time \[s\].
         current: f64,
     },
     /// The file's header is missing or not what the format requires.

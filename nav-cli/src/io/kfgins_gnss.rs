@@ -1,8 +1,8 @@
 //! KF-GINS GNSS text file: one epoch per line,
 //! `sow lat lon h σN σE σD` (7 columns) or, with velocity,
 //! `sow lat lon h σN σE σD vN vE vD σvN σvE σvD` (13 columns).
-//! Seconds of GPS week; latitude and longitude in degrees; ellipsoidal height [m]; standard
-//! deviations [m] and [m/s]; velocity north/east/down [m/s].
+//! Seconds of GPS week; latitude and longitude in degrees; ellipsoidal height \[m\]; standard
+//! deviations \[m\] and \[m/s\]; velocity north/east/down \[m/s\].
 
 use std::path::{Path, PathBuf};
 
@@ -14,24 +14,24 @@ use super::text::{Fields, Lines, check_time};
 /// GNSS velocity and its standard deviation, north/east/down.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct GnssVelocity {
-    /// Velocity north, east, down [m/s].
+    /// Velocity north, east, down \[m/s\].
     pub velocity_ned: Vector3<f64>,
-    /// Standard deviations [m/s].
+    /// Standard deviations \[m/s\].
     pub std_ned: Vector3<f64>,
 }
 
 /// One GNSS epoch of a KF-GINS GNSS file.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct GnssFix {
-    /// GPS seconds of week [s].
+    /// GPS seconds of week \[s\].
     pub time: f64,
-    /// Geodetic latitude [deg].
+    /// Geodetic latitude \[deg\].
     pub latitude_deg: f64,
-    /// Longitude [deg].
+    /// Longitude \[deg\].
     pub longitude_deg: f64,
-    /// Ellipsoidal height [m].
+    /// Ellipsoidal height \[m\].
     pub height: f64,
-    /// Position standard deviations north, east, down [m].
+    /// Position standard deviations north, east, down \[m\].
     pub std_ned: Vector3<f64>,
     /// Velocity, in the 13-column variant.
     pub velocity: Option<GnssVelocity>,

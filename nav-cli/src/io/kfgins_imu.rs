@@ -1,6 +1,6 @@
 //! KF-GINS IMU text file: one sample per line,
-//! `sow  dθx dθy dθz  dvx dvy dvz` — GPS seconds of week, angle increments [rad] and velocity
-//! increments [m/s] over the interval that ends at `sow`, in the vehicle (front-right-down)
+//! `sow  dθx dθy dθz  dvx dvy dvz` — GPS seconds of week, angle increments \[rad\] and velocity
+//! increments \[m/s\] over the interval that ends at `sow`, in the vehicle (front-right-down)
 //! frame. Whitespace separated; `#` and `%` start comment lines.
 
 use std::io::Write;
@@ -14,11 +14,11 @@ use super::{AtomicFile, IoError};
 /// One IMU sample as increments over `(previous time, time]`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ImuIncrement {
-    /// End of the interval, GPS seconds of week [s].
+    /// End of the interval, GPS seconds of week \[s\].
     pub time: f64,
-    /// Angle increment Δθ [rad].
+    /// Angle increment Δθ \[rad\].
     pub delta_angle: Vector3<f64>,
-    /// Velocity increment Δv [m/s].
+    /// Velocity increment Δv \[m/s\].
     pub delta_velocity: Vector3<f64>,
 }
 

@@ -1,8 +1,8 @@
 //! KF-GINS navigation result: one epoch per line,
 //! `week sow lat lon h vN vE vD roll pitch yaw` — GPS week (KF-GINS itself writes 0), seconds
-//! of week, latitude and longitude [deg], ellipsoidal height [m], velocity north/east/down
-//! [m/s], and the attitude of the vehicle (IMU body) frame with respect to the local NED frame
-//! as roll, pitch, yaw [deg] (z-y-x Euler angles). Whitespace separated; gzip input accepted.
+//! of week, latitude and longitude \[deg\], ellipsoidal height \[m\], velocity north/east/down
+//! \[m/s\], and the attitude of the vehicle (IMU body) frame with respect to the local NED frame
+//! as roll, pitch, yaw \[deg\] (z-y-x Euler angles). Whitespace separated; gzip input accepted.
 
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -17,30 +17,30 @@ use super::{AtomicFile, IoError};
 pub struct NavRecord {
     /// GPS week (0 when unknown, as KF-GINS writes it).
     pub week: u32,
-    /// GPS seconds of week [s].
+    /// GPS seconds of week \[s\].
     pub time: f64,
-    /// Geodetic latitude [deg].
+    /// Geodetic latitude \[deg\].
     pub latitude_deg: f64,
-    /// Longitude [deg].
+    /// Longitude \[deg\].
     pub longitude_deg: f64,
-    /// Ellipsoidal height [m].
+    /// Ellipsoidal height \[m\].
     pub height: f64,
-    /// Velocity north [m/s].
+    /// Velocity north \[m/s\].
     pub velocity_north: f64,
-    /// Velocity east [m/s].
+    /// Velocity east \[m/s\].
     pub velocity_east: f64,
-    /// Velocity down [m/s].
+    /// Velocity down \[m/s\].
     pub velocity_down: f64,
-    /// Roll [deg].
+    /// Roll \[deg\].
     pub roll_deg: f64,
-    /// Pitch [deg].
+    /// Pitch \[deg\].
     pub pitch_deg: f64,
-    /// Yaw (heading from north, clockwise) [deg].
+    /// Yaw (heading from north, clockwise) \[deg\].
     pub yaw_deg: f64,
 }
 
 impl NavRecord {
-    /// Velocity north/east/down [m/s].
+    /// Velocity north/east/down \[m/s\].
     pub fn velocity_ned(&self) -> Vector3<f64> {
         Vector3::new(self.velocity_north, self.velocity_east, self.velocity_down)
     }

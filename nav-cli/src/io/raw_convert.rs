@@ -3,7 +3,7 @@
 //! ## Time
 //!
 //! The tag file gives the GPS time `t_open` at which logging started and, in its last entry,
-//! the elapsed time `T` [ms] of the last write. The first and the last CSV rows are dropped (a
+//! the elapsed time `T` \[ms\] of the last write. The first and the last CSV rows are dropped (a
 //! serial log may start or stop inside a sample); the kept rows run from counter `c₁` to `c_L`.
 //! The sensor's millisecond counter is stretched linearly onto the logging interval, which
 //! absorbs the drift of the sensor clock against the logging computer's clock:
@@ -31,7 +31,7 @@ use super::raw_imu::{DEFAULT_COUNTER_MODULUS, RawImuReader, RawImuRow};
 use super::rtklib_tag::{TagReader, TagTimeSystem};
 use super::time::GpsTime;
 
-/// Standard gravity, the unit "g" of the accelerometer [m/s²].
+/// Standard gravity, the unit "g" of the accelerometer \[m/s²\].
 pub const STANDARD_GRAVITY: f64 = 9.806_65;
 
 /// The DCM of z-y-x Euler angles, `R_z(yaw) R_y(pitch) R_x(roll)` (Titterton & Weston §3.6.3.1;
@@ -53,7 +53,7 @@ pub fn euler_zyx_dcm(roll: f64, pitch: f64, yaw: f64) -> Matrix3<f64> {
     )
 }
 
-/// The sensor-to-vehicle rotation `C_v^s` of a sensor mounted at roll/pitch/yaw [deg] — the
+/// The sensor-to-vehicle rotation `C_v^s` of a sensor mounted at roll/pitch/yaw \[deg\] — the
 /// z-y-x Euler angles of the vehicle axes seen from the sensor axes, `C_v^s = (R_z R_y R_x)ᵀ`.
 ///
 /// For drive_0708 the mounting (180, 0, 180) and the misalignment (0, −6.79, 5.35) add up to
@@ -72,7 +72,7 @@ pub fn mounting_rotation(roll_deg: f64, pitch_deg: f64, yaw_deg: f64) -> Matrix3
 pub struct RawImuConversion {
     /// Rotation from the sensor frame to the vehicle frame.
     pub c_vehicle_sensor: Matrix3<f64>,
-    /// Added to every time [s] (the logging delay; negative when samples are logged late).
+    /// Added to every time \[s\] (the logging delay; negative when samples are logged late).
     pub logging_delay: f64,
     /// m/s² per g.
     pub gravity: f64,
@@ -100,9 +100,9 @@ impl RawImuConversion {
 pub struct ImuRate {
     /// GPS time of the sample.
     pub time: GpsTime,
-    /// Angular rate [rad/s], vehicle frame.
+    /// Angular rate \[rad/s\], vehicle frame.
     pub angular_rate: Vector3<f64>,
-    /// Specific force [m/s²], vehicle frame.
+    /// Specific force \[m/s²\], vehicle frame.
     pub specific_force: Vector3<f64>,
 }
 
@@ -111,13 +111,13 @@ pub struct ImuRate {
 pub struct CounterClock {
     /// GPS time of the first kept sample (before the logging delay).
     pub start: GpsTime,
-    /// Counter of the first kept sample [ms, unwrapped].
+    /// Counter of the first kept sample \[ms, unwrapped\].
     pub first_counter: u64,
-    /// Counter of the last kept sample [ms, unwrapped].
+    /// Counter of the last kept sample \[ms, unwrapped\].
     pub last_counter: u64,
     /// Seconds of GPS time per second of counter.
     pub scale: f64,
-    /// Logging delay added to every time [s].
+    /// Logging delay added to every time \[s\].
     pub delay: f64,
     /// Number of kept rows.
     pub rows: u64,

@@ -1,5 +1,5 @@
 //! Raw IMU log as recorded for drive_0708: comma separated, no header, one sample per line,
-//! `ax,ay,az,gx,gy,gz,counter` — specific force [g], angular rate [deg/s] in the sensor
+//! `ax,ay,az,gx,gy,gz,counter` — specific force \[g\], angular rate \[deg/s\] in the sensor
 //! frame, and the sensor's free-running millisecond counter.
 //!
 //! The counter is unwrapped: a drop by more than half the counter modulus is a wrap (the
@@ -18,9 +18,9 @@ use super::text::{Fields, Lines};
 pub struct RawImuRow {
     /// 1-based line number in the file.
     pub line: u64,
-    /// Specific force [g], sensor frame.
+    /// Specific force \[g\], sensor frame.
     pub accel_g: Vector3<f64>,
-    /// Angular rate [deg/s], sensor frame.
+    /// Angular rate \[deg/s\], sensor frame.
     pub gyro_deg_s: Vector3<f64>,
     /// Millisecond counter, unwrapped (monotone).
     pub counter_ms: u64,

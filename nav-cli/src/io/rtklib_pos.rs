@@ -2,7 +2,7 @@
 //!
 //! Header lines start with `%`; the last one names the columns, e.g.
 //! `%  GPST  latitude(deg) longitude(deg) height(m) Q ns sdn(m) sde(m) sdu(m) sdne(m) sdeu(m)
-//! sdun(m) age(s) ratio [vn(m/s) ve(m/s) vu(m/s) sdvn sdve sdvu sdvne sdveu sdvun]`.
+//! sdun(m) age(s) ratio \[vn(m/s) ve(m/s) vu(m/s) sdvn sdve sdvu sdvne sdveu sdvun\]`.
 //! Time is either `yyyy/mm/dd hh:mm:ss.sss` or `week tow`, in GPST or UTC (named in the
 //! header; UTC is converted with GPS − UTC = 18 s). Velocities are north/east/**up** in the
 //! file. `sdne`, `sdeu`, `sdun` are signed square roots of the covariances, as RTKLIB writes
@@ -22,16 +22,16 @@ pub const Q_FIX: u8 = 1;
 /// Velocity columns of a `.pos` file.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PosVelocity {
-    /// Velocity north, east, up [m/s], as in the file.
+    /// Velocity north, east, up \[m/s\], as in the file.
     pub velocity_neu: Vector3<f64>,
-    /// Standard deviations north, east, up [m/s].
+    /// Standard deviations north, east, up \[m/s\].
     pub std_neu: Vector3<f64>,
-    /// Signed square roots of the covariances ne, eu, un [m/s].
+    /// Signed square roots of the covariances ne, eu, un \[m/s\].
     pub cov_root_ne_eu_un: Vector3<f64>,
 }
 
 impl PosVelocity {
-    /// Velocity north, east, down [m/s].
+    /// Velocity north, east, down \[m/s\].
     pub fn velocity_ned(&self) -> Vector3<f64> {
         Vector3::new(
             self.velocity_neu.x,
@@ -46,21 +46,21 @@ impl PosVelocity {
 pub struct PosRecord {
     /// GPS time of the epoch.
     pub time: GpsTime,
-    /// Geodetic latitude [deg].
+    /// Geodetic latitude \[deg\].
     pub latitude_deg: f64,
-    /// Longitude [deg].
+    /// Longitude \[deg\].
     pub longitude_deg: f64,
-    /// Ellipsoidal height [m].
+    /// Ellipsoidal height \[m\].
     pub height: f64,
     /// Quality flag Q (1 = fix).
     pub quality: u8,
     /// Number of satellites.
     pub satellites: u32,
-    /// Position standard deviations north, east, up [m].
+    /// Position standard deviations north, east, up \[m\].
     pub std_neu: Vector3<f64>,
-    /// Signed square roots of the position covariances ne, eu, un [m].
+    /// Signed square roots of the position covariances ne, eu, un \[m\].
     pub cov_root_ne_eu_un: Vector3<f64>,
-    /// Age of differential corrections [s].
+    /// Age of differential corrections \[s\].
     pub age: f64,
     /// Ambiguity ratio test value.
     pub ratio: f64,

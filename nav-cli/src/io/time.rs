@@ -12,7 +12,7 @@ pub const SECONDS_PER_WEEK: f64 = 604_800.0;
 /// Unix time of the GPS epoch 1980-01-06 00:00:00 (UTC = GPST at that instant).
 pub const GPS_EPOCH_UNIX: i64 = 315_964_800;
 
-/// GPS − UTC [s] from 2017-01-01 until the next leap second (none announced as of 2025).
+/// GPS − UTC \[s\] from 2017-01-01 until the next leap second (none announced as of 2025).
 pub const GPS_MINUS_UTC_SINCE_2017: i64 = 18;
 
 /// Unix time of 2017-01-01 00:00:00 UTC, when GPS − UTC became 18 s.
