@@ -26,7 +26,7 @@ pub struct Args {
     #[arg(long)]
     pub json: bool,
     /// Antenna lever arm in the vehicle frame, forward,right,down \[m\].
-    #[arg(long, value_delimiter = ',', num_args = 3, default_values_t = [0.0, -0.05, 0.0], allow_hyphen_values = true)]
+    #[arg(long, value_delimiter = ',', default_values_t = [0.0, -0.05, 0.0], allow_hyphen_values = true)]
     pub lever_arm: Vec<f64>,
     /// Seconds after the first reference epoch left out of the all-epoch figures.
     #[arg(long, default_value_t = 100.0)]
@@ -57,7 +57,12 @@ pub fn evaluate_files(args: &Args) -> Result<Evaluation, EvaluationError> {
         .transpose()?;
     let lever = match args.lever_arm.as_slice() {
         [x, y, z] => Vector3::new(*x, *y, *z),
-        _ => EvaluationConfig::default().lever_arm,
+        other => {
+            return Err(EvaluationError::BadArgument(format!(
+                "--lever-arm needs 3 comma-separated values, got {}",
+                other.len()
+            )));
+        }
     };
     let config = EvaluationConfig {
         lever_arm: lever,

@@ -58,6 +58,9 @@ pub enum EvaluationError {
         /// Last solution time \[s of week\].
         last: f64,
     },
+    /// A command-line argument is invalid.
+    #[error("{0}")]
+    BadArgument(String),
     /// The solution has fewer than two epochs.
     #[error("the solution has fewer than two epochs")]
     TooShort,
