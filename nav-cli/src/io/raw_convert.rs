@@ -34,8 +34,9 @@ use super::time::GpsTime;
 /// Standard gravity, the unit "g" of the accelerometer \[m/s²\].
 pub const STANDARD_GRAVITY: f64 = 9.806_65;
 
-/// The DCM of z-y-x Euler angles, `R_z(yaw) R_y(pitch) R_x(roll)` (Titterton & Weston §3.6.3.1;
-/// Groves eq. 2.22). For the attitude of a body it is `C_b^n`.
+/// The DCM of z-y-x Euler angles, `R_z(yaw) R_y(pitch) R_x(roll)` (the
+/// z-y-x convention of KF-GINS; Titterton & Weston, *Strapdown Inertial Navigation
+/// Technology*, ch. 3). For the attitude of a body it is `C_b^n`.
 pub fn euler_zyx_dcm(roll: f64, pitch: f64, yaw: f64) -> Matrix3<f64> {
     let (sr, cr) = roll.sin_cos();
     let (sp, cp) = pitch.sin_cos();
