@@ -206,3 +206,46 @@ fn gzip_solution_reads_like_plain() {
         .collect();
     assert_eq!(a, b);
 }
+
+#[test]
+fn gnss_round_trip_is_exact_with_and_without_velocity() {
+    use nav_cli::io::kfgins_gnss::{GnssFix, GnssVelocity, KfGinsGnssReader, KfGinsGnssWriter};
+    let source = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../data/drive_0708/kf-gins-format/gnss_kfgins_outage.txt"
+    );
+    for with_velocity in [false, true] {
+        let path = dir().join(format!("gnss_{with_velocity}.txt"));
+        let mut w = KfGinsGnssWriter::create(&path).unwrap();
+        let mut written: Vec<GnssFix> = Vec::new();
+        for g in KfGinsGnssReader::open(source).unwrap().take(300) {
+            let mut g = g.unwrap();
+            if with_velocity {
+                g.velocity = Some(GnssVelocity {
+                    velocity_ned: Vector3::new(g.time.sin(), 0.1, -0.2),
+                    std_ned: Vector3::new(0.05, 0.05, 0.1),
+                });
+            }
+            w.write(&g).unwrap();
+            written.push(g);
+        }
+        // Mixing the 7- and 13-column layouts is refused.
+        let mut mixed = *written.last().unwrap();
+        mixed.time += 1.0;
+        mixed.velocity = if with_velocity {
+            None
+        } else {
+            written[0].velocity.or(Some(GnssVelocity {
+                velocity_ned: Vector3::zeros(),
+                std_ned: Vector3::zeros(),
+            }))
+        };
+        assert!(w.write(&mixed).is_err());
+        w.finish().unwrap();
+        let read: Vec<GnssFix> = KfGinsGnssReader::open(&path)
+            .unwrap()
+            .map(Result::unwrap)
+            .collect();
+        assert_eq!(read, written);
+    }
+}

@@ -4,12 +4,13 @@
 //! Seconds of GPS week; latitude and longitude in degrees; ellipsoidal height \[m\]; standard
 //! deviations \[m\] and \[m/s\]; velocity north/east/down \[m/s\].
 
+use std::io::Write;
 use std::path::{Path, PathBuf};
 
 use nalgebra::Vector3;
 
-use super::IoError;
-use super::text::{Fields, Lines, check_time};
+use super::text::{Fields, Lines, check_time, finite};
+use super::{AtomicFile, IoError};
 
 /// GNSS velocity and its standard deviation, north/east/down.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -140,5 +141,74 @@ impl Iterator for KfGinsGnssReader {
             Err(_) => self.failed = true,
         }
         Some(result)
+    }
+}
+
+/// Streaming writer of a KF-GINS GNSS file (7 columns, or 13 when the fixes carry velocity;
+/// all fixes of one file must agree). The file appears only after [`finish`](Self::finish).
+pub struct KfGinsGnssWriter {
+    file: AtomicFile,
+    previous: Option<f64>,
+    with_velocity: Option<bool>,
+    records: u64,
+}
+
+impl KfGinsGnssWriter {
+    /// Starts writing `path` (through a temporary file).
+    pub fn create(path: impl AsRef<Path>) -> Result<Self, IoError> {
+        Ok(Self {
+            file: AtomicFile::create(path)?,
+            previous: None,
+            with_velocity: None,
+            records: 0,
+        })
+    }
+
+    /// Appends one fix: times must strictly increase and every value be finite.
+    pub fn write(&mut self, g: &GnssFix) -> Result<(), IoError> {
+        let path = self.file.target().to_path_buf();
+        let record = self.records + 1;
+        let bad = |problem: String| IoError::BadRecord {
+            path: path.clone(),
+            record,
+            problem,
+        };
+        let mut v = vec![
+            g.time,
+            g.latitude_deg,
+            g.longitude_deg,
+            g.height,
+            g.std_ned.x,
+            g.std_ned.y,
+            g.std_ned.z,
+        ];
+        if let Some(vel) = &g.velocity {
+            v.extend(vel.velocity_ned.iter().chain(vel.std_ned.iter()));
+        }
+        for (x, name) in v.iter().zip(NAMES) {
+            finite(&path, record, name, *x)?;
+        }
+        if *self.with_velocity.get_or_insert(g.velocity.is_some()) != g.velocity.is_some() {
+            return Err(bad("velocity present in some fixes only".into()));
+        }
+        if let Some(p) = self.previous
+            && g.time <= p
+        {
+            return Err(bad(format!("time {} does not follow {}", g.time, p)));
+        }
+        let text: Vec<String> = v.iter().map(|x| x.to_string()).collect();
+        let w = self.file.writer()?;
+        writeln!(w, "{}", text.join(" ")).map_err(|source| IoError::Write {
+            path: path.clone(),
+            source,
+        })?;
+        self.previous = Some(g.time);
+        self.records = record;
+        Ok(())
+    }
+
+    /// Flushes and moves the file to its final name.
+    pub fn finish(self) -> Result<PathBuf, IoError> {
+        self.file.commit()
     }
 }
