@@ -60,12 +60,6 @@ pub enum CliError {
         /// Why it is invalid.
         reason: String,
     },
-    /// The selected filter is not part of this build.
-    #[error("filter `{name}` is not available in this build")]
-    FilterUnavailable {
-        /// The filter's command-line name.
-        name: &'static str,
-    },
     /// A filter could not be constructed from the initial belief.
     #[error("cannot start the {filter} filter")]
     FilterStart {

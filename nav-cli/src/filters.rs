@@ -8,7 +8,8 @@
 
 use crate::error::CliError;
 use clap::ValueEnum;
-use estimation_core::filter::{CovarianceForm, Filter, Gate, Kalman, UpdateReport};
+use estimation_core::filter::{CovarianceForm, Filter, Gate, Joseph, Kalman, Sequential, UpdateReport};
+use estimation_core::ud::Ud;
 use estimation_core::{EstimationError, Real};
 use nalgebra::{DMatrix, DVector, Dyn};
 
@@ -109,8 +110,7 @@ impl<T: Real, F: Filter<T, Dyn>> RuntimeFilter<T> for F {
 
 /// Builds the filter `choice` with initial belief `N(x0, P0)`.
 ///
-/// Fails with [`CliError::FilterUnavailable`] for a name this build does not implement and
-/// with [`CliError::FilterStart`] when the filter rejects the initial belief.
+/// Fails with [`CliError::FilterStart`] when the filter rejects the initial belief.
 pub fn build<T: Real>(
     choice: FilterChoice,
     x0: DVector<T>,
@@ -125,15 +125,7 @@ pub fn build<T: Real>(
         FilterChoice::Conventional => Box::new(kalman(CovarianceForm::Conventional)?),
         FilterChoice::Joseph => Box::new(kalman(CovarianceForm::Joseph)?),
         FilterChoice::Devries => Box::new(kalman(CovarianceForm::DeVries)?),
-        // wiring in: `Box::new(Sequential::new(x0, p0).map_err(start)?)`
-        FilterChoice::Sequential => return Err(unavailable(choice)),
-        // wiring in: `Box::new(Ud::new(x0, p0).map_err(start)?)`
-        FilterChoice::Ud => return Err(unavailable(choice)),
+        FilterChoice::Sequential => Box::new(Sequential::new(x0, p0, Joseph).map_err(start)?),
+        FilterChoice::Ud => Box::new(Ud::new(x0, p0).map_err(start)?),
     })
-}
-
-fn unavailable(choice: FilterChoice) -> CliError {
-    CliError::FilterUnavailable {
-        name: choice.name(),
-    }
 }

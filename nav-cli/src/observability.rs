@@ -5,7 +5,7 @@
 //! matrix, nested arrays, row major), `H` (`m × n`), optional `P0` (`n × n`, for
 //! `--scale prior`) and optional `states` (the `n` state names; `x1 … xn` otherwise).
 
-use clap::{Args, ValueEnum};
+use clap::ValueEnum;
 use estimation_core::observability::{Analyzer, ObservabilityReport, StateScaling, Tolerance};
 use estimation_core::{EstimationError, StateLayout};
 use nalgebra::DMatrix;
@@ -14,7 +14,7 @@ use serde_json::{Value, json};
 use std::path::PathBuf;
 
 /// Options of `nav observability`.
-#[derive(Debug, Clone, Args)]
+#[derive(Debug, Clone, clap::Args)]
 pub struct Args {
     /// Linear problem file (`nav lkf` JSON: keys `F`, `H`, optional `P0`, `states`).
     pub problem: PathBuf,

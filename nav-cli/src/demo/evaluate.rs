@@ -47,13 +47,7 @@ fn nees(e: &DVector<f64>, p: &DMatrix<f64>) -> Option<f64> {
 }
 
 /// Runs `scenario` through filter `choice` in precision `T`.
-///
-/// Returns `Ok(None)` when the filter is not available in this build, so that the demo
-/// covers whichever filters [`build`] knows.
-pub fn evaluate<T: Real>(
-    scenario: &Scenario,
-    choice: FilterChoice,
-) -> Result<Option<Outcome>, CliError> {
+pub fn evaluate<T: Real>(scenario: &Scenario, choice: FilterChoice) -> Result<Outcome, CliError> {
     let f = narrow::<T>(&scenario.f);
     let q = narrow::<T>(&scenario.q);
     let updates: Vec<_> = scenario
@@ -68,11 +62,7 @@ pub fn evaluate<T: Real>(
     'runs: for (run_index, run) in scenario.runs.iter().enumerate() {
         let x0 = narrow_vector::<T>(&scenario.x0);
         let p0 = narrow::<T>(&scenario.p0);
-        let mut filter = match build::<T>(choice, x0, p0) {
-            Ok(filter) => filter,
-            Err(CliError::FilterUnavailable { .. }) => return Ok(None),
-            Err(e) => return Err(e),
-        };
+        let mut filter = build::<T>(choice, x0, p0)?;
         for (k, (truth, zs)) in run.truth.iter().zip(&run.z).enumerate() {
             let zs: Vec<DVector<T>> = zs.iter().map(narrow_vector::<T>).collect();
             let start = Instant::now();
@@ -106,7 +96,7 @@ pub fn evaluate<T: Real>(
         }
     }
     let steps = count.max(1) as f64;
-    Ok(Some(Outcome {
+    Ok(Outcome {
         steps: count,
         rms_error: (sq_error / steps).sqrt(),
         mean_nees: nees_sum.map(|s| s / steps),
@@ -114,5 +104,5 @@ pub fn evaluate<T: Real>(
         symmetry_error,
         time_per_step: elapsed / (count + usize::from(failure.is_some())).max(1) as u32,
         failure,
-    }))
+    })
 }

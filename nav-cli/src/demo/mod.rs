@@ -40,15 +40,14 @@ fn rows<T: Real>(seed: u64) -> Result<Vec<Row>, CliError> {
     let mut rows = Vec::new();
     for (problem_index, scenario) in scenarios::<T>(seed).into_iter().enumerate() {
         for &choice in FilterChoice::all() {
-            if let Some(outcome) = evaluate::<T>(&scenario, choice)? {
-                rows.push(Row {
-                    problem_index,
-                    problem: scenario.name.clone(),
-                    filter: choice.name(),
-                    precision: T::NAME,
-                    outcome,
-                });
-            }
+            let outcome = evaluate::<T>(&scenario, choice)?;
+            rows.push(Row {
+                problem_index,
+                problem: scenario.name.clone(),
+                filter: choice.name(),
+                precision: T::NAME,
+                outcome,
+            });
         }
     }
     Ok(rows)
@@ -65,13 +64,8 @@ pub fn run(args: Args) -> Result<(), CliError> {
     }
     // problem-major order: each problem's rows together, f64 then f32
     all.sort_by_key(|r| r.problem_index);
-    let unavailable: Vec<_> = FilterChoice::all()
-        .iter()
-        .filter(|c| !all.iter().any(|r| r.filter == c.name()))
-        .map(|c| c.name())
-        .collect();
     let mut out = std::io::stdout().lock();
-    table::print(&mut out, &all, &unavailable).map_err(|source| CliError::Write {
+    table::print(&mut out, &all).map_err(|source| CliError::Write {
         target: "standard output".to_string(),
         source,
     })

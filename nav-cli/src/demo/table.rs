@@ -45,8 +45,8 @@ fn line(out: &mut impl Write, cells: &[String]) -> std::io::Result<()> {
     writeln!(out, "{}", text.trim_end())
 }
 
-/// Prints the table, its legend, and the filters not in this build.
-pub fn print(out: &mut impl Write, rows: &[Row], unavailable: &[&str]) -> std::io::Result<()> {
+/// Prints the table and its legend.
+pub fn print(out: &mut impl Write, rows: &[Row]) -> std::io::Result<()> {
     line(out, &HEADER.map(str::to_string))?;
     let mut previous = None;
     for row in rows {
@@ -88,8 +88,5 @@ pub fn print(out: &mut impl Write, rows: &[Row], unavailable: &[&str]) -> std::i
         out,
         "min eig(P), max|P-P'|: worst over all steps; us/step: one prediction and its updates."
     )?;
-    if !unavailable.is_empty() {
-        writeln!(out, "not in this build: {}", unavailable.join(", "))?;
-    }
     Ok(())
 }
