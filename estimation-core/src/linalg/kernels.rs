@@ -82,9 +82,12 @@ fn row_block<T: Real, const W: usize>(
         block::<T, W, COL_BLOCK>(out, a, rows, inner, i0, j0, coef);
         j0 += COL_BLOCK;
     }
-    while j0 < cols {
-        block::<T, W, 1>(out, a, rows, inner, i0, j0, coef);
-        j0 += 1;
+    // the last 1–3 columns in one block, so that they too run independent chains
+    match cols - j0 {
+        3 => block::<T, W, 3>(out, a, rows, inner, i0, j0, coef),
+        2 => block::<T, W, 2>(out, a, rows, inner, i0, j0, coef),
+        1 => block::<T, W, 1>(out, a, rows, inner, i0, j0, coef),
+        _ => {}
     }
 }
 
