@@ -19,6 +19,8 @@ import sys
 SIZES = [(9, 3), (9, 6), (15, 3), (15, 6), (21, 3), (21, 6)]
 FORMS = ["joseph", "devries", "conventional"]
 EIGEN = ["eigen_fixed_llt", "eigen_fixed_inv", "eigen_fixed_lazy"]
+# the clock of the peers' unloaded reference runs (shared/peers/results/run1_table.txt)
+REF_CLOCK_GHZ = 3.51
 
 
 def kf_flops(n, m):
@@ -42,7 +44,8 @@ def read_results(path):
             elif t[0] == "PEAK":
                 peak[t[1]] = (float(t[2]), float(t[3]))
             elif t[0] == "RESULT":
-                res[(t[1], int(t[2]), int(t[3]))] = float(t[4])
+                # (wall median, thread-CPU median); filterpy's second is process CPU
+                res[(t[1], int(t[2]), int(t[3]))] = (float(t[4]), float(t[7]))
     return res, peak, comments
 
 
@@ -69,24 +72,33 @@ def main(out, crit):
     if "fma512_gflops" in peak:
         print(f"# measured 512-bit FMA throughput: median {peak['fma512_gflops'][0]:.1f}, "
               f"max {peak['fma512_gflops'][1]:.1f} GFLOP/s")
-    hdr = (f"{'n':>3}{'m':>3}{'ours ns':>10}{'llt ns':>9}{'inv ns':>9}{'lazy ns':>9}"
-           f"{'best eigen/ours':>17}{'filterpy':>10}{'limit ns':>10}{'ours/limit':>12}")
+    ref_gf = 32.0 * REF_CLOCK_GHZ
+    hdr = (f"{'n':>3}{'m':>3}{'ours cpu':>10}{'llt cpu':>9}{'inv cpu':>9}{'lazy cpu':>9}"
+           f"{'eigen/ours':>12}{'llt wall':>10}{'filterpy':>10}{'limit ns':>10}"
+           f"{'ours/limit':>12}{'@3.51GHz':>10}")
     print()
-    print("ours = Kalman<f64, Const<N>, Joseph>, median ns per predict + update;")
-    print("eigen_fixed_* = the peers' Eigen fixed-size C++ (g++ -O3 -march=native), median")
+    print("ours = Kalman<f64, Const<N>, Joseph>: criterion median of thread CPU time per")
+    print("predict + update; eigen_fixed_* (llt/inv/lazy) = the peers' Eigen fixed-size C++")
+    print("(g++ -O3 -march=native), median thread CPU time (their cpu column); eigen/ours =")
+    print("fastest Eigen variant / ours; 'llt wall' = Eigen llt wall-clock median; limit =")
+    print("kf_flops / (32 flop/cycle x measured clock); '@3.51GHz' = ours / limit at the")
+    print("peers' unloaded clock (results/run1_table.txt), the stricter figure.")
     print(hdr)
     print("-" * len(hdr))
     for n, m in SIZES:
         o = ours(crit, "joseph", n, m)
         es = [eigen.get((e, n, m)) for e in EIGEN]
-        known = [e for e in es if e is not None]
+        cpus = [e[1] for e in es if e is not None]
         lim = kf_flops(n, m) / peak_gf
+        lim_ref = kf_flops(n, m) / ref_gf
         fp = py.get(("filterpy_kf", n, m))
-        cell = lambda v: f"{v:>9.0f}" if v is not None else f"{'-':>9}"
-        ratio = (f"{min(known) / o:>16.2f}x" if (o and known) else f"{'-':>17}")
-        print(f"{n:>3}{m:>3}{(f'{o:.0f}' if o else '-'):>10}{cell(es[0])}{cell(es[1])}{cell(es[2])}"
-              f"{ratio}{(f'{fp:.0f}' if fp else '-'):>10}{lim:>10.0f}"
-              f"{(f'{o / lim:.2f}x' if o else '-'):>12}")
+        cell = lambda v, w=9: f"{v:>{w}.0f}" if v is not None else f"{'-':>{w}}"
+        ratio = (f"{min(cpus) / o:>11.2f}x" if (o and cpus) else f"{'-':>12}")
+        print(f"{n:>3}{m:>3}{cell(o, 10)}"
+              + "".join(cell(e[1] if e else None) for e in es)
+              + ratio + cell(es[0][0] if es[0] else None, 10) + cell(fp[0] if fp else None, 10)
+              + f"{lim:>10.0f}"
+              + (f"{o / lim:>11.2f}x{o / lim_ref:>9.2f}x" if o else ""))
     print()
     print("all three update forms (ours, median ns per step):")
     hdr2 = f"{'n':>3}{'m':>3}" + "".join(f"{f:>14}" for f in FORMS)

@@ -149,6 +149,7 @@ pub fn gemm_nn_acc<T: Real>(out: &mut [T], a: &[T], b: &[T], r: usize, k: usize,
 /// With `s = −1` this is the rank-`k` downdate `c0 − a bᵀ`; with `c0 = 0, s = 1` the
 /// product `a bᵀ`.
 #[inline(always)]
+#[allow(clippy::too_many_arguments)] // a BLAS-style signature: operands, scale and sizes
 pub fn gemm_nt_acc<T: Real>(
     out: &mut [T],
     c0: Option<&[T]>,
