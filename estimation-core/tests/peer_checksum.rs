@@ -96,3 +96,72 @@ fn static_filters_reproduce_peer_checksums_for_every_form() {
     static_case!(21, 3);
     static_case!(21, 6);
 }
+
+/// The fast kernels compute the textbook formulas: `Φ P Φᵀ + Q` for the prediction, and for a
+/// deliberately suboptimal gain, `(I − KH) P (I − KH)ᵀ + K R Kᵀ` (Joseph and De Vries, both
+/// valid for any gain) and `(I − KH) P` (conventional), on the static and the dynamic path.
+#[test]
+fn kernels_match_textbook_formulas_for_an_arbitrary_gain() {
+    use nalgebra::{DMatrix, DVector};
+    let p15 = peer_problem(15, 6);
+    let (phi, q, h, r) = (&p15.phi, &p15.q, &p15.h, &p15.r);
+    // a covariance from a short run
+    let mut kf = Kalman::new(DVector::zeros(15), DMatrix::identity(15, 15), Joseph).unwrap();
+    for k in 0..5 {
+        let x_pred = phi * kf.state();
+        kf.propagate(x_pred, phi, q).unwrap();
+        let nu = &p15.z[k] - h * kf.state();
+        kf.correct(&nu, h, r, Gate::None).unwrap();
+    }
+    let p0 = kf.covariance();
+    let x_pred = phi * kf.state();
+    kf.propagate(x_pred, phi, q).unwrap();
+    let textbook_pred = phi * &p0 * phi.transpose() + q;
+    let scale = textbook_pred.amax();
+    assert!((kf.covariance_ref() - &textbook_pred).amax() < 1e-14 * scale);
+    assert_eq!(kf.covariance_ref(), &kf.covariance_ref().transpose());
+
+    let p = kf.covariance();
+    let s = h * &p * h.transpose() + r;
+    let k_opt = &p * h.transpose() * s.try_inverse().unwrap();
+    // suboptimal: scaled and perturbed
+    let k = &k_opt * 0.7 + DMatrix::from_fn(15, 6, |i, j| 1e-3 * ((i * 7 + j * 3) % 5) as f64);
+    let i_kh = DMatrix::identity(15, 15) - &k * h;
+    let joseph = &i_kh * &p * i_kh.transpose() + &k * r * k.transpose();
+    let conventional = &i_kh * &p;
+    let nu = DVector::from_element(6, 0.1);
+    let tol = 1e-13 * p.amax();
+
+    let mut a = Kalman::new(kf.state().clone(), p.clone(), Joseph).unwrap();
+    let pa = a.correct_with_gain(&nu, h, r, &k).unwrap();
+    assert!(
+        (&pa - &joseph).amax() < tol,
+        "Joseph {}",
+        (&pa - &joseph).amax()
+    );
+
+    let mut b = Kalman::new(kf.state().clone(), p.clone(), DeVries).unwrap();
+    let pb = b.correct_with_gain(&nu, h, r, &k).unwrap();
+    assert!(
+        (&pb - &joseph).amax() < tol,
+        "De Vries {}",
+        (&pb - &joseph).amax()
+    );
+    assert_eq!(pb, pb.transpose(), "De Vries is symmetric by construction");
+
+    let mut c = Kalman::new(kf.state().clone(), p.clone(), Conventional).unwrap();
+    let pc = c.correct_with_gain(&nu, h, r, &k).unwrap();
+    assert!((&pc - &conventional).amax() < tol);
+    // and with this gain the conventional form is wrong, as it should be
+    assert!((&pc - &joseph).amax() > 1e3 * tol);
+
+    // the static path computes the same numbers as the dynamic one
+    let s15 = peer_problem_static::<15, 6>();
+    let ps = nalgebra::SMatrix::<f64, 15, 15>::from_column_slice(p.as_slice());
+    let ks = nalgebra::SMatrix::<f64, 15, 6>::from_column_slice(k.as_slice());
+    let mut d = Kalman::new(nalgebra::SVector::<f64, 15>::zeros(), ps, Joseph).unwrap();
+    let pd = d
+        .correct_with_gain(&nalgebra::SVector::<f64, 6>::zeros(), &s15.h, &s15.r, &ks)
+        .unwrap();
+    assert!((DMatrix::from_column_slice(15, 15, pd.as_slice()) - &joseph).amax() < tol);
+}
