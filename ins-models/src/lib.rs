@@ -4,4 +4,13 @@
 //! the psi-angle error-state models, written once, generic over the scalar.
 #![warn(missing_docs)]
 
+pub mod attitude;
 pub mod earth;
+pub mod error;
+pub mod frames;
+pub mod imu_errors;
+pub mod mechanization;
+pub mod simulator;
+pub mod transport_rate;
+
+pub use error::InsError;

@@ -1,0 +1,205 @@
+//! Inverse mechanization closes the loop: a perfect IMU through the mechanization
+//! reproduces the truth; instrument errors give the textbook error growth.
+
+use super::*;
+use crate::imu_errors::{ImuErrorModel, ImuGrade};
+use crate::mechanization::{Strapdown, VerticalChannel};
+use crate::transport_rate::Azimuth;
+
+fn manoeuvres() -> Vec<Segment> {
+    vec![
+        Segment::Static { duration_s: 30.0 },
+        Segment::Accelerate {
+            duration_s: 20.0,
+            speed_change_m_s: 80.0,
+        },
+        Segment::Climb {
+            duration_s: 10.0,
+            flight_path_change_deg: 8.0,
+        },
+        Segment::Cruise { duration_s: 30.0 },
+        Segment::Climb {
+            duration_s: 10.0,
+            flight_path_change_deg: -8.0,
+        },
+        Segment::Turn {
+            duration_s: 40.0,
+            heading_change_deg: 270.0,
+        },
+        Segment::Cruise { duration_s: 20.0 },
+        Segment::Turn {
+            duration_s: 20.0,
+            heading_change_deg: -120.0,
+        },
+        Segment::Accelerate {
+            duration_s: 20.0,
+            speed_change_m_s: -80.0,
+        },
+        Segment::Static { duration_s: 20.0 },
+    ]
+}
+
+fn initial(lat_deg: f64) -> InitialState {
+    InitialState {
+        lat_deg,
+        lon_deg: 114.3,
+        height_m: 20.0,
+        speed_m_s: 0.0,
+        heading_deg: 30.0,
+        flight_path_deg: 0.0,
+    }
+}
+
+/// Runs a perfect IMU through the mechanization; returns the worst (position, velocity,
+/// attitude) error along the run.
+fn perfect_run(
+    traj: Trajectory,
+    rate_hz: f64,
+    substeps: usize,
+    mode: Azimuth,
+    alpha0: f64,
+) -> (f64, f64, f64) {
+    let mut sim = ImuSimulator::new(traj, 1.0 / rate_hz, substeps).unwrap();
+    let t0 = sim.truth();
+    let mut ins = Strapdown::new(t0.nav_state(alpha0), mode)
+        .with_vertical_channel(VerticalChannel::Undamped);
+    let (mut dp, mut dv, mut da) = (0.0f64, 0.0f64, 0.0f64);
+    for _ in 0..sim.len() {
+        let (imu, truth) = sim.advance();
+        ins.step(&imu, None).unwrap();
+        let t = truth.nav_state(0.0);
+        dp = dp.max(ins.state.position_error_enu(&t).norm());
+        dv = dv.max((ins.state.v_enu() - t.v_enu()).norm());
+        da = da.max(ins.state.attitude_error_enu(&t).norm());
+    }
+    (dp, dv, da)
+}
+
+#[test]
+fn perfect_imu_reproduces_a_manoeuvring_truth_in_every_azimuth_mode() {
+    for (mode, alpha) in [
+        (Azimuth::Geographic, 0.0),
+        (Azimuth::WanderAzimuth, 0.5),
+        (Azimuth::FreeAzimuth, -1.0),
+    ] {
+        let traj = Trajectory::new(initial(45.0), &manoeuvres()).unwrap();
+        let (dp, dv, da) = perfect_run(traj, 100.0, 4, mode, alpha);
+        println!("{mode:?} 100 Hz, 220 s of manoeuvres: {dp:.2e} m, {dv:.2e} m/s, {da:.2e} rad");
+        assert!(dp < 1e-3 && dv < 1e-5 && da < 1e-8, "{mode:?}: {dp} {dv} {da}");
+    }
+}
+
+/// The book's drift figure, fast version: an hour at 10 Hz alternating manoeuvres and
+/// cruise. The 200 Hz hour is the ignored test below.
+#[test]
+fn perfect_imu_one_hour_drift_10_hz() {
+    let mut segs = manoeuvres();
+    segs.push(Segment::Accelerate {
+        duration_s: 20.0,
+        speed_change_m_s: 100.0,
+    });
+    for _ in 0..10 {
+        segs.push(Segment::Turn {
+            duration_s: 60.0,
+            heading_change_deg: 90.0,
+        });
+        segs.push(Segment::Cruise { duration_s: 278.0 });
+    }
+    let traj = Trajectory::new(initial(45.0), &segs).unwrap();
+    assert!((traj.duration() - 3600.0).abs() < 1.0, "{}", traj.duration());
+    let (dp, dv, da) = perfect_run(traj, 10.0, 4, Azimuth::WanderAzimuth, 0.0);
+    println!("1 h at 10 Hz, perfect IMU: max position {dp:.3e} m, velocity {dv:.3e} m/s, attitude {da:.3e} rad");
+    assert!(dp < 0.05 && dv < 1e-4 && da < 1e-7, "{dp} {dv} {da}");
+}
+
+#[test]
+#[ignore = "200 Hz hour: about a minute in the test profile; the 10 Hz hour runs by default"]
+fn perfect_imu_one_hour_drift_200_hz() {
+    let mut segs = manoeuvres();
+    segs.push(Segment::Accelerate {
+        duration_s: 20.0,
+        speed_change_m_s: 100.0,
+    });
+    for _ in 0..10 {
+        segs.push(Segment::Turn {
+            duration_s: 60.0,
+            heading_change_deg: 90.0,
+        });
+        segs.push(Segment::Cruise { duration_s: 278.0 });
+    }
+    let traj = Trajectory::new(initial(45.0), &segs).unwrap();
+    let (dp, dv, da) = perfect_run(traj, 200.0, 2, Azimuth::WanderAzimuth, 0.0);
+    println!("1 h at 200 Hz, perfect IMU: max position {dp:.3e} m, velocity {dv:.3e} m/s, attitude {da:.3e} rad");
+    assert!(dp < 0.01 && dv < 1e-5 && da < 1e-8, "{dp} {dv} {da}");
+}
+
+#[test]
+fn static_truth_has_the_expected_ideal_imu() {
+    let traj = Trajectory::new(initial(45.0), &[Segment::Static { duration_s: 1.0 }]).unwrap();
+    let mut sim = ImuSimulator::new(traj, 0.01, 2).unwrap();
+    let (imu, truth) = sim.advance();
+    // at rest: |ω| = Ω_e, |f| = γ
+    let w = imu.dtheta.norm() / 0.01;
+    let f = imu.dv.norm() / 0.01;
+    assert!((w - crate::earth::EARTH_RATE).abs() < 1e-15);
+    let g = crate::earth::normal_gravity(truth.lat, truth.h);
+    assert!((f - g).abs() < 1e-12);
+    // level, heading 30°: specific force along body −z (up)
+    assert!((imu.dv[2] / 0.01 + g).abs() < 1e-12);
+}
+
+#[test]
+fn scenario_toml_example_parses_and_runs() {
+    let text = include_str!("../../../examples/scenarios/tactical_flight.toml");
+    let mut sc = Scenario::from_toml(text).unwrap();
+    assert_eq!(sc.imu.grade, ImuGrade::Tactical);
+    assert_eq!(sc.azimuth, Azimuth::WanderAzimuth);
+    assert!((sc.trajectory().unwrap().duration() - 600.0).abs() < 1e-9);
+    // a cheap run: 10 Hz
+    sc.imu_rate_hz = 10.0;
+    let a = free_inertial_run(&sc, 3, |_, _, _, _| {}).unwrap();
+    let b = free_inertial_run(&sc, 3, |_, _, _, _| {}).unwrap();
+    assert_eq!(a, b, "seeded runs repeat");
+    let c = free_inertial_run(&sc, 4, |_, _, _, _| {}).unwrap();
+    assert_ne!(a.horizontal_error_m, c.horizontal_error_m);
+    // tactical grade for 10 minutes: hundreds of metres to a few km
+    assert!(a.horizontal_error_m > 10.0 && a.horizontal_error_m < 1e4, "{a:?}");
+    assert!(Scenario::from_toml("name = 3").is_err());
+}
+
+#[test]
+fn monte_carlo_accelerometer_bias_matches_the_schuler_closed_form() {
+    // Only random-constant accelerometer biases σ: stationary, started at the truth.
+    // Horizontal error per axis: b (1 − cos ω_s t)/ω_s² (Titterton & Weston Table 12.1), so
+    // the RMS of the horizontal error norm is √2 σ (1 − cos ω_s t)/ω_s².
+    let sigma = 1e-3;
+    let mut model = ImuErrorModel::default();
+    model.accel.bias.random_constant = sigma;
+    let sc = Scenario {
+        name: "mc".into(),
+        imu_rate_hz: 1.0,
+        substeps: 1,
+        seed: 100,
+        monte_carlo_runs: 40,
+        gps_week: 0,
+        start_seconds_of_week: 0.0,
+        azimuth: Azimuth::WanderAzimuth,
+        vertical_channel: VerticalChannel::third_order_with_time_constant(100.0),
+        initial: initial(0.0),
+        imu: ImuSpec {
+            grade: ImuGrade::Perfect,
+            model: Some(model),
+        },
+        segments: vec![Segment::Static { duration_s: 1800.0 }],
+    };
+    let runs = monte_carlo(&sc).unwrap();
+    let rms = rms_horizontal(&runs);
+    let ws = (crate::earth::normal_gravity(0.0, 20.0)
+        / (crate::earth::SEMI_MAJOR_AXIS + 20.0))
+        .sqrt();
+    let t = 1800.0;
+    let expected = 2f64.sqrt() * sigma * (1.0 - (ws * t).cos()) / (ws * ws);
+    println!("MC accelerometer bias: RMS {rms:.1} m, closed form {expected:.1} m");
+    // 80 degrees of freedom: the RMS is within ±25 % with high probability
+    assert!((rms / expected - 1.0).abs() < 0.25, "{rms} {expected}");
+}
