@@ -60,11 +60,7 @@ pub fn rotation_vector(c: &Matrix3<f64>) -> Vector3<f64> {
     let cos_t = ((c.trace() - 1.0) / 2.0).clamp(-1.0, 1.0);
     let t = cos_t.acos();
     let v = unskew(c);
-    if t < 1e-8 {
-        v
-    } else {
-        v * (t / t.sin())
-    }
+    if t < 1e-8 { v } else { v * (t / t.sin()) }
 }
 
 /// A unit quaternion `q = [w, x, y, z]` (Hamilton product, scalar first) representing the
@@ -327,11 +323,19 @@ mod tests {
         let r = Euler::new(0.05, -0.02, 0.1);
         let h = 1e-6;
         let c0 = e.to_dcm_enu();
-        let c1 = Euler::new(e.roll + r.roll * h, e.pitch + r.pitch * h, e.yaw + r.yaw * h)
-            .to_dcm_enu();
+        let c1 = Euler::new(
+            e.roll + r.roll * h,
+            e.pitch + r.pitch * h,
+            e.yaw + r.yaw * h,
+        )
+        .to_dcm_enu();
         // Ċ_B^L = C_B^L [ω_LB^B ×]
         let w = unskew(&(c0.transpose() * (c1 - c0) / h));
-        assert!((w - e.body_rate(&r)).norm() < 1e-6, "{w} {}", e.body_rate(&r));
+        assert!(
+            (w - e.body_rate(&r)).norm() < 1e-6,
+            "{w} {}",
+            e.body_rate(&r)
+        );
     }
 
     fn angle() -> impl Strategy<Value = f64> {
@@ -386,6 +390,12 @@ mod tests {
         let t = phi.norm();
         let k = skew(&phi);
         let exact = Matrix3::identity() + k * (t.sin() / t) + k * k * ((1.0 - t.cos()) / (t * t));
-        assert!((c - exact).norm() < 1e-16);
+        // the closed form itself loses ~1e-9 relative in 1 − cos t here (cancellation);
+        // its error on the matrix is below 1e-15
+        assert!((c - exact).norm() < 1e-15);
+        // and the two branches meet at the threshold |φ|² = 1e-6
+        let below = Vector3::<f64>::new(1e-3 * (1.0 - 1e-9), 0.0, 0.0);
+        let above = Vector3::<f64>::new(1e-3 * (1.0 + 1e-9), 0.0, 0.0);
+        assert!((rotation_matrix(&below) - rotation_matrix(&above)).norm() < 1e-11);
     }
 }

@@ -166,7 +166,9 @@ impl<From: Frame, To: Frame> Dcm<From, To, f64> {
     }
     /// Largest deviation from orthonormality, `max |CᵀC − I|`.
     pub fn orthonormality_error(&self) -> f64 {
-        (self.m.transpose() * self.m - Matrix3::identity()).abs().max()
+        (self.m.transpose() * self.m - Matrix3::identity())
+            .abs()
+            .max()
     }
 }
 
@@ -256,7 +258,11 @@ mod tests {
         let notes = Matrix3::from_fn(|i, j| u[i].dot(&v[j]));
         let c: Dcm<Enu, LocalLevel> = Dcm::from_bases(&u, &v);
         let x_ambient = Vector3::new(0.3, -1.2, 0.7); // U = ambient here
-        let x_v = Vector3::new(x_ambient.dot(&v[0]), x_ambient.dot(&v[1]), x_ambient.dot(&v[2]));
+        let x_v = Vector3::new(
+            x_ambient.dot(&v[0]),
+            x_ambient.dot(&v[1]),
+            x_ambient.dot(&v[2]),
+        );
         assert!((c.matrix() * x_ambient - x_v).norm() < 1e-15);
         assert!((notes * x_v - x_ambient).norm() < 1e-15);
         assert!((notes - c.matrix().transpose()).norm() < 1e-15);

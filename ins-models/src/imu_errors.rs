@@ -98,26 +98,21 @@ pub enum ImuGrade {
 impl ImuGrade {
     /// The preset error model (random constants given as 1σ).
     pub fn model(self) -> ImuErrorModel {
-        let triad = |bias_rc: f64,
-                     rw: f64,
-                     gm: f64,
-                     tau: f64,
-                     sf: f64,
-                     mis: f64,
-                     noise: f64| TriadErrors {
-            bias: BiasModel {
-                fixed: [0.0; 3],
-                random_constant: bias_rc,
-                random_walk: rw,
-                gauss_markov_sigma: gm,
-                gauss_markov_tau: tau,
-            },
-            scale_factor_fixed: [0.0; 3],
-            scale_factor_sigma: sf,
-            misalignment_fixed: [0.0; 6],
-            misalignment_sigma: mis,
-            noise_density: noise,
-        };
+        let triad =
+            |bias_rc: f64, rw: f64, gm: f64, tau: f64, sf: f64, mis: f64, noise: f64| TriadErrors {
+                bias: BiasModel {
+                    fixed: [0.0; 3],
+                    random_constant: bias_rc,
+                    random_walk: rw,
+                    gauss_markov_sigma: gm,
+                    gauss_markov_tau: tau,
+                },
+                scale_factor_fixed: [0.0; 3],
+                scale_factor_sigma: sf,
+                misalignment_fixed: [0.0; 6],
+                misalignment_sigma: mis,
+                noise_density: noise,
+            };
         match self {
             ImuGrade::Perfect => ImuErrorModel::default(),
             ImuGrade::Navigation => ImuErrorModel {

@@ -23,8 +23,7 @@ use estimation_core::Scalar;
 use nalgebra::{Matrix3, Vector3};
 
 /// How the local-level frame turns about the vertical.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
-#[derive(serde::Serialize, serde::Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Azimuth {
     /// North-slaved (geographic): the L frame is ENU, `α ≡ 0`,
@@ -149,7 +148,11 @@ pub fn wander_first_order<S: Scalar>(
         - (vx / a) * (two * d21 * d22) * e;
     let rho_y = (vx / a) * (one - h / a - e * (one - three * d21 * d21 - d22 * d22))
         + (vy / a) * (two * d21 * d22) * e;
-    Vector3::new(rho_x, rho_y, vertical_transport_rate(azimuth, c_l_e, h, v_l))
+    Vector3::new(
+        rho_x,
+        rho_y,
+        vertical_transport_rate(azimuth, c_l_e, h, v_l),
+    )
 }
 
 /// Exact wander-angle rate `α̇ = ρ_z − ρ_U`, where `ρ_U = v_E tan φ/(R_E + h)` is the
@@ -196,15 +199,16 @@ mod tests {
         // ρ_n = 0 (no east velocity)
         assert_eq!(first[1], 0.0);
         assert_eq!(exact[1], 0.0);
-        // ρ_e = −(5/6378137)(1 + 2e) = −7.891927e-7 rad/s (first order)
+        // ρ_e = −(5/6378137)(1 + 2e) = −7.891847e-7 rad/s (first order)
         let hand = -(5.0 / 6_378_137.0) * (1.0 + 2.0 * FLATTENING);
         assert!((first[0] - hand).abs() < 1e-20);
-        assert!((first[0] + 7.891_927e-7).abs() < 1e-12, "{}", first[0]);
-        // exact: −5/(a(1 − e²)) = −7.892103e-7 rad/s
+        assert!((first[0] + 7.891_847e-7).abs() < 1e-12, "{}", first[0]);
+        // exact: −5/(a(1 − e²)) = −7.892113e-7 rad/s
         assert!((exact[0] + 5.0 / (SEMI_MAJOR_AXIS * (1.0 - ECCENTRICITY_SQUARED))).abs() < 1e-20);
-        assert!((exact[0] + 7.892_103e-7).abs() < 1e-12, "{}", exact[0]);
+        assert!((exact[0] + 7.892_113e-7).abs() < 1e-12, "{}", exact[0]);
         // the spherical value −v/R_e = −7.839e-7 is 0.67 % off
-        assert!(((first[0] - exact[0]) / exact[0]).abs() < 3e-5);
+        // first order vs exact: 3f² = 3.4e-5 relative
+        assert!(((first[0] - exact[0]) / exact[0]).abs() < 3.5e-5);
         // latitude rate (14) is then +7.89e-7 rad/s = 0.163 arcsec/s northward
         assert!(latitude_rate(exact[0]) > 0.0);
     }
@@ -248,7 +252,7 @@ mod tests {
             // first-order forms (16), (17) agree with the exact ones to O(e², h/R e)
             let first = wander_first_order(Azimuth::WanderAzimuth, &c_l_e, h, &v_l);
             let rel = (first - rho_l).xy().norm() / rho_l.xy().norm();
-            assert!(rel < 3e-5, "{alpha}: {rel}");
+            assert!(rel < 5e-5, "{alpha}: {rel}");
         }
         // geographic mode reduces to geographic_exact
         let c_l_e = *c_local_to_ecef(lat, lon, 0.0).matrix();
@@ -283,12 +287,20 @@ mod tests {
                 let ax = wander_angle_rate_exact(Azimuth::WanderAzimuth, &c_l_e, h, &v_l);
                 let de = (f[0] - x[0]) / x[0];
                 let dn = (f[1] - x[1]) / x[1];
-                let da = if ax.abs() > 0.0 { (af - ax) / ax } else { af - ax };
+                let da = if ax.abs() > 0.0 {
+                    (af - ax) / ax
+                } else {
+                    af - ax
+                };
                 println!("| {lat_deg} | {h} | {de:.2e} | {dn:.2e} | {da:.2e} |");
-                // second-order terms: e², (h/R)², e h/R — at most ~4e-4 at 100 km
-                let bound = 2.0 * FLATTENING * FLATTENING + 2.0 * (h / SEMI_MAJOR_AXIS).powi(2)
+                // second-order terms: f², (h/R)², f h/R (3f² at the equator for ρ_E)
+                let bound = 4.0 * FLATTENING * FLATTENING
+                    + 2.0 * (h / SEMI_MAJOR_AXIS).powi(2)
                     + 4.0 * FLATTENING * h / SEMI_MAJOR_AXIS;
-                assert!(de.abs() < bound && dn.abs() < bound && da.abs() < bound, "{lat_deg} {h}");
+                assert!(
+                    de.abs() < bound && dn.abs() < bound && da.abs() < bound,
+                    "{lat_deg} {h}"
+                );
                 worst = worst.max(de.abs()).max(dn.abs());
             }
         }

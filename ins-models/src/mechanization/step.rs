@@ -6,7 +6,9 @@
 //! mode, with position as `C_L^E` and height:
 //!
 //! 1. **Velocity** (eq. (8)): body increment with rotation and sculling corrections
-//!    `Δv_B = Δv_k + ½ Δθ_k × Δv_k + (Δθ_{k−1} × Δv_k + Δv_{k−1} × Δθ_k)/12`;
+//!    `Δv_B = Δv_k + ½ Δθ_k × Δv_k + ⅙ Δθ_k × (Δθ_k × Δv_k)
+//!    + (Δθ_{k−1} × Δv_k + Δv_{k−1} × Δθ_k)/12` (the ⅙ term is the second-order term of
+//!    Savage's exact rotation compensation, eq. 7.2.2.2.2-23);
 //!    `v_k = v_{k−1} + (I − ½[ζ×]) C_B^L(k−1) Δv_B + (g − (2ω_IE^L + ω_EL^L) × v) Δt`
 //!    with `ζ = (ω_IE^L + ω_EL^L) Δt`, earth rate (11), transport rate (10) and gravity
 //!    evaluated at the extrapolated midpoint (predictor with `k−1` values, then corrector).
@@ -162,8 +164,10 @@ impl<S: Scalar> Strapdown<S> {
         let eye = Matrix3::<S>::identity();
 
         // ---- velocity, eq. (8): rotation and sculling corrections
+        let rot = cur.dtheta.cross(&cur.dv);
         let dv_b = cur.dv
-            + cur.dtheta.cross(&cur.dv) * half
+            + rot * half
+            + cur.dtheta.cross(&rot) * S::from_f64(1.0 / 6.0)
             + (prev.dtheta.cross(&cur.dv) + prev.dv.cross(&cur.dtheta)) * twelfth;
         let f_l = x.c_b_l * dv_b;
         // predictor: rates at k−1 (eqs. (10), (11))

@@ -207,5 +207,10 @@ pub fn rms_horizontal(runs: &[RunSummary]) -> f64 {
     if runs.is_empty() {
         return 0.0;
     }
-    (runs.iter().map(|r| r.horizontal_error_m.powi(2)).sum::<f64>() / runs.len() as f64).sqrt()
+    (runs
+        .iter()
+        .map(|r| r.horizontal_error_m.powi(2))
+        .sum::<f64>()
+        / runs.len() as f64)
+        .sqrt()
 }

@@ -57,7 +57,13 @@ fn kinematics(
     t: f64,
     lat: f64,
     h: f64,
-) -> (Vector3<f64>, Vector3<f64>, Vector3<f64>, Vector3<f64>, Euler) {
+) -> (
+    Vector3<f64>,
+    Vector3<f64>,
+    Vector3<f64>,
+    Vector3<f64>,
+    Euler,
+) {
     let p = traj.profile(t);
     let [s, s_dot, _] = p.speed;
     let [psi, psi_dot, psi_ddot] = p.heading;
