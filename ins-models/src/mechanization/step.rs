@@ -127,7 +127,7 @@ impl<S: Scalar> Strapdown<S> {
         self.state = self.propagate(&prev, imu, height_aid);
         self.previous = Some(*imu);
         self.steps += 1;
-        if self.steps % ORTHONORMALIZE_EVERY == 0 {
+        if self.steps.is_multiple_of(ORTHONORMALIZE_EVERY) {
             self.state.orthonormalize();
         }
         Ok(())

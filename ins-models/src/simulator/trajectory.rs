@@ -214,13 +214,13 @@ impl Trajectory {
             self.initial.heading_deg.to_radians(),
             self.initial.flight_path_deg.to_radians(),
         ];
-        let Some(first) = self.segments.first() else {
+        if self.segments.is_empty() {
             return Profile {
                 speed: [start[0], 0.0, 0.0],
                 heading: [start[1], 0.0, 0.0],
                 flight_path: [start[2], 0.0, 0.0],
             };
-        };
+        }
         // binary search for the segment containing t
         let idx = match self
             .segments
@@ -232,12 +232,11 @@ impl Trajectory {
         };
         let seg = &self.segments[idx];
         let tau = (t - seg.t0).clamp(0.0, seg.duration);
-        let _ = first;
-        let mut out = [[0.0; 3]; 3];
-        for k in 0..3 {
+        let out: [[f64; 3]; 3] = std::array::from_fn(|k| {
             let r = raised_cosine(seg.change[k], seg.duration, tau);
-            out[k] = [seg.start[k] + r[0], r[1], r[2]];
-        }
+            [seg.start[k] + r[0], r[1], r[2]]
+        });
+        let mut out = out;
         if t > self.total {
             for o in out.iter_mut() {
                 o[1] = 0.0;
