@@ -167,7 +167,8 @@ fn perfect_imu_one_hour_drift_200_hz() {
             "1 h at 200 Hz, perfect IMU, damped vertical {damped}: max horizontal {:.3e} m, height {:.3e} m, velocity {:.3e} m/s, attitude {:.3e} rad",
             w[0], w[1], w[2], w[3]
         );
-        assert!(w[0] < 0.01 && w[1] < 0.1 && w[3] < 1e-8, "{w:?}");
+        // measured: horizontal 4.7e-4 m, height 9.4e-4 m (undamped), attitude 6.6e-11 rad
+        assert!(w[0] < 2e-3 && w[1] < 5e-3 && w[3] < 1e-9, "{w:?}");
     }
 }
 
