@@ -412,3 +412,43 @@ fn coning_correction_removes_the_coning_drift() {
     println!("coning drift over 10 s: uncorrected {plain:.3e} rad, corrected {coned:.3e} rad");
     assert!(coned < plain / 50.0, "{plain} {coned}");
 }
+
+#[test]
+fn mechanization_is_generic_over_dual_numbers() {
+    // The same step with num-dual: derivative of the velocity after 10 s with respect to
+    // the initial north velocity (≈ 1 minus Schuler/Coriolis effects of order 1e-5), checked
+    // against a central difference of the f64 mechanization.
+    use num_dual::Dual64;
+    let truth = start(45.0, 0.0);
+    let imu = static_imu(&truth, 0.1);
+    let lift = |x: &NavState| NavState::<Dual64> {
+        c_b_l: x.c_b_l.map(Dual64::from),
+        v_l: x.v_l.map(Dual64::from),
+        c_l_e: x.c_l_e.map(Dual64::from),
+        h: Dual64::from(x.h),
+    };
+    let mut xd = lift(&truth);
+    xd.v_l[1] = Dual64::from(0.0).derivative();
+    let imu_d = ImuIncrement {
+        dt: Dual64::from(imu.dt),
+        dtheta: imu.dtheta.map(Dual64::from),
+        dv: imu.dv.map(Dual64::from),
+    };
+    let mut ins_d = Strapdown::new(xd, Azimuth::WanderAzimuth);
+    for _ in 0..100 {
+        ins_d.step(&imu_d, None).unwrap();
+    }
+    let run = |dv: f64| {
+        let mut x = truth;
+        x.v_l[1] = dv;
+        let mut ins = Strapdown::new(x, Azimuth::WanderAzimuth);
+        for _ in 0..100 {
+            ins.step(&imu, None).unwrap();
+        }
+        ins.state.v_l[1]
+    };
+    let fd = (run(1e-3) - run(-1e-3)) / 2e-3;
+    let ad = ins_d.state.v_l[1].eps;
+    assert!((ad - fd).abs() < 1e-8, "{ad} {fd}");
+    assert!((ad - 1.0).abs() < 1e-3);
+}
