@@ -62,6 +62,10 @@ frame!(
     LocalLevel,
     "L"
 );
+/// The wander-azimuth (or free-azimuth) frame: the same marker as [`LocalLevel`], whose
+/// wander angle α is carried in `C_L^E`; the alias names intent at an API edge.
+pub type Wander = LocalLevel;
+
 frame!(
     /// Body frame B: x out of the nose, y out of the right wing, z down.
     Body,
