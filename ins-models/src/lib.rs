@@ -5,5 +5,14 @@
 #![warn(missing_docs)]
 
 pub mod alignment;
+pub mod attitude;
 pub mod earth;
+pub mod error;
 pub mod error_model;
+pub mod frames;
+pub mod imu_errors;
+pub mod mechanization;
+pub mod simulator;
+pub mod transport_rate;
+
+pub use error::InsError;

@@ -83,6 +83,9 @@ pub enum CliError {
     /// `nav observability` failed.
     #[error(transparent)]
     Observability(#[from] crate::observability::ObservabilityCliError),
+    /// `nav simulate` failed.
+    #[error(transparent)]
+    Simulate(#[from] crate::simulate::SimulateError),
     /// `nav evaluate` failed.
     #[error(transparent)]
     Evaluate(#[from] nav_cli::evaluate::EvaluationError),

@@ -15,6 +15,7 @@ mod filters;
 mod health;
 mod lkf;
 mod observability;
+mod simulate;
 
 use error::CliError;
 
@@ -43,6 +44,7 @@ commands! {
     Demo => demo,
     Lkf => lkf,
     Observability => observability,
+    Simulate => simulate,
     Evaluate => nav_cli::evaluate_cmd,
 }
 
