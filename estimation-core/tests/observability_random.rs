@@ -125,7 +125,7 @@ fn known_null_spaces_recovered_across_scalings() {
             }
         }
     }
-    assert_eq!(cases, 2 * 3 * (2..=9).map(|n| n).sum::<usize>());
+    assert_eq!(cases, 2 * 3 * (2..=9).sum::<usize>());
     eprintln!("{cases} cases, worst subspace angle {worst:e}");
 }
 

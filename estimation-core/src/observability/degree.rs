@@ -198,17 +198,19 @@ pub fn filter_observability(
 
 fn ratios(p: &DMatrix<f64>, open: &DMatrix<f64>) -> Result<DVector<f64>> {
     let n = p.nrows();
-    let mut out = DVector::zeros(n);
-    for i in 0..n {
-        let d = open[(i, i)];
-        if !(d.is_finite() && d > 0.0) {
-            return Err(EstimationError::NotPositiveDefinite {
-                what: "open-loop covariance P̄ (diagonal)",
-                index: i,
-                pivot: d,
-            });
-        }
-        out[i] = p[(i, i)] / d;
-    }
-    Ok(out)
+    let values = (0..n)
+        .map(|i| {
+            let d = open[(i, i)];
+            if d.is_finite() && d > 0.0 {
+                Ok(p[(i, i)] / d)
+            } else {
+                Err(EstimationError::NotPositiveDefinite {
+                    what: "open-loop covariance P̄ (diagonal)",
+                    index: i,
+                    pivot: d,
+                })
+            }
+        })
+        .collect::<Result<Vec<f64>>>()?;
+    Ok(DVector::from_vec(values))
 }
