@@ -22,7 +22,7 @@ use nalgebra::{DMatrix, DVector, Matrix3, Vector3};
 const G: f64 = 9.80665;
 const R_EARTH: f64 = 6_371_000.0;
 const OMEGA: f64 = 7.292_115e-5;
-const LAT: f64 = 0.785_398_163_397_448_3; // 45°
+const LAT: f64 = std::f64::consts::FRAC_PI_4; // 45°
 
 fn skew(w: &Vector3<f64>) -> Matrix3<f64> {
     // [w×] v = w × v
