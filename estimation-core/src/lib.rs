@@ -29,8 +29,8 @@ pub mod jacobian;
 pub mod layout;
 pub mod linalg;
 pub mod model;
-pub mod problems;
 pub mod observability;
+pub mod problems;
 pub mod scalar;
 pub mod ud;
 

@@ -8,7 +8,9 @@
 
 use crate::error::CliError;
 use clap::ValueEnum;
-use estimation_core::filter::{CovarianceForm, Filter, Gate, Joseph, Kalman, Sequential, UpdateReport};
+use estimation_core::filter::{
+    CovarianceForm, Filter, Gate, Joseph, Kalman, Sequential, UpdateReport,
+};
 use estimation_core::ud::Ud;
 use estimation_core::{EstimationError, Real};
 use nalgebra::{DMatrix, DVector, Dyn};

@@ -3,8 +3,8 @@
 
 mod checks;
 mod cholesky;
-pub mod kernels;
 mod faer_bridge;
+pub mod kernels;
 
 pub use checks::{ensure_finite, ensure_shape, max_asymmetry, symmetrize};
 pub use cholesky::Cholesky;

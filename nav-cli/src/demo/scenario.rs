@@ -207,10 +207,18 @@ mod tests {
             .runs
             .iter()
             .flat_map(|r| r.truth.iter().zip(&r.z))
-            .flat_map(|(x, z)| (&z[0] - &a.updates[0].h * x).iter().copied().collect::<Vec<_>>())
+            .flat_map(|(x, z)| {
+                (&z[0] - &a.updates[0].h * x)
+                    .iter()
+                    .copied()
+                    .collect::<Vec<_>>()
+            })
             .collect();
         let var = res.iter().map(|e| e * e).sum::<f64>() / res.len() as f64;
         // 2000 samples: 5 standard errors of a variance estimate (σ² √(2/N))
-        assert!((var - 9.0).abs() < 5.0 * 9.0 * (2.0 / res.len() as f64).sqrt(), "{var}");
+        assert!(
+            (var - 9.0).abs() < 5.0 * 9.0 * (2.0 / res.len() as f64).sqrt(),
+            "{var}"
+        );
     }
 }

@@ -76,7 +76,8 @@ mod tests {
     #[test]
     fn quotes_bare_tokens_only() {
         let text = r#"{"a": [NaN, -Infinity, Infinity, 1.5], "NaN": "x NaN \" NaN", "b": NaNa}"#;
-        let want = r#"{"a": ["NaN", "-Infinity", "Infinity", 1.5], "NaN": "x NaN \" NaN", "b": NaNa}"#;
+        let want =
+            r#"{"a": ["NaN", "-Infinity", "Infinity", 1.5], "NaN": "x NaN \" NaN", "b": NaNa}"#;
         assert_eq!(quote_non_finite(text), want);
         assert!(matches!(quote_non_finite("[1, 2]"), Cow::Borrowed(_)));
         assert!(non_finite("NaN").is_some_and(f64::is_nan));

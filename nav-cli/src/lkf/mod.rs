@@ -59,7 +59,10 @@ pub fn run(args: Args) -> Result<(), CliError> {
             })?;
             (format!("`{}`", path.display()), Box::new(file))
         }
-        None => ("standard output".to_string(), Box::new(std::io::stdout().lock())),
+        None => (
+            "standard output".to_string(),
+            Box::new(std::io::stdout().lock()),
+        ),
     };
     let mut out = std::io::BufWriter::new(sink);
     let result = match args.precision {
@@ -108,11 +111,13 @@ fn narrow<T: Real>(
 
 /// A matrix positive definite in `f64` may lose it when rounded to `f32`.
 fn positive_definite_in<T: Real>(key: &'static str, m: &DMatrix<T>) -> Result<(), CliError> {
-    Cholesky::new(m, key).map(|_| ()).map_err(|e| CliError::Problem {
-        key,
-        step: None,
-        reason: format!("is not positive definite once rounded to {} ({e})", T::NAME),
-    })
+    Cholesky::new(m, key)
+        .map(|_| ())
+        .map_err(|e| CliError::Problem {
+            key,
+            step: None,
+            reason: format!("is not positive definite once rounded to {} ({e})", T::NAME),
+        })
 }
 
 fn narrow_vector<T: Real>(
@@ -120,7 +125,11 @@ fn narrow_vector<T: Real>(
     step: Option<usize>,
     v: &DVector<f64>,
 ) -> Result<DVector<T>, CliError> {
-    let m = narrow::<T>(key, step, &DMatrix::from_column_slice(v.len(), 1, v.as_slice()))?;
+    let m = narrow::<T>(
+        key,
+        step,
+        &DMatrix::from_column_slice(v.len(), 1, v.as_slice()),
+    )?;
     Ok(DVector::from_column_slice(m.as_slice()))
 }
 
@@ -147,7 +156,13 @@ fn run_steps<T: Real>(
     let gate = gate.map_or(Gate::None, |p| Gate::Probability(T::of(p)));
     let mut filter = build::<T>(choice, x0, p0)?;
     for (k, zk) in problem.z.iter().enumerate() {
-        let step_error = |stage| move |source| CliError::Step { step: k, stage, source };
+        let step_error = |stage| {
+            move |source| CliError::Step {
+                step: k,
+                stage,
+                source,
+            }
+        };
         let mut x_pred = &f * filter.estimate();
         if let (Some(b), Some((_, u))) = (&b, &problem.input) {
             x_pred += b * narrow_vector::<T>("u", Some(k), &u[k])?;

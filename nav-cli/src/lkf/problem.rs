@@ -13,18 +13,7 @@ use serde_json::{Map, Value};
 use std::path::Path;
 
 /// The keys a problem file may contain.
-const KEYS: [&str; 10] = [
-    "description",
-    "F",
-    "Q",
-    "H",
-    "R",
-    "x0",
-    "P0",
-    "B",
-    "u",
-    "z",
-];
+const KEYS: [&str; 10] = ["description", "F", "Q", "H", "R", "x0", "P0", "B", "u", "z"];
 
 /// A validated linear problem `x_{k+1} = F x_k + B u_k + w_k`, `z_k = H x_k + v_k`.
 #[derive(Debug, Clone, PartialEq)]
@@ -77,7 +66,11 @@ fn number(v: &Value, key: &'static str, step: Option<usize>, place: &str) -> Fal
     };
     match value {
         Some(x) if x.is_finite() => Ok(x),
-        Some(x) => Err(problem(key, step, format!("{place} is {x}, not a finite number"))),
+        Some(x) => Err(problem(
+            key,
+            step,
+            format!("{place} is {x}, not a finite number"),
+        )),
         None => Err(problem(
             key,
             step,
@@ -86,14 +79,28 @@ fn number(v: &Value, key: &'static str, step: Option<usize>, place: &str) -> Fal
     }
 }
 
-fn array<'a>(v: &'a Value, key: &'static str, step: Option<usize>, what: &str) -> Fallible<&'a [Value]> {
-    v.as_array()
-        .map(Vec::as_slice)
-        .ok_or_else(|| problem(key, step, format!("{what} must be an array, found {}", kind(v))))
+fn array<'a>(
+    v: &'a Value,
+    key: &'static str,
+    step: Option<usize>,
+    what: &str,
+) -> Fallible<&'a [Value]> {
+    v.as_array().map(Vec::as_slice).ok_or_else(|| {
+        problem(
+            key,
+            step,
+            format!("{what} must be an array, found {}", kind(v)),
+        )
+    })
 }
 
 /// Reads a vector; `len` is the required length, if known.
-fn vector(v: &Value, key: &'static str, step: Option<usize>, len: Option<usize>) -> Fallible<DVector<f64>> {
+fn vector(
+    v: &Value,
+    key: &'static str,
+    step: Option<usize>,
+    len: Option<usize>,
+) -> Fallible<DVector<f64>> {
     let items = array(v, key, step, "the value")?;
     if let Some(n) = len.filter(|&n| n != items.len()) {
         return Err(problem(
@@ -142,7 +149,10 @@ fn matrix(
             return Err(problem(
                 key,
                 None,
-                format!("row {i} must have {w} columns {dims}, found {}", items.len()),
+                format!(
+                    "row {i} must have {w} columns {dims}, found {}",
+                    items.len()
+                ),
             ));
         }
         for (j, x) in items.iter().enumerate() {
@@ -178,7 +188,11 @@ fn check_positive_definite(key: &'static str, a: &DMatrix<f64>) -> Fallible<()> 
                  {index} ({pivot:e})"
             ),
         )),
-        Err(e) => Err(problem(key, None, format!("must be positive definite ({e})"))),
+        Err(e) => Err(problem(
+            key,
+            None,
+            format!("must be positive definite ({e})"),
+        )),
     }
 }
 
@@ -231,7 +245,10 @@ impl Problem {
             return Err(problem(
                 "(top level)",
                 None,
-                format!("must be an object with keys {KEYS:?}, found {}", kind(value)),
+                format!(
+                    "must be an object with keys {KEYS:?}, found {}",
+                    kind(value)
+                ),
             ));
         };
         if let Some(unknown) = object.keys().find(|k| !KEYS.contains(&k.as_str())) {
@@ -258,7 +275,12 @@ impl Problem {
         let r = matrix(required(object, "R")?, "R", Some(m), Some(m), &mm)?;
         check_positive_definite("R", &r)?;
 
-        let z_steps = array(required(object, "z")?, "z", None, "the value (one entry per step)")?;
+        let z_steps = array(
+            required(object, "z")?,
+            "z",
+            None,
+            "the value (one entry per step)",
+        )?;
         let z = z_steps
             .iter()
             .enumerate()
@@ -362,7 +384,11 @@ mod tests {
             let mut v = base();
             v[key] = value;
             let (got_key, got_step, reason) = error(&v);
-            assert_eq!((got_key.as_str(), got_step), (want_key, want_step), "{reason}");
+            assert_eq!(
+                (got_key.as_str(), got_step),
+                (want_key, want_step),
+                "{reason}"
+            );
         }
         let mut v = base();
         v["B"] = json!([[1.0], [0.0]]);
