@@ -256,15 +256,12 @@ fn f64_ill_conditioned() {
         assert!(lmin.abs() < 1e-15, "{name}: λmin {lmin:e}");
         assert!(rel > 0.05 && rel < 0.2, "{name}: {rel:e}");
     }
-    // sequential Joseph: the gain of the second scalar is O(1/δ) and the Joseph products
-    // cancel catastrophically: P(+) is asymmetric by 4e-2, indefinite (λmin ≈ −1e-3), yet
-    // its lower triangle still factors, and it is 10 % off
+    // sequential Joseph: the gain of the second scalar is O(1/δ); the congruence form keeps
+    // P(+) exactly symmetric and positive definite, but it is about 11 % off the exact
+    // posterior: a positive definite but wrong P, which no health check flags
     let (lmin, neg, chol, asym, rel) = done(&rows, "sequential joseph");
-    assert_eq!((neg, chol), (None, None));
-    assert!(
-        lmin < -1e-4 && asym > 1e-2 && rel > 0.05,
-        "{lmin:e} {asym:e} {rel:e}"
-    );
+    assert_eq!((neg, chol, asym), (None, None, 0.0));
+    assert!(lmin > 0.0 && rel > 0.05, "{lmin:e} {asym:e} {rel:e}");
 }
 
 #[test]
@@ -281,11 +278,8 @@ fn f32_ill_conditioned() {
         );
         assert_eq!(i, 1, "{name}");
     }
-    // sequential Joseph: a P(+) that is asymmetric, indefinite and 29 % off
-    let (lmin, neg, _chol, asym, rel) = done(&rows, "sequential joseph");
-    assert_eq!(neg, None);
-    assert!(
-        lmin < -1e-3 && asym > 1e-2 && rel > 0.1,
-        "{lmin:e} {asym:e} {rel:e}"
-    );
+    // sequential Joseph: a P(+) that is symmetric and positive definite but 19 % off
+    let (lmin, neg, chol, asym, rel) = done(&rows, "sequential joseph");
+    assert_eq!((neg, chol, asym), (None, None, 0.0));
+    assert!(lmin > 0.0 && rel > 0.1, "{lmin:e} {asym:e} {rel:e}");
 }

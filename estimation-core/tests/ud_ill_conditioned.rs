@@ -46,16 +46,17 @@ fn check_precision<T: Real>(ud_tolerance: f64, joseph_error_at_least: f64) {
             r.outcome
         );
     }
-    // Joseph survives the second row but its huge gain (~1/δ) amplifies round-off: an
-    // indefinite, asymmetric, wrong P
+    // Joseph survives the second row: its congruence form keeps P(+) exactly symmetric and
+    // positive definite, but the huge gain (~1/δ) amplifies round-off into a wrong P —
+    // positive definite and far from the exact posterior, with nothing to warn the user
     let j = row(&rows, "joseph", "sequential");
-    assert_eq!(j.outcome, Outcome::NegativeEigenvalue, "{} {j:?}", T::NAME);
+    assert_eq!(j.outcome, Outcome::SemiDefinite, "{} {j:?}", T::NAME);
     assert!(
         j.relative_error > joseph_error_at_least,
         "{} {j:?}",
         T::NAME
     );
-    assert!(j.asymmetry > 0.0);
+    assert_eq!(j.asymmetry, 0.0);
     // UD: semi-definite and close to the exact posterior, batch and sequential alike
     for mode in ["batch", "sequential"] {
         let r = row(&rows, "ud", mode);
@@ -76,7 +77,7 @@ fn check_precision<T: Real>(ud_tolerance: f64, joseph_error_at_least: f64) {
 
 #[test]
 fn f32_forms_on_the_ill_conditioned_problem() {
-    check_precision::<f32>(1e-4, 0.3);
+    check_precision::<f32>(1e-4, 0.1);
 }
 
 #[test]

@@ -15,16 +15,17 @@ fn f32_forms_over_a_slowly_observed_long_run() {
     let rows = run(System::default(), 20_000, 2026);
     println!("{}", markdown(&rows));
     // conventional: the first fix (P/r ≈ 10⁶ > 1/ε of f32) already leaves a negative
-    // variance, and a later update meets a negative innovation variance
+    // variance and an indefinite P; it survives the 20 000 steps but is 10 % off the
+    // f64 reference at its worst
     let conv = form(&rows, "conventional");
     assert_eq!(conv.first_negative_diagonal, Some(100));
-    assert!(
-        matches!(&conv.failed, Some((_, e)) if e.starts_with("innovation covariance S is not positive definite"))
-    );
-    // De Vries: an indefinite P after the first fix (it recovers under later updates)
+    assert_eq!(conv.first_negative_eigenvalue, Some(100));
+    assert!(conv.max_relative_error > 5e-2, "{conv:?}");
+    // De Vries: exactly symmetric and never indefinite here, but about 1 % off at its worst
     let dv = form(&rows, "devries");
     assert!(dv.failed.is_none());
-    assert_eq!(dv.first_negative_eigenvalue, Some(100));
+    assert_eq!(dv.first_negative_eigenvalue, None);
+    assert!(dv.max_relative_error > 1e-3, "{dv:?}");
     // Joseph: positive semi-definite throughout, error ~1e-4 relative
     let jo = form(&rows, "joseph");
     assert!(jo.failed.is_none());

@@ -106,51 +106,49 @@ impl CovarianceUpdate for Joseph {
         k: &OMatrix<T, N, M>,
         h: &OMatrix<T, M, N>,
         r: &OMatrix<T, M, M>,
-        pht: &OMatrix<T, N, M>,
+        _pht: &OMatrix<T, N, M>,
         _s: &OMatrix<T, M, M>,
     ) -> OMatrix<T, N, N>
     where
         DefaultAllocator: Allocator<N, N> + Allocator<N, M> + Allocator<M, N> + Allocator<M, M>,
     {
-        // (I − KH) P (I − KH)ᵀ + K R Kᵀ with the identity distributed, so that no n × n
-        // product is formed (O(n²m) instead of O(n³)); the same function of any K and P:
-        //   A = (I − KH) P = P − K (H P) = P − K (P Hᵀ)ᵀ        (P symmetric)
-        //   A (I − KH)ᵀ + K R Kᵀ = A − (A Hᵀ) Kᵀ + (K R) Kᵀ = A + (K R − A Hᵀ) Kᵀ
+        // The textbook congruence (I − KH) P (I − KH)ᵀ + K R Kᵀ: a sum of two positive
+        // semi-definite terms for any K, which is where the form's robustness comes from.
+        // Only the lower triangle of the congruence is formed and then mirrored, so the
+        // result is exactly symmetric.
         let (nd, md) = k.shape_generic();
         let (n, m) = (nd.value(), md.value());
-        let mut a = OMatrix::<T, N, N>::zeros_generic(nd, nd);
+        // I − K H
+        let mut i_kh = OMatrix::<T, N, N>::zeros_generic(nd, nd);
+        kernels::gemm_nn(i_kh.as_mut_slice(), k.as_slice(), h.as_slice(), n, m, n);
+        for v in i_kh.iter_mut() {
+            *v = -*v;
+        }
+        for i in 0..n {
+            i_kh[(i, i)] += T::one();
+        }
+        // K R Kᵀ
+        let mut kr = OMatrix::<T, N, M>::zeros_generic(nd, md);
+        kernels::gemm_nn(kr.as_mut_slice(), k.as_slice(), r.as_slice(), n, m, m);
+        let mut krk = OMatrix::<T, N, N>::zeros_generic(nd, nd);
         kernels::gemm_nt_acc(
-            a.as_mut_slice(),
-            Some(p.as_slice()),
-            -T::one(),
-            k.as_slice(),
-            pht.as_slice(),
-            n,
-            m,
-            n,
-        );
-        // E = K R − A Hᵀ
-        let mut e = OMatrix::<T, N, M>::zeros_generic(nd, md);
-        kernels::gemm_nt_acc(
-            e.as_mut_slice(),
+            krk.as_mut_slice(),
             None,
-            -T::one(),
-            a.as_slice(),
-            h.as_slice(),
-            n,
-            n,
-            m,
-        );
-        kernels::gemm_nn_acc(e.as_mut_slice(), k.as_slice(), r.as_slice(), n, m, m);
-        let mut out = OMatrix::<T, N, N>::zeros_generic(nd, nd);
-        kernels::gemm_nt_acc(
-            out.as_mut_slice(),
-            Some(a.as_slice()),
             T::one(),
-            e.as_slice(),
+            kr.as_slice(),
             k.as_slice(),
             n,
             m,
+            n,
+        );
+        let mut out = OMatrix::<T, N, N>::zeros_generic(nd, nd);
+        let mut tmp = OMatrix::<T, N, N>::zeros_generic(nd, nd);
+        kernels::congruence_plus(
+            out.as_mut_slice(),
+            tmp.as_mut_slice(),
+            i_kh.as_slice(),
+            p.as_slice(),
+            krk.as_slice(),
             n,
         );
         out

@@ -234,7 +234,11 @@ mod tests {
             assert!((batch.state() - seq.state()).norm() < 1e-14);
             assert!((batch.covariance() - seq.covariance()).norm() < 1e-14);
             assert!((a.nis - b.nis).abs() < 1e-13 * a.nis);
-            assert_eq!(a.innovation_covariance, b.innovation_covariance);
+            // the batch kernel and the sequential path sum H P Hᵀ + R in different orders
+            let s_scale = a.innovation_covariance.norm();
+            assert!(
+                (a.innovation_covariance - b.innovation_covariance).norm() < 1e-15 * s_scale * 4.0
+            );
         }
     }
 
