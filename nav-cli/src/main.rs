@@ -3,7 +3,7 @@
 //! This file holds only the command table and the one exit point. Each subcommand lives in
 //! its own module with an `Args` struct (clap derive; its doc comment is the command's
 //! help) and `pub fn run(args: Args) -> Result<(), E>` with `CliError: From<E>`. Adding a
-//! subcommand is one line in [`commands!`] below plus its module file.
+//! subcommand is one line in `commands!` below plus its module file.
 
 use clap::Parser;
 use std::io::Write;
