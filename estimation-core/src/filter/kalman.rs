@@ -48,6 +48,39 @@ where
     Ok(())
 }
 
+/// Checks the inputs of a time update and returns `P(−) = Φ P Φᵀ + Q` (one triangle of the
+/// second product, mirrored: exactly symmetric). Shared by the covariance-form filters.
+pub(crate) fn predicted_covariance<T: Real, N: Dim>(
+    p: &OMatrix<T, N, N>,
+    x_pred: &OVector<T, N>,
+    phi: &OMatrix<T, N, N>,
+    q: &OMatrix<T, N, N>,
+) -> Result<OMatrix<T, N, N>>
+where
+    DefaultAllocator: Allocator<N, N> + Allocator<N>,
+{
+    let n = p.nrows();
+    ensure_shape("predicted state", x_pred, n, 1)?;
+    ensure_shape("transition matrix Φ", phi, n, n)?;
+    ensure_finite_fast("predicted state", x_pred)?;
+    ensure_finite_fast("transition matrix Φ", phi)?;
+    validate_covariance("process noise Q", q, n)?;
+    // P(−) = Φ P Φᵀ + Q: one triangle of the second product, mirrored (exactly symmetric)
+    let (nd, _) = p.shape_generic();
+    let mut p_pred = OMatrix::<T, N, N>::zeros_generic(nd, nd);
+    let mut phi_p = OMatrix::<T, N, N>::zeros_generic(nd, nd);
+    kernels::congruence_plus(
+        p_pred.as_mut_slice(),
+        phi_p.as_mut_slice(),
+        phi.as_slice(),
+        p.as_slice(),
+        q.as_slice(),
+        n,
+    );
+    ensure_finite_fast("predicted covariance P(−)", &p_pred)?;
+    Ok(p_pred)
+}
+
 /// [`ensure_finite`] with a branch-free scan first (the common, all-finite case vectorizes);
 /// the error, when there is one, is exactly [`ensure_finite`]'s.
 fn ensure_finite_fast<T: Real, R: Dim, C: Dim>(
@@ -186,25 +219,7 @@ where
         phi: &OMatrix<T, N, N>,
         q: &OMatrix<T, N, N>,
     ) -> Result<()> {
-        let n = self.x.nrows();
-        ensure_shape("predicted state", &x_pred, n, 1)?;
-        ensure_shape("transition matrix Φ", phi, n, n)?;
-        ensure_finite_fast("predicted state", &x_pred)?;
-        ensure_finite_fast("transition matrix Φ", phi)?;
-        validate_covariance("process noise Q", q, n)?;
-        // P(−) = Φ P Φᵀ + Q: one triangle of the second product, mirrored (exactly symmetric)
-        let (nd, _) = self.p.shape_generic();
-        let mut p = OMatrix::<T, N, N>::zeros_generic(nd, nd);
-        let mut phi_p = OMatrix::<T, N, N>::zeros_generic(nd, nd);
-        kernels::congruence_plus(
-            p.as_mut_slice(),
-            phi_p.as_mut_slice(),
-            phi.as_slice(),
-            self.p.as_slice(),
-            q.as_slice(),
-            n,
-        );
-        ensure_finite_fast("predicted covariance P(−)", &p)?;
+        let p = predicted_covariance(&self.p, &x_pred, phi, q)?;
         self.x = x_pred;
         self.p = p;
         Ok(())

@@ -1,6 +1,6 @@
 //! Sequential scalar processing of a vector measurement.
 
-use super::kalman::validate_covariance;
+use super::kalman::{predicted_covariance, validate_covariance};
 use super::{CovarianceUpdate, Filter, Gate, Joseph, UpdateReport};
 use crate::linalg::{Cholesky, ensure_finite, ensure_shape};
 use crate::{EstimationError, Real, Result};
@@ -110,14 +110,7 @@ where
         phi: &OMatrix<T, N, N>,
         q: &OMatrix<T, N, N>,
     ) -> Result<()> {
-        let n = self.x.nrows();
-        ensure_shape("predicted state", &x_pred, n, 1)?;
-        ensure_shape("transition matrix Φ", phi, n, n)?;
-        ensure_finite("predicted state", &x_pred)?;
-        ensure_finite("transition matrix Φ", phi)?;
-        validate_covariance("process noise Q", q, n)?;
-        let p = phi * &self.p * phi.transpose() + q;
-        ensure_finite("predicted covariance P(−)", &p)?;
+        let p = predicted_covariance(&self.p, &x_pred, phi, q)?;
         self.x = x_pred;
         self.p = p;
         Ok(())
