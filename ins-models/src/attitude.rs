@@ -264,6 +264,19 @@ impl<S: Scalar> Euler<S> {
     }
 }
 
+/// `C_B^G` (FRD body to ENU) from roll, pitch and yaw (heading from north, clockwise)
+/// \[rad\]: [`Euler::to_dcm_enu`] as a plain function (the alignment API's spelling).
+pub fn body_to_enu(roll: f64, pitch: f64, yaw: f64) -> Matrix3<f64> {
+    Euler::new(roll, pitch, yaw).to_dcm_enu()
+}
+
+/// Roll, pitch, yaw \[rad\] (yaw in (−π, π]) of an FRD-body-to-ENU DCM:
+/// [`Euler::from_dcm_enu`] as a tuple.
+pub fn euler_from_body_to_enu(c_b_g: &Matrix3<f64>) -> (f64, f64, f64) {
+    let e = Euler::from_dcm_enu(c_b_g);
+    (e.roll, e.pitch, e.yaw)
+}
+
 /// Orthonormalizes a DCM: repeats `C ← C − ½ (C Cᵀ − I) C` (Titterton & Weston §11.2.4,
 /// the first-order form of `C (CᵀC)^{−1/2}`) `iterations` times. One iteration removes a
 /// deviation `ε` to `O(ε²)`.
@@ -397,5 +410,14 @@ mod tests {
         let below = Vector3::<f64>::new(1e-3 * (1.0 - 1e-9), 0.0, 0.0);
         let above = Vector3::<f64>::new(1e-3 * (1.0 + 1e-9), 0.0, 0.0);
         assert!((rotation_matrix(&below) - rotation_matrix(&above)).norm() < 1e-11);
+    }
+
+    #[test]
+    fn alignment_spelling_round_trips() {
+        let (r, p, y) = (0.1, -0.2, 2.5);
+        let c = body_to_enu(r, p, y);
+        assert_eq!(c, Euler::new(r, p, y).to_dcm_enu());
+        let (r2, p2, y2) = euler_from_body_to_enu(&c);
+        assert!((r - r2).abs() < 1e-14 && (p - p2).abs() < 1e-14 && (y - y2).abs() < 1e-14);
     }
 }

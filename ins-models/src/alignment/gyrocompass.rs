@@ -9,7 +9,8 @@
 //! through the tilt. With bias uncertainty `σ_b` and angle random walk `N` averaged over
 //! `T`, `σ_ψ ≈ √(σ_b² + N²/T) / (Ω cos φ)`.
 
-use super::{AlignmentError, Leveling, euler_from_body_to_enu};
+use super::{AlignmentError, Leveling};
+use crate::attitude::euler_from_body_to_enu;
 use crate::earth::EARTH_RATE;
 use nalgebra::{Matrix3, Vector3};
 

@@ -7,13 +7,12 @@
 //! `ψ` in the aerospace 3-2-1 sequence.
 
 mod error;
-mod euler;
 mod fine;
 mod gyrocompass;
 mod leveling;
 
 pub use error::AlignmentError;
-pub use euler::{body_to_enu, euler_from_body_to_enu};
+pub use crate::attitude::{body_to_enu, euler_from_body_to_enu};
 pub use fine::{FineAlignment, FineAlignmentConfig, ImuSample};
 pub use gyrocompass::{CoarseAlignment, GyroUncertainty, gyrocompass};
 pub use leveling::{Leveling, coarse_level, mean_vector};

@@ -22,6 +22,8 @@ mod model;
 mod nav_point;
 mod phi;
 mod psi;
+mod sparse;
+mod written_out;
 
 pub use discretize::{SeriesOrder, discretize_series, discretize_van_loan, propagate_covariance};
 pub use error::ErrorModelError;
@@ -34,3 +36,4 @@ pub use model::{
 pub use nav_point::{EarthShape, NavPoint};
 pub use phi::{phi_rates, phi_to_psi, psi_to_phi, transport_rate_error};
 pub use psi::{InstrumentErrors, gravity_gradient, psi_rates};
+pub use sparse::propagate_covariance_sparse;

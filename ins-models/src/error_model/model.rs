@@ -37,14 +37,15 @@ pub struct WhiteNoise {
     pub gyro_arw: f64,
 }
 
+/// First state index of each instrument-error block present.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
-struct Offsets {
-    gyro_bias: Option<usize>,
-    accel_bias: Option<usize>,
-    gyro_scale_factor: Option<usize>,
-    accel_scale_factor: Option<usize>,
-    gyro_misalignment: Option<usize>,
-    accel_misalignment: Option<usize>,
+pub(super) struct Offsets {
+    pub(super) gyro_bias: Option<usize>,
+    pub(super) accel_bias: Option<usize>,
+    pub(super) gyro_scale_factor: Option<usize>,
+    pub(super) accel_scale_factor: Option<usize>,
+    pub(super) gyro_misalignment: Option<usize>,
+    pub(super) accel_misalignment: Option<usize>,
 }
 
 /// An `N`-state error model: the canonical 9 states in the psi-angle form and the
@@ -54,8 +55,8 @@ pub struct ErrorModel<const N: usize> {
     layout: StateLayout,
     augmentation: Augmentation,
     noise: WhiteNoise,
-    offsets: Offsets,
-    decay: SVector<f64, N>,
+    pub(super) offsets: Offsets,
+    pub(super) decay: SVector<f64, N>,
     block_psd: SVector<f64, N>,
 }
 

@@ -5,6 +5,8 @@
 //! specific force and angular rate sensed by the IMU, and the earth model.
 
 use crate::earth;
+use crate::mechanization::NavState;
+use crate::transport_rate::Azimuth;
 use estimation_core::Scalar;
 use nalgebra::{Matrix3, Vector3};
 
@@ -26,8 +28,11 @@ pub struct EarthShape<S> {
 
 /// Nominal navigation state and IMU output: the "nav state, IMU" of `ẋ = f(δx; nav, IMU)`.
 ///
-/// Local level is geographic ENU (x east, y north, z up); the body is x nose, y right wing,
-/// z down; `c_b_l` is `C_B^L`, mapping body vectors to local level.
+/// Local level L is geographic ENU (x east, y north, z up) rotated about up by the wander
+/// angle `α` (`α = 0` and [`Azimuth::Geographic`]: ENU itself); the body is x nose, y right
+/// wing, z down; `c_b_l` is `C_B^L`, mapping body vectors to local level. The psi-angle
+/// equations (25)–(27) are vector equations: they hold in any local-level frame with
+/// `ω_IE`, `ω_EL` (that frame's own transport rate, eq. (10)) and `a_sf` resolved in it.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct NavPoint<S: Scalar> {
     /// Latitude `φ` \[rad\] (geodetic for WGS-84, geocentric for the sphere).
@@ -44,6 +49,11 @@ pub struct NavPoint<S: Scalar> {
     pub angular_rate_b: Vector3<S>,
     /// Earth radii, gravity and rotation rate at the point.
     pub earth: EarthShape<S>,
+    /// Wander angle `α` of L (ENU turned by `α` about up; `C_L^G` of
+    /// [`c_wander_to_enu`](crate::frames::c_wander_to_enu)) \[rad\].
+    pub wander_angle: S,
+    /// How L turns about the vertical (sets `ρ_z` of [`transport_rate_l`](Self::transport_rate_l)).
+    pub azimuth: Azimuth,
 }
 
 impl NavPoint<f64> {
@@ -72,6 +82,8 @@ impl NavPoint<f64> {
                 gravity_radius: (rm * rn).sqrt() + height,
                 earth_rate: earth::EARTH_RATE,
             },
+            wander_angle: 0.0,
+            azimuth: Azimuth::Geographic,
         }
     }
 
@@ -105,6 +117,8 @@ impl NavPoint<f64> {
                 gravity_radius: r,
                 earth_rate,
             },
+            wander_angle: 0.0,
+            azimuth: Azimuth::Geographic,
         }
     }
 
@@ -143,25 +157,65 @@ impl NavPoint<f64> {
                 gravity_radius: S::from_f64(self.earth.gravity_radius),
                 earth_rate: S::from_f64(self.earth.earth_rate),
             },
+            wander_angle: S::from_f64(self.wander_angle),
+            azimuth: self.azimuth,
         }
+    }
+
+    /// The nav point of a mechanization state (WGS-84) in its own frame L (geographic,
+    /// wander or free azimuth, per `azimuth`), with the IMU output `f^B`, `ω_IB^B`.
+    /// Latitude and `α` come from `C_L^E`; at a pole `α` is undefined but enters only
+    /// multiplied by `cos φ = 0`.
+    pub fn from_nav_state(
+        state: &NavState<f64>,
+        azimuth: Azimuth,
+        specific_force_b: Vector3<f64>,
+        angular_rate_b: Vector3<f64>,
+    ) -> Self {
+        let (lat, _, alpha) = state.lat_lon_wander();
+        let mut p = Self::wgs84(
+            lat,
+            state.h,
+            state.v_l,
+            state.c_b_l,
+            specific_force_b,
+            angular_rate_b,
+        );
+        p.wander_angle = alpha;
+        p.azimuth = azimuth;
+        p
     }
 }
 
 impl<S: Scalar> NavPoint<S> {
-    /// Earth rate in local level, `ω_IE^L = Ω (0, cos φ, sin φ)` (eq. (11), ENU).
+    /// Earth rate in local level, eq. (11): `ω_IE^L = Ω (sin α cos φ, cos α cos φ, sin φ)`
+    /// (the third row of `C_L^E` times `Ω`; ENU `Ω (0, cos φ, sin φ)` for `α = 0`).
     pub fn earth_rate_l(&self) -> Vector3<S> {
         let w = self.earth.earth_rate;
-        Vector3::new(S::zero(), w * self.latitude.cos(), w * self.latitude.sin())
+        let (c_lat, s_lat) = (self.latitude.cos(), self.latitude.sin());
+        let (s_a, c_a) = (self.wander_angle.sin(), self.wander_angle.cos());
+        Vector3::new(w * s_a * c_lat, w * c_a * c_lat, w * s_lat)
     }
 
-    /// Geographic transport rate `ω_EL^L = (−v_N/(R_M+h), v_E/(R_N+h), v_E tan φ/(R_N+h))`,
-    /// the exact form of eq. (10) on the ellipsoid (the notes' (12)–(13) are its
-    /// first-order expansion in `h/R` and `e`).
+    /// Transport rate `ω_EL^L`, the exact form of eq. (10) on the ellipsoid (the notes'
+    /// (12)–(13), (16)–(17) are its first-order expansion in `h/R` and `e`). Horizontal part:
+    /// the geographic `(−v_N/(R_M+h), v_E/(R_N+h))` with `v^G = C_L^G v^L`, turned into L by
+    /// `C_G^L`; vertical part per [`Azimuth`]: `v_E tan φ/(R_N+h)` (geographic, `α = 0`),
+    /// `0` (wander), `−Ω sin φ` (free).
     pub fn transport_rate_l(&self) -> Vector3<S> {
         let rm = self.earth.meridian_radius + self.height;
         let rn = self.earth.transverse_radius + self.height;
-        let (ve, vn) = (self.velocity_l[0], self.velocity_l[1]);
-        Vector3::new(-vn / rm, ve / rn, ve * self.latitude.tan() / rn)
+        let (s_a, c_a) = (self.wander_angle.sin(), self.wander_angle.cos());
+        let (vx, vy) = (self.velocity_l[0], self.velocity_l[1]);
+        let ve = c_a * vx - s_a * vy;
+        let vn = s_a * vx + c_a * vy;
+        let (rho_e, rho_n) = (-vn / rm, ve / rn);
+        let rho_z = match self.azimuth {
+            Azimuth::Geographic => ve * self.latitude.tan() / rn,
+            Azimuth::WanderAzimuth => S::zero(),
+            Azimuth::FreeAzimuth => -self.earth.earth_rate * self.latitude.sin(),
+        };
+        Vector3::new(c_a * rho_e + s_a * rho_n, c_a * rho_n - s_a * rho_e, rho_z)
     }
 
     /// Specific force in local level, `a_sf^L = C_B^L a_sf^B`.
@@ -170,7 +224,7 @@ impl<S: Scalar> NavPoint<S> {
     }
 
     /// The position angle error `e^L` (computer frame relative to true frame) of a
-    /// position error `ΔR^L` in the geographic frame: `e = (−ΔR_N/(R_M+h), ΔR_E/(R_N+h),
+    /// position error `ΔR^L` in the geographic frame (`α = 0`, geographic azimuth only): `e = (−ΔR_N/(R_M+h), ΔR_E/(R_N+h),
     /// ΔR_E tan φ/(R_N+h))`, i.e. `(u_R × ΔR)/R + δρ_R u_R` of the notes' eq. (23).
     pub fn position_angle(&self, dr: &Vector3<S>) -> Vector3<S> {
         let rm = self.earth.meridian_radius + self.height;

@@ -1,0 +1,166 @@
+//! The speed target of issue 4: a 200 Hz hour of strapdown mechanization plus 21-state
+//! covariance propagation (F written out, `P ← (I + FΔt) P (I + FΔt)ᵀ + QΔt` by the sparse
+//! kernel) — prints the wall time of the whole loop. With `--reference`, also propagates
+//! the dense second-order series (`Φ = I + FΔt + F²Δt²/2`, second-order `Q_d`) along the
+//! same trajectory and prints how far the sparse first-order `σ` are from it.
+//!
+//! `cargo run --release -p ins-models --example hour_200hz [-- --reference]`
+
+use ins_models::error_model::*;
+use ins_models::mechanization::{ImuIncrement, Strapdown};
+use ins_models::simulator::{ImuSimulator, InitialState, Segment, Trajectory};
+use ins_models::transport_rate::Azimuth;
+use nalgebra::{SMatrix, SVector};
+use std::time::Instant;
+
+const RATE_HZ: f64 = 200.0;
+
+fn trajectory() -> Trajectory {
+    let init = InitialState {
+        lat_deg: 30.5,
+        lon_deg: 114.3,
+        height_m: 20.0,
+        speed_m_s: 0.0,
+        heading_deg: 30.0,
+        flight_path_deg: 0.0,
+    };
+    let mut segs = vec![
+        Segment::Static { duration_s: 300.0 },
+        Segment::Accelerate {
+            duration_s: 60.0,
+            speed_change_m_s: 150.0,
+        },
+    ];
+    // racetrack: 4 × (cruise 300 s, 180° turn 60 s) ≈ 24 min, then again
+    for _ in 0..8 {
+        segs.push(Segment::Cruise { duration_s: 300.0 });
+        segs.push(Segment::Turn {
+            duration_s: 60.0,
+            heading_change_deg: 180.0,
+        });
+    }
+    segs.push(Segment::Cruise { duration_s: 360.0 });
+    Trajectory::new(init, &segs).expect("valid trajectory")
+}
+
+fn model() -> TwentyOneStateModel {
+    TwentyOneStateModel::with_biases_and_scale_factors(
+        WhiteNoise {
+            accel_vrw: 1e-3,
+            gyro_arw: 3e-6,
+        },
+        StochasticModel::GaussMarkov {
+            sigma: 5e-6,
+            correlation_time: 3600.0,
+        },
+        StochasticModel::GaussMarkov {
+            sigma: 5e-4,
+            correlation_time: 3600.0,
+        },
+        StochasticModel::RandomConstant,
+    )
+    .expect("valid model")
+}
+
+fn p0() -> SMatrix<f64, 21, 21> {
+    let s = [
+        5.0, 5.0, 5.0, 0.1, 0.1, 0.1, 1e-4, 1e-4, 1e-3, 5e-6, 5e-6, 5e-6, 5e-4, 5e-4, 5e-4, 1e-4,
+        1e-4, 1e-4, 1e-4, 1e-4, 1e-4,
+    ];
+    SMatrix::from_diagonal(&SVector::<f64, 21>::from_column_slice(&s).map(|x| x * x))
+}
+
+fn main() {
+    let reference = std::env::args().any(|a| a == "--reference");
+    let dt = 1.0 / RATE_HZ;
+    let mut sim = ImuSimulator::new(trajectory(), dt, 1).expect("valid simulator");
+    let t0 = sim.truth();
+    let n = sim.len().min((3600.0 * RATE_HZ) as u64);
+    let imu: Vec<ImuIncrement> = (0..n).map(|_| sim.advance().0).collect();
+    let model = model();
+    let azimuth = Azimuth::WanderAzimuth;
+
+    let start = Instant::now();
+    let mut ins = Strapdown::new(t0.nav_state(0.0), azimuth);
+    let mut p = p0();
+    for s in &imu {
+        ins.step(s, None).expect("finite IMU");
+        let nav = NavPoint::from_nav_state(&ins.state, azimuth, s.dv / dt, s.dtheta / dt);
+        let f = model.dynamics_matrix_written_out(&nav);
+        let q_d = model.noise_density(&nav) * dt;
+        propagate_covariance_sparse(&mut p, &f, &q_d, dt);
+    }
+    let secs = start.elapsed().as_secs_f64();
+    println!(
+        "{n} steps ({:.0} s at {RATE_HZ} Hz): mechanization + 21-state F (written out) + sparse P: {secs:.3} s ({:.2} µs/step)",
+        n as f64 * dt,
+        secs / n as f64 * 1e6
+    );
+
+    // the parts, for the table
+    let start = Instant::now();
+    let mut ins = Strapdown::new(t0.nav_state(0.0), azimuth);
+    for s in &imu {
+        ins.step(s, None).expect("finite IMU");
+    }
+    let mech = start.elapsed().as_secs_f64();
+    println!("mechanization alone: {mech:.3} s");
+    let nav = NavPoint::from_nav_state(&ins.state, azimuth, imu[0].dv / dt, imu[0].dtheta / dt);
+    let start = Instant::now();
+    let mut acc = 0.0;
+    for _ in 0..n {
+        acc += model.dynamics_matrix_written_out(std::hint::black_box(&nav))[(3, 7)];
+    }
+    println!(
+        "21-state F written out alone: {:.3} s ({acc:.1e})",
+        start.elapsed().as_secs_f64()
+    );
+    let f = model.dynamics_matrix_written_out(&nav);
+    let nnz = f.iter().filter(|x| **x != 0.0).count();
+    let q_d = model.noise_density(&nav) * dt;
+    let mut pp = p0();
+    let start = Instant::now();
+    for _ in 0..n {
+        propagate_covariance_sparse(&mut pp, std::hint::black_box(&f), &q_d, dt);
+    }
+    println!(
+        "sparse P alone: {:.3} s (F has {nnz} non-zeros of 441)",
+        start.elapsed().as_secs_f64()
+    );
+    let phi = SMatrix::<f64, 21, 21>::identity() + f * dt;
+    let mut pd = p0();
+    let m = n / 20;
+    let start = Instant::now();
+    for _ in 0..m {
+        pd = propagate_covariance(std::hint::black_box(&pd), &phi, &q_d);
+    }
+    println!(
+        "dense P (for comparison), extrapolated to {n} steps: {:.3} s",
+        start.elapsed().as_secs_f64() * 20.0
+    );
+
+    if reference {
+        let mut ins = Strapdown::new(t0.nav_state(0.0), azimuth);
+        let mut pr = p0();
+        for s in &imu {
+            ins.step(s, None).expect("finite IMU");
+            let nav = NavPoint::from_nav_state(&ins.state, azimuth, s.dv / dt, s.dtheta / dt);
+            let f = model.dynamics_matrix_written_out(&nav);
+            let (phi, qd) =
+                discretize_series(&f, &model.noise_density(&nav), dt, SeriesOrder::Second);
+            pr = propagate_covariance(&pr, &phi, &qd);
+        }
+        let names = model.layout().state_names();
+        let mut worst: f64 = 0.0;
+        for i in 0..21 {
+            let (a, b) = (p[(i, i)].sqrt(), pr[(i, i)].sqrt());
+            worst = worst.max(((a - b) / b).abs());
+            println!(
+                "σ {:>6}: sparse 1st order {a:.6e}, dense 2nd order {b:.6e}, rel. {:.1e}",
+                names[i],
+                (a - b) / b
+            );
+        }
+        println!("largest relative σ difference after the hour: {worst:.2e}");
+    }
+}

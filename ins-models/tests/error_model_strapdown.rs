@@ -1,0 +1,59 @@
+//! The 15-state psi-angle model (written-out `F`) against the project's own nonlinear
+//! `Strapdown` mechanization, in each azimuth mode, including a pass over the pole in
+//! wander azimuth (harness and conventions: `support/linear_vs_strapdown.rs`). The hour is
+//! `#[ignore]`d; the book's table comes from `cargo run --release -p ins-models --example
+//! linear_vs_strapdown`.
+
+#[path = "support/linear_vs_strapdown.rs"]
+mod harness;
+
+use harness::{cases, compare, misfits};
+
+const BLOCKS: [&str; 6] = ["ΔR_H", "ΔR_U", "δv_H", "δv_U", "ψ_H", "ψ_U"];
+
+fn check(horizons: &[f64], bound: &[f64]) {
+    for case in cases() {
+        let big = compare(&case, 1.0, 0.05, horizons);
+        let small = compare(&case, 0.1, 0.05, horizons);
+        assert_eq!(big.len(), horizons.len(), "{}", case.name);
+        for ((b, s), limit) in big.iter().zip(&small).zip(bound) {
+            let mb = misfits(b);
+            let ms = misfits(s);
+            println!(
+                "{} t = {} s (max lat {:.3}°): ×1 {:.1e?}, ×0.1 {:.1e?}",
+                case.name, b.t, b.max_lat_deg, mb, ms
+            );
+            for k in 0..6 {
+                assert!(mb[k] < *limit, "{} {} {}: {:e}", case.name, b.t, BLOCKS[k], mb[k]);
+                // the residual is second order: errors ×0.1 → relative misfit ≈ ×0.1
+                assert!(
+                    ms[k] < 0.2 * mb[k] || ms[k] < 1e-5,
+                    "{} {} {}: {:e} vs {:e}",
+                    case.name,
+                    b.t,
+                    BLOCKS[k],
+                    ms[k],
+                    mb[k]
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn linear_model_matches_strapdown_over_minutes() {
+    check(&[10.0, 60.0, 300.0], &[1e-2, 1e-2, 2e-2]);
+}
+
+#[test]
+fn polar_pass_reaches_the_pole_region() {
+    let pole = cases()[3];
+    let s = compare(&pole, 1.0, 0.05, &[600.0]);
+    assert!(s[0].max_lat_deg > 89.9, "{}", s[0].max_lat_deg);
+}
+
+#[test]
+#[ignore = "one hour per flight; the fast version above runs by default"]
+fn linear_model_matches_strapdown_over_an_hour() {
+    check(&[600.0, 1800.0, 3600.0], &[5e-2, 5e-2, 1e-1]);
+}
