@@ -1,6 +1,6 @@
-//! Error-model costs per IMU step: F by num-dual (9, 15, 21 states) and written out (9),
+//! Error-model costs per IMU step: F by num-dual (9, 15, 21 states) and written out (9, 21),
 //! Φ/Q_d by the second-order series and by Van Loan, and the covariance propagation
-//! `P = Φ P Φᵀ + Q_d` for 15 and 21 states.
+//! `P = Φ P Φᵀ + Q_d` for 15 and 21 states, dense and sparse (`Φ = I + FΔt`).
 //!
 //! Budget: a 200 Hz hour is 720 000 steps; with mechanization, the 21-state propagation
 //! must stay ≲ 2.5 µs per step for the whole hour to fit in 2 s.
@@ -54,6 +54,9 @@ fn benches(c: &mut Criterion) {
     c.bench_function("F 21 (num-dual)", |b| {
         b.iter(|| m21.dynamics_matrix(black_box(&nav)))
     });
+    c.bench_function("F 21 (written out)", |b| {
+        b.iter(|| m21.dynamics_matrix_written_out(black_box(&nav)))
+    });
 
     let f15 = m15.dynamics_matrix(&nav);
     let q15 = m15.noise_density(&nav);
@@ -86,7 +89,19 @@ fn benches(c: &mut Criterion) {
             p21 = propagate_covariance(black_box(&p21), &phi21, &qd21);
         })
     });
-    // the whole per-step job at the IMU rate, written-out F not available for 21: num-dual F
+    let mut p21s = p0::<21>();
+    c.bench_function("P sparse, Phi = I + F dt (21)", |b| {
+        b.iter(|| propagate_covariance_sparse(&mut p21s, black_box(&f21), &qd21, dt))
+    });
+    let mut p = p0::<21>();
+    c.bench_function("21-state step: written-out F + Q + sparse P", |b| {
+        b.iter(|| {
+            let f = m21.dynamics_matrix_written_out(black_box(&nav));
+            let q = m21.noise_density(&nav) * dt;
+            propagate_covariance_sparse(&mut p, &f, &q, dt);
+        })
+    });
+    // the per-step job with the num-dual F and the dense second-order series
     let mut p = p0::<21>();
     c.bench_function("21-state step: F + series + P (per IMU step)", |b| {
         b.iter(|| {

@@ -152,12 +152,11 @@ fn main() {
         }
         let names = model.layout().state_names();
         let mut worst: f64 = 0.0;
-        for i in 0..21 {
+        for (i, name) in names.iter().enumerate() {
             let (a, b) = (p[(i, i)].sqrt(), pr[(i, i)].sqrt());
             worst = worst.max(((a - b) / b).abs());
             println!(
-                "σ {:>6}: sparse 1st order {a:.6e}, dense 2nd order {b:.6e}, rel. {:.1e}",
-                names[i],
+                "σ {name:>6}: sparse 1st order {a:.6e}, dense 2nd order {b:.6e}, rel. {:.1e}",
                 (a - b) / b
             );
         }

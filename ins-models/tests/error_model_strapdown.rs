@@ -23,17 +23,14 @@ fn check(horizons: &[f64], bound: &[f64]) {
                 "{} t = {} s (max lat {:.3}°): ×1 {:.1e?}, ×0.1 {:.1e?}",
                 case.name, b.t, b.max_lat_deg, mb, ms
             );
-            for k in 0..6 {
-                assert!(mb[k] < *limit, "{} {} {}: {:e}", case.name, b.t, BLOCKS[k], mb[k]);
+            for ((name, big), small) in BLOCKS.iter().zip(mb).zip(ms) {
+                assert!(big < *limit, "{} {} {name}: {big:e}", case.name, b.t);
                 // the residual is second order: errors ×0.1 → relative misfit ≈ ×0.1
                 assert!(
-                    ms[k] < 0.2 * mb[k] || ms[k] < 1e-5,
-                    "{} {} {}: {:e} vs {:e}",
+                    small < 0.2 * big || small < 1e-5,
+                    "{} {} {name}: {small:e} vs {big:e}",
                     case.name,
-                    b.t,
-                    BLOCKS[k],
-                    ms[k],
-                    mb[k]
+                    b.t
                 );
             }
         }

@@ -11,7 +11,7 @@
 //!   of week, Δθ x y z \[rad\], Δv x y z \[m/s\], body front-right-down);
 //! - with `--free-inertial`: `free_inertial.csv` (solution and its ENU position error) and
 //!   `monte_carlo.csv` (final errors of every seeded run);
-//! - `summary.json`.
+//! - `summary.json` (with the times at which a waypoint scenario reaches its waypoints).
 
 use ins_models::InsError;
 use ins_models::mechanization::{ImuIncrement, NavState};
@@ -250,8 +250,14 @@ pub fn run(args: Args) -> Result<(), SimulateError> {
         }
         mc.finish()?;
     }
+    let waypoint_times = sc
+        .trajectory()
+        .map_err(scenario_err)?
+        .waypoint_times()
+        .to_vec();
     let json = serde_json::json!({
         "scenario": sc.name,
+        "waypoint_times_s": waypoint_times,
         "imu_rate_hz": sc.imu_rate_hz,
         "seed": sc.seed,
         "free_inertial": args.free_inertial,
@@ -267,4 +273,73 @@ pub fn run(args: Args) -> Result<(), SimulateError> {
         );
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A waypoint scenario end to end: files written, the summary names the waypoint times,
+    /// the free-inertial run of a perfect IMU stays at the truth.
+    #[test]
+    fn waypoint_scenario_free_inertial_from_the_command_line() {
+        let dir = std::env::temp_dir().join(format!("nav-simulate-test-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let scenario = dir.join("route.toml");
+        std::fs::write(
+            &scenario,
+            r#"
+name = "route"
+imu_rate_hz = 20.0
+[initial]
+lat_deg = 30.0
+lon_deg = 114.3
+height_m = 500.0
+speed_m_s = 80.0
+[[waypoints]]
+lat_deg = 30.04
+lon_deg = 114.33
+height_m = 700.0
+speed_m_s = 100.0
+"#,
+        )
+        .unwrap();
+        let out = dir.join("out");
+        run(Args {
+            scenario: scenario.clone(),
+            out: out.clone(),
+            free_inertial: true,
+            seed: None,
+        })
+        .unwrap();
+        for f in [
+            "truth.csv",
+            "truth_kfgins.txt",
+            "imu.csv",
+            "imu_ideal.csv",
+            "imu_kfgins.txt",
+            "free_inertial.csv",
+            "monte_carlo.csv",
+        ] {
+            assert!(out.join(f).is_file(), "{f}");
+        }
+        let summary: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap())
+                .unwrap();
+        let times = summary["waypoint_times_s"].as_array().unwrap();
+        assert_eq!(times.len(), 1);
+        let horizontal = summary["runs"][0]["horizontal_error_m"].as_f64().unwrap();
+        assert!(horizontal < 0.5, "perfect IMU: {horizontal} m");
+        // a malformed scenario is an error naming the file
+        std::fs::write(&scenario, "imu_rate_hz = \"fast\"").unwrap();
+        let e = run(Args {
+            scenario: scenario.clone(),
+            out,
+            free_inertial: false,
+            seed: None,
+        })
+        .unwrap_err();
+        assert!(e.to_string().contains("route.toml"), "{e}");
+        let _ = std::fs::remove_dir_all(&dir);
+    }
 }

@@ -49,8 +49,7 @@ pub fn propagate_covariance_sparse<const N: usize>(
         let bs = b.as_mut_slice();
         for i in 0..N {
             let bi = &mut bs[i * N..(i + 1) * N];
-            for n in 0..count[i] {
-                let (k, a) = (cols[i][n], vals[i][n]);
+            for (&k, &a) in cols[i][..count[i]].iter().zip(&vals[i][..count[i]]) {
                 let pk = &ps[k * N..(k + 1) * N];
                 for (x, y) in bi.iter_mut().zip(pk) {
                     *x += a * y;
@@ -64,10 +63,11 @@ pub fn propagate_covariance_sparse<const N: usize>(
     let ps = p.as_mut_slice();
     for i in 0..N {
         for j in 0..=i {
-            let mut ab = 0.0;
-            for n in 0..count[i] {
-                ab += vals[i][n] * bs[cols[i][n] + j * N];
-            }
+            let ab: f64 = cols[i][..count[i]]
+                .iter()
+                .zip(&vals[i][..count[i]])
+                .map(|(&k, &a)| a * bs[k + j * N])
+                .sum();
             let lower = ps[i + j * N] + bs[i + j * N] + bs[j + i * N] + ab + qs[i + j * N];
             let upper = ps[j + i * N] + bs[j + i * N] + bs[i + j * N] + ab + qs[j + i * N];
             let v = 0.5 * (lower + upper);

@@ -76,8 +76,8 @@ impl<const N: usize> ErrorModel<N> {
             &nav.angular_rate_b,
             (o.gyro_bias, o.gyro_scale_factor, o.gyro_misalignment),
         );
-        for i in 9..N {
-            m[(i, i)] = self.decay[i];
+        for (i, d) in self.decay.iter().enumerate().skip(9) {
+            m[(i, i)] = *d;
         }
         m
     }

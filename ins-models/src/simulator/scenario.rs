@@ -19,8 +19,26 @@
 //! duration_s = 20.0
 //! speed_change_m_s = 20.0
 //! ```
+//!
+//! or, instead of `segments`, waypoints (see [`Trajectory::from_waypoints`]):
+//!
+//! ```toml
+//! [initial]
+//! lat_deg = 30.5
+//! lon_deg = 114.3
+//! height_m = 500.0
+//! speed_m_s = 100.0
+//! [waypoint_options]
+//! turn_rate_deg_s = 3.0
+//! [[waypoints]]
+//! lat_deg = 30.55
+//! lon_deg = 114.35
+//! height_m = 800.0
+//! speed_m_s = 120.0
+//! ```
 
 use super::trajectory::{InitialState, Segment, Trajectory};
+use super::waypoints::{Waypoint, WaypointOptions};
 use super::truth::{ImuSimulator, TruthSample};
 use crate::error::{InsError, Result};
 use crate::imu_errors::{ImuErrorInjector, ImuErrorModel, ImuGrade};
@@ -108,8 +126,15 @@ pub struct Scenario {
     /// Instrument errors.
     #[serde(default)]
     pub imu: ImuSpec,
-    /// The trajectory's segments.
+    /// The trajectory's segments (empty when `waypoints` are given).
+    #[serde(default)]
     pub segments: Vec<Segment>,
+    /// Waypoints to fly through instead of `segments`.
+    #[serde(default)]
+    pub waypoints: Vec<Waypoint>,
+    /// How the waypoint legs are flown.
+    #[serde(default)]
+    pub waypoint_options: WaypointOptions,
 }
 
 impl Scenario {
@@ -120,9 +145,19 @@ impl Scenario {
             reason: e.to_string(),
         })
     }
-    /// The compiled trajectory.
+    /// The compiled trajectory: from the waypoints if there are any, else from the
+    /// segments (giving both is an error).
     pub fn trajectory(&self) -> Result<Trajectory> {
-        Trajectory::new(self.initial, &self.segments)
+        if self.waypoints.is_empty() {
+            return Trajectory::new(self.initial, &self.segments);
+        }
+        if !self.segments.is_empty() {
+            return Err(InsError::InvalidParameter {
+                what: "scenario".into(),
+                reason: "give either segments or waypoints, not both".into(),
+            });
+        }
+        Trajectory::from_waypoints(self.initial, &self.waypoints, &self.waypoint_options)
     }
     /// The truth/IMU generator.
     pub fn simulator(&self) -> Result<ImuSimulator> {

@@ -233,6 +233,8 @@ fn monte_carlo_accelerometer_bias_matches_the_schuler_closed_form() {
             model: Some(model),
         },
         segments: vec![Segment::Static { duration_s: 1800.0 }],
+        waypoints: vec![],
+        waypoint_options: WaypointOptions::default(),
     };
     let runs = monte_carlo(&sc).unwrap();
     let rms = rms_horizontal(&runs);
@@ -291,4 +293,105 @@ fn mechanization_error_converges_with_the_imu_rate() {
             last = Some((dp, dv));
         }
     }
+}
+
+fn waypoint_route() -> (InitialState, Vec<Waypoint>) {
+    let mut start = initial(30.0);
+    start.speed_m_s = 80.0;
+    start.height_m = 500.0;
+    let wp = |lat_deg, lon_deg, height_m, speed_m_s| Waypoint {
+        lat_deg,
+        lon_deg,
+        height_m,
+        speed_m_s,
+    };
+    // north-east, then a sharp right turn with a climb, then back west and down
+    let route = vec![
+        wp(30.06, 114.36, 500.0, 100.0),
+        wp(30.02, 114.44, 900.0, 120.0),
+        wp(30.07, 114.38, 600.0, 90.0),
+    ];
+    (start, route)
+}
+
+/// The truth passes through every waypoint (within the shooting tolerance, 1 cm, plus
+/// the RK4 difference between the 1-s legs and the 100 Hz truth), and the attitude is the
+/// consistent one: a perfect IMU through the mechanization reproduces the truth.
+#[test]
+fn waypoint_truth_passes_through_the_waypoints_and_closes_the_loop() {
+    let (start, route) = waypoint_route();
+    let traj = Trajectory::from_waypoints(start, &route, &WaypointOptions::default()).unwrap();
+    let times = traj.waypoint_times().to_vec();
+    assert_eq!(times.len(), route.len());
+    let dt = 0.01;
+    let mut sim = ImuSimulator::new(traj.clone(), dt, 2).unwrap();
+    let mut prev = sim.truth();
+    let mut next = 0;
+    let mut worst: f64 = 0.0;
+    let mut max_turn: f64 = 0.0;
+    for _ in 0..sim.len() {
+        let (_, t) = sim.advance();
+        max_turn = max_turn.max(traj.profile(t.t).heading[1].abs());
+        while next < times.len() && t.t >= times[next] {
+            // linear interpolation between the bracketing samples
+            let s = (times[next] - prev.t) / (t.t - prev.t);
+            let w = &route[next];
+            let (lat, lon) = (w.lat_deg.to_radians(), w.lon_deg.to_radians());
+            let at = |x: &TruthSample| {
+                crate::earth::geodetic_to_ecef(x.lat, x.lon, x.h)
+                    - crate::earth::geodetic_to_ecef(lat, lon, w.height_m)
+            };
+            let miss = (at(&prev) * (1.0 - s) + at(&t) * s).norm();
+            let speed = t.v_enu.norm();
+            println!("waypoint {next}: t = {:.2} s, miss {miss:.2e} m, speed {speed:.2} m/s", times[next]);
+            assert!((speed - w.speed_m_s).abs() < 1e-6, "{speed}");
+            worst = worst.max(miss);
+            next += 1;
+        }
+        prev = t;
+    }
+    assert_eq!(next, route.len(), "every waypoint reached");
+    assert!(worst < 0.05, "{worst}");
+    // standard-rate turns: the mean rate is 3°/s, the raised-cosine peak twice that
+    assert!(max_turn.to_degrees() <= 6.0 + 1e-9, "{}", max_turn.to_degrees());
+    // perfect IMU through the mechanization reproduces the waypoint truth
+    let (dp, dv, da) = perfect_run(traj, 100.0, 4, Azimuth::WanderAzimuth, 0.3);
+    println!("waypoints, 100 Hz: {dp:.2e} m, {dv:.2e} m/s, {da:.2e} rad");
+    assert!(dp < 1e-2 && dv < 1e-4 && da < 1e-7, "{dp} {dv} {da}");
+}
+
+#[test]
+fn waypoint_scenario_from_toml_and_its_errors() {
+    let text = r#"
+        imu_rate_hz = 10.0
+        [initial]
+        lat_deg = 30.0
+        lon_deg = 114.3
+        height_m = 500.0
+        speed_m_s = 80.0
+        [waypoint_options]
+        turn_rate_deg_s = 2.0
+        [[waypoints]]
+        lat_deg = 30.03
+        lon_deg = 114.33
+        height_m = 500.0
+        speed_m_s = 100.0
+    "#;
+    let sc = Scenario::from_toml(text).unwrap();
+    assert_eq!(sc.waypoint_options.turn_rate_deg_s, 2.0);
+    let traj = sc.trajectory().unwrap();
+    assert_eq!(traj.waypoint_times().len(), 1);
+    // both segments and waypoints: rejected
+    let both = format!("{text}\n[[segments]]\nkind = \"cruise\"\nduration_s = 1.0\n");
+    assert!(Scenario::from_toml(&both).unwrap().trajectory().is_err());
+    // a waypoint too close for the transition, a zero speed: rejected with the index
+    let (start, mut route) = waypoint_route();
+    route[1].lat_deg = route[0].lat_deg + 1e-5;
+    route[1].lon_deg = route[0].lon_deg;
+    let e = Trajectory::from_waypoints(start, &route, &WaypointOptions::default()).unwrap_err();
+    assert!(e.to_string().contains("waypoint 1"), "{e}");
+    let (start, mut route) = waypoint_route();
+    route[2].speed_m_s = 0.0;
+    let e = Trajectory::from_waypoints(start, &route, &WaypointOptions::default()).unwrap_err();
+    assert!(e.to_string().contains("waypoint 2"), "{e}");
 }

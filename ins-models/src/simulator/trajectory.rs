@@ -49,6 +49,21 @@ pub enum Segment {
         /// Flight-path-angle change \[deg\].
         flight_path_change_deg: f64,
     },
+    /// Speed, heading and flight-path angle changed together (each along its own raised
+    /// cosine over the same duration): the transition the waypoint legs are built from.
+    Transition {
+        /// Duration \[s\].
+        duration_s: f64,
+        /// Speed change \[m/s\].
+        #[serde(default)]
+        speed_change_m_s: f64,
+        /// Heading change \[deg\] (positive: to the right).
+        #[serde(default)]
+        heading_change_deg: f64,
+        /// Flight-path-angle change \[deg\].
+        #[serde(default)]
+        flight_path_change_deg: f64,
+    },
 }
 
 impl Segment {
@@ -58,7 +73,8 @@ impl Segment {
             | Segment::Cruise { duration_s }
             | Segment::Accelerate { duration_s, .. }
             | Segment::Turn { duration_s, .. }
-            | Segment::Climb { duration_s, .. } => duration_s,
+            | Segment::Climb { duration_s, .. }
+            | Segment::Transition { duration_s, .. } => duration_s,
         }
     }
     /// (Δspeed, Δheading \[rad\], Δflight-path \[rad\]).
@@ -75,6 +91,16 @@ impl Segment {
                 flight_path_change_deg,
                 ..
             } => [0.0, 0.0, flight_path_change_deg.to_radians()],
+            Segment::Transition {
+                speed_change_m_s,
+                heading_change_deg,
+                flight_path_change_deg,
+                ..
+            } => [
+                speed_change_m_s,
+                heading_change_deg.to_radians(),
+                flight_path_change_deg.to_radians(),
+            ],
         }
     }
 }
@@ -126,6 +152,8 @@ pub struct Trajectory {
     pub initial: InitialState,
     segments: Vec<Compiled>,
     total: f64,
+    /// Times at which the waypoints of [`Trajectory::from_waypoints`] are reached.
+    pub(super) waypoint_times: Vec<f64>,
 }
 
 /// `(value offset, rate, rate derivative)` of the raised-cosine profile.
@@ -200,7 +228,12 @@ impl Trajectory {
             initial,
             segments: compiled,
             total: t0,
+            waypoint_times: Vec::new(),
         })
+    }
+    /// Times \[s\] at which the waypoints are reached (empty for a segment trajectory).
+    pub fn waypoint_times(&self) -> &[f64] {
+        &self.waypoint_times
     }
     /// Total duration \[s\].
     pub fn duration(&self) -> f64 {

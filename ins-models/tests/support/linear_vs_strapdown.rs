@@ -48,6 +48,8 @@ pub struct Case {
     pub speed: f64,
     /// True heading \[deg\].
     pub heading_deg: f64,
+    /// Amplitude of the yaw-rate weave \[rad/s\] (period 300 s, zero mean).
+    pub weave: f64,
 }
 
 /// The four flights of the book's table.
@@ -60,6 +62,7 @@ pub fn cases() -> [Case; 4] {
             alpha: 0.0,
             speed: 200.0,
             heading_deg: 60.0,
+            weave: 0.01,
         },
         Case {
             name: "wander azimuth, 45° N",
@@ -68,6 +71,7 @@ pub fn cases() -> [Case; 4] {
             alpha: 0.7,
             speed: 200.0,
             heading_deg: 60.0,
+            weave: 0.01,
         },
         Case {
             name: "free azimuth, 45° N",
@@ -76,6 +80,7 @@ pub fn cases() -> [Case; 4] {
             alpha: -0.4,
             speed: 200.0,
             heading_deg: 60.0,
+            weave: 0.01,
         },
         Case {
             name: "wander azimuth, over the pole",
@@ -84,6 +89,7 @@ pub fn cases() -> [Case; 4] {
             alpha: 0.3,
             speed: 250.0,
             heading_deg: 0.5,
+            weave: 0.002,
         },
     ]
 }
@@ -118,14 +124,15 @@ pub fn perturb(truth: &NavState, dx: &SVector<f64, 9>) -> NavState {
 }
 
 /// The reference trajectory's IMU: level flight that holds its velocity in L, with a
-/// slow weave in yaw and a slow along-track speed oscillation, so that `f × ψ` and the
+/// slow zero-mean weave in yaw and a slow along-track speed oscillation, so that `f × ψ` and the
 /// transport rate change along the way. Rates at the reference state `x`, time `t`.
-pub fn imu_at(x: &NavState, azimuth: Azimuth, t: f64, dt: f64) -> ImuIncrement {
+pub fn imu_at(x: &NavState, case: &Case, t: f64, dt: f64) -> ImuIncrement {
+    let azimuth = case.azimuth;
     let w_ie = earth_rate_local(&x.c_l_e);
     let w_el = wander_exact(azimuth, &x.c_l_e, x.h, &x.v_l);
     let g = gravity_local(&x.c_l_e, x.h);
     let c_l_b = x.c_b_l.transpose();
-    let weave = 0.01 * (2.0 * std::f64::consts::PI * t / 300.0).sin();
+    let weave = case.weave * (2.0 * std::f64::consts::PI * t / 300.0).cos();
     let surge = 0.5 * (2.0 * std::f64::consts::PI * t / 200.0).cos();
     let omega = c_l_b * (w_ie + w_el) + Vector3::new(0.0, 0.0, weave);
     let f = c_l_b * (-g + (w_ie * 2.0 + w_el).cross(&x.v_l)) + Vector3::new(surge, 0.0, 0.0);
@@ -194,7 +201,7 @@ pub fn compare(case: &Case, scale: f64, dt: f64, horizons: &[f64]) -> Vec<Sample
     let mut next = 0;
     let mut max_lat = f64::MIN;
     let steps = (horizons.last().copied().unwrap_or(0.0) / dt).round() as usize;
-    let mut imu = imu_at(&x0, case.azimuth, 0.0, dt);
+    let mut imu = imu_at(&x0, case, 0.0, dt);
     let nav_of = |x: &NavState, imu: &ImuIncrement| {
         NavPoint::from_nav_state(x, case.azimuth, imu.dv / imu.dt, imu.dtheta / imu.dt)
     };
@@ -210,7 +217,7 @@ pub fn compare(case: &Case, scale: f64, dt: f64, horizons: &[f64]) -> Vec<Sample
         let f_end = model.dynamics_matrix_written_out(&nav_of(&reference.state, &imu));
         let a = (f_start + f_end) * (0.5 * dt);
         phi = (eye + a + a * a * 0.5) * phi;
-        imu = imu_at(&reference.state, case.azimuth, t, dt);
+        imu = imu_at(&reference.state, case, t, dt);
         f_start = model.dynamics_matrix_written_out(&nav_of(&reference.state, &imu));
         max_lat = max_lat.max(reference.state.lat_lon_wander().0.to_degrees());
         while next < horizons.len() && (t - horizons[next]).abs() < 0.5 * dt {
