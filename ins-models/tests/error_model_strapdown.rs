@@ -10,6 +10,15 @@ mod harness;
 use harness::{cases, compare, misfits};
 
 const BLOCKS: [&str; 6] = ["ΔR_H", "ΔR_U", "δv_H", "δv_U", "ψ_H", "ψ_U"];
+/// Blocks whose misfit is the second-order remainder. The vertical channel's is first
+/// order: the model's free-air gradient `2g/R` differs from the mechanization's normal
+/// gravity gradient `2γ(1 + f + m − 2f sin²φ)/a` by 0.35 % and ignores `∂γ/∂φ`, so its
+/// misfit does not shrink with the errors (it is bounded instead).
+const SECOND_ORDER: [bool; 6] = [true, false, true, false, true, true];
+
+fn fmt(m: &[f64; 6]) -> String {
+    m.iter().map(|x| format!("{x:.1e}")).collect::<Vec<_>>().join(" ")
+}
 
 fn check(horizons: &[f64], bound: &[f64]) {
     for case in cases() {
@@ -20,11 +29,18 @@ fn check(horizons: &[f64], bound: &[f64]) {
             let mb = misfits(b);
             let ms = misfits(s);
             println!(
-                "{} t = {} s (max lat {:.3}°): ×1 {:.1e?}, ×0.1 {:.1e?}",
-                case.name, b.t, b.max_lat_deg, mb, ms
+                "{} t = {} s (max lat {:.3}°): ×1 {}, ×0.1 {}",
+                case.name,
+                b.t,
+                b.max_lat_deg,
+                fmt(&mb),
+                fmt(&ms)
             );
-            for ((name, big), small) in BLOCKS.iter().zip(mb).zip(ms) {
+            for (((name, big), small), second) in BLOCKS.iter().zip(mb).zip(ms).zip(SECOND_ORDER) {
                 assert!(big < *limit, "{} {} {name}: {big:e}", case.name, b.t);
+                if !second {
+                    continue;
+                }
                 // the residual is second order: errors ×0.1 → relative misfit ≈ ×0.1
                 assert!(
                     small < 0.2 * big || small < 1e-5,

@@ -187,7 +187,7 @@ impl Trajectory {
             };
             let mut converged = false;
             for _ in 0..40 {
-                if !(leg.cruise > 0.0) {
+                if leg.cruise.is_nan() || leg.cruise <= 0.0 {
                     return Err(bad(what(), "too close for the transition and climb"));
                 }
                 if leg.climb.abs() > 0.5 {
@@ -202,7 +202,9 @@ impl Trajectory {
                 let psi = heading0 + leg.heading_change;
                 let along = Vector3::new(psi.sin(), psi.cos(), 0.0);
                 let right = Vector3::new(psi.cos(), -psi.sin(), 0.0);
-                let run = (w.speed_m_s * leg.cruise).max(1.0);
+                // the straight part after the transition: climbs and cruise
+                let straight = leg.cruise + if climbing { 2.0 * climb_time } else { 0.0 };
+                let run = (w.speed_m_s * straight).max(1.0);
                 leg.cruise -= miss.dot(&along) / w.speed_m_s;
                 leg.heading_change -= miss.dot(&right) / run;
                 if climbing {
