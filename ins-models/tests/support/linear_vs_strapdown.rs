@@ -174,6 +174,15 @@ pub struct Sample {
     pub linear: SVector<f64, 9>,
     /// Highest latitude of the reference so far \[deg\].
     pub max_lat_deg: f64,
+    /// Largest norm of each block of the nonlinear difference so far (the misfit's scale:
+    /// a block passing through zero would make a plain relative error meaningless).
+    pub peak: [f64; 6],
+}
+
+const BLOCKS: [(usize, usize); 6] = [(0, 2), (2, 1), (3, 2), (5, 1), (6, 2), (8, 1)];
+
+fn block_norms(x: &SVector<f64, 9>) -> [f64; 6] {
+    BLOCKS.map(|(i, n)| x.rows(i, n).norm())
 }
 
 fn model() -> FifteenStateModel {
@@ -200,6 +209,7 @@ pub fn compare(case: &Case, scale: f64, dt: f64, horizons: &[f64]) -> Vec<Sample
     let mut out = Vec::new();
     let mut next = 0;
     let mut max_lat = f64::MIN;
+    let mut peak = [0.0f64; 6];
     let steps = (horizons.last().copied().unwrap_or(0.0) / dt).round() as usize;
     let mut imu = imu_at(&x0, case, 0.0, dt);
     let nav_of = |x: &NavState, imu: &ImuIncrement| {
@@ -220,6 +230,10 @@ pub fn compare(case: &Case, scale: f64, dt: f64, horizons: &[f64]) -> Vec<Sample
         imu = imu_at(&reference.state, case, t, dt);
         f_start = model.dynamics_matrix_written_out(&nav_of(&reference.state, &imu));
         max_lat = max_lat.max(reference.state.lat_lon_wander().0.to_degrees());
+        let now = block_norms(&psi_errors(&reference.state, &perturbed.state));
+        for (p, n) in peak.iter_mut().zip(now) {
+            *p = p.max(n);
+        }
         while next < horizons.len() && (t - horizons[next]).abs() < 0.5 * dt {
             let lin = phi * dx0;
             out.push(Sample {
@@ -227,6 +241,7 @@ pub fn compare(case: &Case, scale: f64, dt: f64, horizons: &[f64]) -> Vec<Sample
                 nonlinear: psi_errors(&reference.state, &perturbed.state),
                 linear: lin.fixed_rows::<9>(0).into_owned(),
                 max_lat_deg: max_lat,
+                peak,
             });
             next += 1;
         }
@@ -234,13 +249,13 @@ pub fn compare(case: &Case, scale: f64, dt: f64, horizons: &[f64]) -> Vec<Sample
     out
 }
 
-/// Relative misfit `|nonlinear − linear| / |nonlinear|` per block: horizontal position,
-/// height, horizontal velocity, vertical velocity, tilt, heading (ψ_U).
+/// Misfit `|nonlinear − linear|` per block relative to the block's largest nonlinear norm
+/// so far: horizontal position, height, horizontal velocity, vertical velocity, tilt,
+/// heading (ψ_U).
 pub fn misfits(s: &Sample) -> [f64; 6] {
-    let blocks: [(usize, usize); 6] = [(0, 2), (2, 1), (3, 2), (5, 1), (6, 2), (8, 1)];
-    blocks.map(|(i, n)| {
-        let nl = s.nonlinear.rows(i, n);
-        let li = s.linear.rows(i, n);
-        (nl - li).norm() / nl.norm()
-    })
+    let mut out = [0.0; 6];
+    for (k, &(i, n)) in BLOCKS.iter().enumerate() {
+        out[k] = (s.nonlinear.rows(i, n) - s.linear.rows(i, n)).norm() / s.peak[k];
+    }
+    out
 }
