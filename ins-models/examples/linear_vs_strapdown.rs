@@ -9,9 +9,7 @@ mod harness;
 
 fn main() {
     let horizons = [10.0, 60.0, 300.0, 600.0, 1800.0, 3600.0];
-    println!(
-        "| flight | t [s] | max lat [°] | scale | ΔR_H | ΔR_U | δv_H | δv_U | ψ_H | ψ_U |"
-    );
+    println!("| flight | t [s] | max lat [°] | scale | ΔR_H | ΔR_U | δv_H | δv_U | ψ_H | ψ_U |");
     println!("|---|---|---|---|---|---|---|---|---|---|");
     for case in harness::cases() {
         for scale in [1.0, 0.1] {

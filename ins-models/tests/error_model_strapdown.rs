@@ -17,7 +17,10 @@ const BLOCKS: [&str; 6] = ["ΔR_H", "ΔR_U", "δv_H", "δv_U", "ψ_H", "ψ_U"];
 const SECOND_ORDER: [bool; 6] = [true, false, true, false, true, true];
 
 fn fmt(m: &[f64; 6]) -> String {
-    m.iter().map(|x| format!("{x:.1e}")).collect::<Vec<_>>().join(" ")
+    m.iter()
+        .map(|x| format!("{x:.1e}"))
+        .collect::<Vec<_>>()
+        .join(" ")
 }
 
 fn check(horizons: &[f64], bound: &[f64]) {

@@ -11,8 +11,8 @@ mod fine;
 mod gyrocompass;
 mod leveling;
 
-pub use error::AlignmentError;
 pub use crate::attitude::{body_to_enu, euler_from_body_to_enu};
+pub use error::AlignmentError;
 pub use fine::{FineAlignment, FineAlignmentConfig, ImuSample};
 pub use gyrocompass::{CoarseAlignment, GyroUncertainty, gyrocompass};
 pub use leveling::{Leveling, coarse_level, mean_vector};

@@ -38,8 +38,8 @@
 //! ```
 
 use super::trajectory::{InitialState, Segment, Trajectory};
-use super::waypoints::{Waypoint, WaypointOptions};
 use super::truth::{ImuSimulator, TruthSample};
+use super::waypoints::{Waypoint, WaypointOptions};
 use crate::error::{InsError, Result};
 use crate::imu_errors::{ImuErrorInjector, ImuErrorModel, ImuGrade};
 use crate::mechanization::{ImuIncrement, NavState, Strapdown, VerticalChannel};

@@ -344,7 +344,10 @@ fn waypoint_truth_passes_through_the_waypoints_and_closes_the_loop() {
             };
             let miss = (at(&prev) * (1.0 - s) + at(&t) * s).norm();
             let speed = t.v_enu.norm();
-            println!("waypoint {next}: t = {:.2} s, miss {miss:.2e} m, speed {speed:.2} m/s", times[next]);
+            println!(
+                "waypoint {next}: t = {:.2} s, miss {miss:.2e} m, speed {speed:.2} m/s",
+                times[next]
+            );
             assert!((speed - w.speed_m_s).abs() < 1e-6, "{speed}");
             worst = worst.max(miss);
             next += 1;
