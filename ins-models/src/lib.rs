@@ -10,6 +10,7 @@ pub mod earth;
 pub mod error;
 pub mod error_model;
 pub mod frames;
+pub mod generated;
 pub mod imu_errors;
 pub mod mechanization;
 pub mod simulator;
