@@ -1,6 +1,10 @@
 //! The LaTeX form of a derivation, with the book's symbols: the matrix (block separators
 //! from the state layout) and the definitions of the named quantities it uses, as a
 //! markdown fragment the book includes.
+//!
+//! Markdown eats one level of backslash before punctuation, so row ends are written `\\\\`
+//! (MathJax then sees `\\`) and products are juxtaposition (a `\,` would lose its
+//! backslash).
 
 use crate::derivation::Derivation;
 use crate::print::{Style, used_names, with_printer};
@@ -68,9 +72,9 @@ pub fn latex(d: &Derivation) -> String {
             let end = if i + 1 == m {
                 ""
             } else if d.row_blocks.contains(&(i + 1)) {
-                " \\\\ \\hline"
+                " \\\\\\\\ \\hline"
             } else {
-                " \\\\"
+                " \\\\\\\\"
             };
             let _ = writeln!(out, "{}{end}", cells.join(" & "));
         }
@@ -81,7 +85,7 @@ pub fn latex(d: &Derivation) -> String {
             let _ = writeln!(out, "\nwith\n\n$$\n\\begin{{aligned}}");
             let k = names.len();
             for (i, nm) in names.into_iter().enumerate() {
-                let end = if i + 1 == k { "" } else { " \\\\" };
+                let end = if i + 1 == k { "" } else { " \\\\\\\\" };
                 let _ = writeln!(out, "{} &= {}{end}", nm.latex, p.definition(nm.sym.0));
             }
             let _ = writeln!(out, "\\end{{aligned}}\n$$");

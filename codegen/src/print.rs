@@ -11,7 +11,7 @@ use std::collections::{BTreeMap, BTreeSet};
 pub enum Style {
     /// Unicode text (`ρ_z`, `·`, `/`).
     Text,
-    /// LaTeX (`\rho_z`, juxtaposition, `\frac`).
+    /// LaTeX for markdown (`\rho_z`, juxtaposition, `\frac`).
     Latex,
 }
 
@@ -133,7 +133,7 @@ impl<'a> Printer<'a> {
                 self.paren(s, ADD, context)
             }
             Node::Mul(a, b) => {
-                let op = if latex { "\\," } else { "·" };
+                let op = if latex { " " } else { "·" };
                 let s = format!("{}{op}{}", self.at(a, MUL), self.at(b, MUL + 1));
                 self.paren(s, MUL, context)
             }

@@ -26,7 +26,10 @@ fn zeros_ones_and_constants_fold() {
     assert_eq!(a - a, zero);
     assert_eq!(-(-a), a);
     assert_eq!(a + (-b), a - b);
-    assert_eq!((Sym::from_f64(2.0) * Sym::from_f64(3.0)).as_constant(), Some(6.0));
+    assert_eq!(
+        (Sym::from_f64(2.0) * Sym::from_f64(3.0)).as_constant(),
+        Some(6.0)
+    );
     assert_eq!(Sym::from_f64(0.5).sin().as_constant(), Some(0.5f64.sin()));
     assert_eq!(Sym::from_f64(-0.0), zero);
     assert_eq!(a * Sym::from_f64(-1.0), -a);
@@ -72,7 +75,8 @@ fn substitution_simplifies() {
 fn model<S: Scalar>(v: &[S; 3]) -> [S; 2] {
     let [a, b, c] = *v;
     let two = S::from_f64(2.0);
-    let y0 = a.sin() * b.cos() + (a * b).tan() - (c / two).asin() + (c / two).acos() * a
+    let y0 = a.sin() * b.cos() + (a * b).tan() - (c / two).asin()
+        + (c / two).acos() * a
         + (b / c).atan();
     let y1 = a.atan2(b) * c.exp() + (a * a + b).sqrt() * b.ln() - c.powi(3) / (a - b).abs()
         + (-c).squared();

@@ -110,8 +110,7 @@ fn generated_latex_is_the_books_matrix() {
         .into_iter()
         .map(|r| r.replace("c_x", "\\rho_x").replace("w_x", "\\rho_x"))
         .collect();
-    let generated =
-        std::fs::read_to_string(root.join("codegen/derivations/psi9.md")).unwrap();
+    let generated = std::fs::read_to_string(root.join("codegen/derivations/psi9.md")).unwrap();
     let generated_rows = latex_rows(&generated);
     assert_eq!(book_rows.len(), 9);
     assert_eq!(generated_rows, book_rows);

@@ -70,7 +70,9 @@ fn relative_error<const N: usize>(a: &SMatrix<f64, N, N>, b: &SMatrix<f64, N, N>
 /// Same structural zeros: an entry num-dual finds exactly zero is zero in the generated
 /// code too, and vice versa, unless the entry is zero only at this point.
 fn same_zeros<const N: usize>(a: &SMatrix<f64, N, N>, b: &SMatrix<f64, N, N>) -> bool {
-    a.iter().zip(b.iter()).all(|(x, y)| (*x == 0.0) == (*y == 0.0))
+    a.iter()
+        .zip(b.iter())
+        .all(|(x, y)| (*x == 0.0) == (*y == 0.0))
 }
 
 proptest! {

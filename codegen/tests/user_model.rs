@@ -36,7 +36,12 @@ fn range_jacobian() -> Derivation {
     let x = Derivation::state::<4>(&layout, "x");
     let beacon = Vector3::from_fn(|i, _| {
         let axis = ["x", "y", "z"][i];
-        Sym::input(format!("p_{axis}"), format!("p_{axis}"), format!("beacon[{i}]"), 1.0)
+        Sym::input(
+            format!("p_{axis}"),
+            format!("p_{axis}"),
+            format!("beacon[{i}]"),
+            1.0,
+        )
     });
     let h = range(&x, &beacon);
     let mut d = Derivation::new("range_jacobian", "H", "range")
@@ -47,9 +52,15 @@ fn range_jacobian() -> Derivation {
     d.cols = layout
         .state_names()
         .iter()
-        .map(|s| codegen::Label { text: s.to_string(), latex: s.to_string() })
+        .map(|s| codegen::Label {
+            text: s.to_string(),
+            latex: s.to_string(),
+        })
         .collect();
-    d.rows = vec![codegen::Label { text: "ρ".into(), latex: "\\rho".into() }];
+    d.rows = vec![codegen::Label {
+        text: "ρ".into(),
+        latex: "\\rho".into(),
+    }];
     d.jacobian(&h, &x, LinearizeAt::State)
 }
 // ANCHOR_END: entry
@@ -59,10 +70,19 @@ fn user_model_derivative_equals_num_dual() {
     let _scope = Scope::new();
     let d = range_jacobian();
     let (xv, bv) = ([3.0, -4.0, 12.5, 0.7], [1.0, 2.0, -0.5]);
-    let inputs = |k: u32| if k < 4 { xv[k as usize] } else { bv[(k - 4) as usize] };
+    let inputs = |k: u32| {
+        if k < 4 {
+            xv[k as usize]
+        } else {
+            bv[(k - 4) as usize]
+        }
+    };
     let h_sym = evaluate(&d.entries[0], inputs);
     let beacon = Vector3::from(bv);
-    let (_, h_ad) = jacobian(|x| range(&x, &beacon.map(Scalar::from_f64)), &SVector::from(xv));
+    let (_, h_ad) = jacobian(
+        |x| range(&x, &beacon.map(Scalar::from_f64)),
+        &SVector::from(xv),
+    );
     for j in 0..4 {
         assert!((h_sym[j] - h_ad[(0, j)]).abs() < 1e-14, "column {j}");
     }
