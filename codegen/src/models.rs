@@ -77,9 +77,7 @@ fn error_model<const N: usize>(model: &ErrorModel<N>, function: &str) -> Derivat
             "The {N}-state psi-angle dynamics matrix `F = ∂ẋ/∂δx` at `δx = 0` (eqs. (25)–(27)"
         ))
         .doc("and the instrument-error equations), derived symbolically from")
-        .doc(&format!(
-            "[`ErrorModel::rates`](crate::error_model::ErrorModel::rates) by the `codegen` crate."
-        ))
+        .doc("[`ErrorModel::rates`](crate::error_model::ErrorModel::rates) by the `codegen` crate.")
         .doc("")
         .doc(&format!("States: {}.", layout.state_names().join(", ")))
         .uses("crate::error_model::NavPoint")
