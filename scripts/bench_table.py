@@ -17,7 +17,7 @@ import os
 import sys
 
 SIZES = [(9, 3), (9, 6), (15, 3), (15, 6), (21, 3), (21, 6)]
-FORMS = ["joseph", "devries", "conventional"]
+FORMS = ["joseph", "ud", "devries", "conventional", "joseph-congruence"]
 EIGEN = ["eigen_fixed_llt", "eigen_fixed_inv", "eigen_fixed_lazy"]
 # the clock of the peers' unloaded reference runs (shared/peers/results/run1_table.txt)
 REF_CLOCK_GHZ = 3.51
@@ -73,42 +73,47 @@ def main(out, crit):
         print(f"# measured 512-bit FMA throughput: median {peak['fma512_gflops'][0]:.1f}, "
               f"max {peak['fma512_gflops'][1]:.1f} GFLOP/s")
     ref_gf = 32.0 * REF_CLOCK_GHZ
-    hdr = (f"{'n':>3}{'m':>3}{'ours cpu':>10}{'llt cpu':>9}{'inv cpu':>9}{'lazy cpu':>9}"
-           f"{'eigen/ours':>12}{'llt wall':>10}{'filterpy':>10}{'limit ns':>10}"
-           f"{'ours/limit':>12}{'@3.51GHz':>10}")
+    hdr = (f"{'n':>3}{'m':>3}{'ours cpu':>10}{'ud cpu':>9}{'llt cpu':>9}{'inv cpu':>9}"
+           f"{'lazy cpu':>9}{'eigen/ours':>11}{'eigen/ud':>9}{'ud/ours':>8}{'llt wall':>9}"
+           f"{'filterpy':>9}{'limit ns':>9}{'ours/limit':>11}{'@3.51GHz':>9}")
     print()
-    print("ours = Kalman<f64, Const<N>, Joseph>: criterion median of thread CPU time per")
-    print("predict + update; eigen_fixed_* (llt/inv/lazy) = the peers' Eigen fixed-size C++")
-    print("(g++ -O3 -march=native), median thread CPU time (their cpu column); eigen/ours =")
-    print("fastest Eigen variant / ours; 'llt wall' = Eigen llt wall-clock median; limit =")
-    print("kf_flops / (32 flop/cycle x measured clock); '@3.51GHz' = ours / limit at the")
-    print("peers' unloaded clock (results/run1_table.txt), the stricter figure.")
+    print("ours = Kalman<f64, Const<N>, Joseph> (O(n^2 m) Joseph update), ud = Ud<f64, Const<N>>")
+    print("(Thornton + Bierman): criterion median of thread CPU time per predict + update;")
+    print("eigen_fixed_* (llt/inv/lazy) = the peers' Eigen fixed-size C++ Joseph filter")
+    print("(g++ -O3 -march=native), median thread CPU time (their cpu column); eigen/ours,")
+    print("eigen/ud = fastest Eigen variant / ours (> 1: we are faster); ud/ours = UD / Joseph;")
+    print("'llt wall' = Eigen llt wall-clock median; limit = kf_flops / (32 flop/cycle x")
+    print("measured clock); '@3.51GHz' = ours / limit at the peers' unloaded clock")
+    print("(results/run1_table.txt), the stricter figure.")
     print(hdr)
     print("-" * len(hdr))
     for n, m in SIZES:
         o = ours(crit, "joseph", n, m)
+        u = ours(crit, "ud", n, m)
         es = [eigen.get((e, n, m)) for e in EIGEN]
         cpus = [e[1] for e in es if e is not None]
         lim = kf_flops(n, m) / peak_gf
         lim_ref = kf_flops(n, m) / ref_gf
         fp = py.get(("filterpy_kf", n, m))
         cell = lambda v, w=9: f"{v:>{w}.0f}" if v is not None else f"{'-':>{w}}"
-        ratio = (f"{min(cpus) / o:>11.2f}x" if (o and cpus) else f"{'-':>12}")
-        print(f"{n:>3}{m:>3}{cell(o, 10)}"
+        rat = lambda a, b, w: (f"{a / b:>{w - 1}.2f}x" if (a and b) else f"{'-':>{w}}")
+        best = min(cpus) if cpus else None
+        print(f"{n:>3}{m:>3}{cell(o, 10)}{cell(u)}"
               + "".join(cell(e[1] if e else None) for e in es)
-              + ratio + cell(es[0][0] if es[0] else None, 10) + cell(fp[0] if fp else None, 10)
-              + f"{lim:>10.0f}"
-              + (f"{o / lim:>11.2f}x{o / lim_ref:>9.2f}x" if o else ""))
+              + rat(best, o, 11) + rat(best, u, 9) + rat(u, o, 8)
+              + cell(es[0][0] if es[0] else None) + cell(fp[0] if fp else None)
+              + f"{lim:>9.0f}"
+              + (f"{o / lim:>10.2f}x{o / lim_ref:>8.2f}x" if o else ""))
     print()
-    print("all three update forms (ours, median ns per step):")
-    hdr2 = f"{'n':>3}{'m':>3}" + "".join(f"{f:>14}" for f in FORMS)
+    print("every form (ours, median ns per step):")
+    hdr2 = f"{'n':>3}{'m':>3}" + "".join(f"{f:>18}" for f in FORMS)
     print(hdr2)
     print("-" * len(hdr2))
     for n, m in SIZES:
         row = f"{n:>3}{m:>3}"
         for f in FORMS:
             v = ours(crit, f, n, m)
-            row += f"{(f'{v:.0f}' if v else '-'):>14}"
+            row += f"{(f'{v:.0f}' if v else '-'):>18}"
         print(row)
 
 

@@ -5,7 +5,8 @@
 #   builds and runs ../shared/peers/fma_peak.c (clock, FMA peak) and eigen_kf.cpp
 #   (g++ -O3 -march=native), optionally filterpy (venv at $HOME/.cache/peers/venv), then our
 #   criterion bench `estimation-core/benches/kalman.rs` with RUSTFLAGS="-C target-cpu=native",
-#   and prints one table.
+#   and prints one table (Joseph and UD beside Eigen and the flop limit, then every form).
+#   SEXTANT_BENCH_FORMS=joseph,ud limits our groups (default: all five).
 # Env: PEERS (peer directory), REPEATS (Eigen/filterpy repeats, default 5),
 #      CXX_TARGET_S (s per C++ repeat, default 0.5), PY_TARGET_S (default 0.5),
 #      SKIP_FILTERPY=1, VENV, BUILD.

@@ -1,20 +1,23 @@
 //! One predict + update step of `Kalman<f64, Const<N>, Form>` on the peers' seeded problem
 //! (`estimation_core::problems`, identical to `../shared/peers/common.py`), for
-//! n = 9, 15, 21 and m = 3, 6 and the Joseph, De Vries and conventional forms.
+//! n = 9, 15, 21 and m = 3, 6: the Joseph (`O(n² m)` update), De Vries, conventional and
+//! explicit-congruence Joseph forms, and the UD filter (`Ud<f64, Const<N>>`, Bierman +
+//! Thornton, through the same `Filter` calls with the same full `Q` and `R`).
 //!
 //! Each iteration is exactly the peers' timed step: `x = F x`, `P = F P Fᵀ + Q`, then the
 //! update with `z[k & 1023]`, continuing one long run (as the peers do), so the covariance is
 //! in its steady state. Time is the thread's on-CPU time (see [`ThreadClock`]; set
-//! `SEXTANT_BENCH_WALL=1` for wall time). Benchmark ids are `kalman_<form>/n<N>m<M>`; `scripts/bench_vs_peers.sh`
+//! `SEXTANT_BENCH_WALL=1` for wall time). Benchmark ids are `kalman_<form>/n<N>m<M>` (`kalman_ud/…` for UD); `scripts/bench_vs_peers.sh`
 //! reads `target/criterion/kalman_<form>/n<N>m<M>/new/estimates.json`.
 
 use criterion::measurement::WallTime;
 use criterion::{BenchmarkGroup, Criterion, criterion_group, criterion_main};
 use estimation_core::filter::{
-    Conventional, CovarianceUpdate, DeVries, Filter, Gate, Joseph, Kalman,
+    Conventional, CovarianceUpdate, DeVries, Filter, Gate, Joseph, JosephCongruence, Kalman,
 };
 use estimation_core::problems::{NZ, peer_problem_static};
-use nalgebra::{SMatrix, SVector};
+use estimation_core::ud::Ud;
+use nalgebra::{Const, SMatrix, SVector};
 use std::hint::black_box;
 use std::time::{Duration, Instant};
 
@@ -72,17 +75,11 @@ impl ThreadClock {
     }
 }
 
-fn bench_case<const N: usize, const M: usize, F: CovarianceUpdate>(
+fn bench_case<const N: usize, const M: usize, Fi: Filter<f64, Const<N>>>(
     g: &mut BenchmarkGroup<'_, WallTime>,
-    form: F,
+    mut kf: Fi,
 ) {
     let p = peer_problem_static::<N, M>();
-    let mut kf = Kalman::new(
-        SVector::<f64, N>::zeros(),
-        SMatrix::<f64, N, N>::identity(),
-        form,
-    )
-    .expect("valid initial belief");
     let mut k = 0usize;
     g.bench_function(format!("n{N}m{M}"), |b| {
         b.iter_custom(|iters| {
@@ -101,24 +98,70 @@ fn bench_case<const N: usize, const M: usize, F: CovarianceUpdate>(
             clock.elapsed()
         })
     });
-    black_box(kf.covariance_ref().trace());
+    black_box(kf.state().sum());
+}
+
+/// The peers' initial belief `x0 = 0`, `P0 = I`.
+fn prior<const N: usize>() -> (SVector<f64, N>, SMatrix<f64, N, N>) {
+    (SVector::zeros(), SMatrix::identity())
+}
+
+fn kalman<const N: usize, F: CovarianceUpdate>(form: F) -> Kalman<f64, Const<N>, F> {
+    let (x0, p0) = prior::<N>();
+    Kalman::new(x0, p0, form).expect("valid initial belief")
+}
+
+fn ud<const N: usize>() -> Ud<f64, Const<N>> {
+    let (x0, p0) = prior::<N>();
+    Ud::new(x0, p0).expect("valid initial belief")
 }
 
 fn sizes<F: CovarianceUpdate + Copy>(c: &mut Criterion, form: F) {
     let mut g = c.benchmark_group(format!("kalman_{}", form.name()));
-    bench_case::<9, 3, F>(&mut g, form);
-    bench_case::<9, 6, F>(&mut g, form);
-    bench_case::<15, 3, F>(&mut g, form);
-    bench_case::<15, 6, F>(&mut g, form);
-    bench_case::<21, 3, F>(&mut g, form);
-    bench_case::<21, 6, F>(&mut g, form);
+    bench_case::<9, 3, _>(&mut g, kalman::<9, F>(form));
+    bench_case::<9, 6, _>(&mut g, kalman::<9, F>(form));
+    bench_case::<15, 3, _>(&mut g, kalman::<15, F>(form));
+    bench_case::<15, 6, _>(&mut g, kalman::<15, F>(form));
+    bench_case::<21, 3, _>(&mut g, kalman::<21, F>(form));
+    bench_case::<21, 6, _>(&mut g, kalman::<21, F>(form));
     g.finish();
 }
 
-fn kalman(c: &mut Criterion) {
-    sizes(c, Joseph);
-    sizes(c, DeVries);
-    sizes(c, Conventional);
+fn ud_sizes(c: &mut Criterion) {
+    let mut g = c.benchmark_group("kalman_ud");
+    bench_case::<9, 3, _>(&mut g, ud::<9>());
+    bench_case::<9, 6, _>(&mut g, ud::<9>());
+    bench_case::<15, 3, _>(&mut g, ud::<15>());
+    bench_case::<15, 6, _>(&mut g, ud::<15>());
+    bench_case::<21, 3, _>(&mut g, ud::<21>());
+    bench_case::<21, 6, _>(&mut g, ud::<21>());
+    g.finish();
+}
+
+/// `SEXTANT_BENCH_FORMS` (comma separated, default all) picks the groups to run:
+/// `joseph`, `ud`, `devries`, `conventional`, `joseph-congruence`.
+fn wanted(name: &str) -> bool {
+    std::env::var("SEXTANT_BENCH_FORMS")
+        .map(|v| v.split(',').any(|f| f.trim() == name))
+        .unwrap_or(true)
+}
+
+fn all(c: &mut Criterion) {
+    if wanted("joseph") {
+        sizes(c, Joseph);
+    }
+    if wanted("ud") {
+        ud_sizes(c);
+    }
+    if wanted("devries") {
+        sizes(c, DeVries);
+    }
+    if wanted("conventional") {
+        sizes(c, Conventional);
+    }
+    if wanted("joseph-congruence") {
+        sizes(c, JosephCongruence);
+    }
 }
 
 fn config() -> Criterion {
@@ -131,6 +174,6 @@ fn config() -> Criterion {
 criterion_group! {
     name = benches;
     config = config();
-    targets = kalman
+    targets = all
 }
 criterion_main!(benches);

@@ -53,6 +53,29 @@ impl SplitMix64 {
         (self.next_u64() >> 11) as f64 * (2.0 / 9_007_199_254_740_992.0) - 1.0
     }
 
+    /// Uniform in the open interval `(0, 1)`: `(top 53 bits + ½) / 2⁵³` (never 0, so its
+    /// logarithm is finite).
+    pub fn unit_open(&mut self) -> f64 {
+        ((self.next_u64() >> 11) as f64 + 0.5) / 9_007_199_254_740_992.0
+    }
+
+    /// A standard normal sample by the Box–Muller transform of two [`unit_open`]
+    /// draws (the cosine branch; Box & Muller 1958).
+    ///
+    /// [`unit_open`]: SplitMix64::unit_open
+    pub fn normal(&mut self) -> f64 {
+        let (u1, u2) = (self.unit_open(), self.unit_open());
+        (-2.0 * u1.ln()).sqrt() * (2.0 * std::f64::consts::PI * u2).cos()
+    }
+
+    /// A well-conditioned symmetric positive definite `n × n` matrix `A Aᵀ / n + floor I`
+    /// from an [`matrix`](SplitMix64::matrix) of uniforms (exactly symmetric).
+    pub fn spd(&mut self, n: usize, floor: f64) -> nalgebra::DMatrix<f64> {
+        let a = self.matrix(Dyn(n), Dyn(n));
+        let m = &a * a.transpose() / n as f64 + nalgebra::DMatrix::identity(n, n) * floor;
+        (&m + m.transpose()) * 0.5
+    }
+
     /// An `r × c` matrix of uniforms, filled row by row (numpy's and the C++ peer's order).
     pub fn matrix<R: Dim, C: Dim>(&mut self, r: R, c: C) -> OMatrix<f64, R, C>
     where

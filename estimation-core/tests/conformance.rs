@@ -3,33 +3,8 @@
 //! static (`Const`) and dynamic (`Dyn`) dimensions.
 
 use estimation_core::filter::{AnyFilter, Filter, FilterKind, Gate};
-use nalgebra::{Const, DMatrix, DVector, SMatrix, SVector};
-
-/// splitmix64 (Steele, Lea & Flood 2014): a tiny seeded generator for test problems.
-struct SplitMix64(u64);
-
-impl SplitMix64 {
-    fn next_u64(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^ (z >> 31)
-    }
-    /// Uniform on [−1, 1).
-    fn uniform(&mut self) -> f64 {
-        ((self.next_u64() >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
-    }
-    fn matrix(&mut self, rows: usize, cols: usize) -> DMatrix<f64> {
-        DMatrix::from_fn(rows, cols, |_, _| self.uniform())
-    }
-    /// A well-conditioned SPD matrix `A Aᵀ / n + scale I`.
-    fn spd(&mut self, n: usize, scale: f64) -> DMatrix<f64> {
-        let a = self.matrix(n, n);
-        let m = &a * a.transpose() / n as f64 + DMatrix::identity(n, n) * scale;
-        (&m + m.transpose()) * 0.5
-    }
-}
+use estimation_core::problems::SplitMix64;
+use nalgebra::{Const, DMatrix, DVector, Dyn, SMatrix, SVector};
 
 /// A seeded linear problem: Φ, Q, H, R, x0, P0 and the measurements of a simulated truth.
 struct Problem {
@@ -43,10 +18,10 @@ struct Problem {
 }
 
 fn problem(seed: u64, n: usize, m: usize, diagonal_r: bool, steps: usize) -> Problem {
-    let mut g = SplitMix64(seed);
-    let phi = DMatrix::identity(n, n) + g.matrix(n, n) * 0.1;
+    let mut g = SplitMix64::new(seed);
+    let phi = DMatrix::identity(n, n) + g.matrix(Dyn(n), Dyn(n)) * 0.1;
     let q = g.spd(n, 0.05) * 0.1;
-    let h = g.matrix(m, n);
+    let h = g.matrix(Dyn(m), Dyn(n));
     let mut r = g.spd(m, 0.5);
     if diagonal_r {
         r = DMatrix::from_diagonal(&r.diagonal());

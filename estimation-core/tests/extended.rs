@@ -6,29 +6,10 @@
 
 use estimation_core::filter::{Extended, Filter, Gate, Joseph, Kalman, Linearized};
 use estimation_core::model::{Measurement, Process};
+use estimation_core::problems::SplitMix64;
 use estimation_core::{AutodiffReal, Scalar};
 use nalgebra::{Const, Matrix2, SMatrix, SVector, Vector2, Vector4};
 use std::f64::consts::PI;
-
-/// splitmix64 with Box–Muller normals.
-struct SplitMix64(u64);
-
-impl SplitMix64 {
-    fn next_u64(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^ (z >> 31)
-    }
-    fn unit(&mut self) -> f64 {
-        ((self.next_u64() >> 11) as f64 + 0.5) / (1u64 << 53) as f64
-    }
-    fn normal(&mut self) -> f64 {
-        let (u1, u2) = (self.unit(), self.unit());
-        (-2.0 * u1.ln()).sqrt() * (2.0 * PI * u2).cos()
-    }
-}
 
 /// Constant velocity in the plane, state `[p_x, p_y, v_x, v_y]`, white-acceleration noise of
 /// density `q`: `Q = q [[dt³/3, dt²/2], [dt²/2, dt]] ⊗ I₂` (Bar-Shalom et al. 2001, § 6.2.2).
@@ -97,7 +78,7 @@ const STEPS: usize = 60;
 
 /// Truth and measurements, f64. The target passes (−50, 0): bearing crosses ±π.
 fn scenario(seed: u64) -> (Vec<SVector<f64, 4>>, Vec<SVector<f64, 2>>) {
-    let mut g = SplitMix64(seed);
+    let mut g = SplitMix64::new(seed);
     let process = ConstantVelocity { q: 0.01 };
     let sensor = RangeBearing {
         sigma_range: 0.5,
@@ -256,7 +237,7 @@ fn linear_model_gives_the_same_result_both_ways() {
     let mut ekf = Extended::new(Kalman::new(x0, p0, Joseph).unwrap());
     let mut lkf_far = Linearized::new(Kalman::new(x0, p0, Joseph).unwrap());
     let mut lkf_here = Linearized::new(Kalman::new(x0, p0, Joseph).unwrap());
-    let mut g = SplitMix64(99);
+    let mut g = SplitMix64::new(99);
     for (k, xt) in truth.iter().enumerate() {
         let z = Position.predict(xt) + Vector2::new(0.5 * g.normal(), 0.5 * g.normal());
         // an arbitrary nominal far from the truth: the linear model does not care
@@ -329,7 +310,7 @@ impl Measurement<2, 1> for Horizontal {
 }
 
 fn pendulum_run<T: AutodiffReal>(linearized: bool, seed: u64) -> (f64, f64) {
-    let mut g = SplitMix64(seed);
+    let mut g = SplitMix64::new(seed);
     let steps = 500;
     let mut x = Vector2::new(0.5, 0.0);
     let mut truth = Vec::new();

@@ -5,33 +5,10 @@
 use estimation_core::filter::{AnyFilter, Filter, FilterKind, Gate};
 use estimation_core::health::CovarianceHealth;
 use estimation_core::linalg::max_asymmetry;
-use nalgebra::{DMatrix, DVector};
+use estimation_core::problems::SplitMix64;
+use nalgebra::{DMatrix, DVector, Dyn};
 use proptest::prelude::*;
 use proptest::test_runner::{Config, RngSeed};
-
-/// splitmix64 (Steele, Lea & Flood 2014).
-struct SplitMix64(u64);
-
-impl SplitMix64 {
-    fn next_u64(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^ (z >> 31)
-    }
-    fn uniform(&mut self) -> f64 {
-        ((self.next_u64() >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
-    }
-    fn matrix(&mut self, rows: usize, cols: usize) -> DMatrix<f64> {
-        DMatrix::from_fn(rows, cols, |_, _| self.uniform())
-    }
-    fn spd(&mut self, n: usize, floor: f64) -> DMatrix<f64> {
-        let a = self.matrix(n, n);
-        let m = &a * a.transpose() / n as f64 + DMatrix::identity(n, n) * floor;
-        (&m + m.transpose()) * 0.5
-    }
-}
 
 const STEPS: usize = 2000;
 
@@ -43,9 +20,10 @@ fn run(
     r_scale: f64,
     diagonal: bool,
 ) -> Result<(), TestCaseError> {
-    let mut g = SplitMix64(seed);
+    let mut g = SplitMix64::new(seed);
     // a rotation-like Φ (neutrally stable) and a small Q, so P neither explodes nor vanishes
-    let phi = DMatrix::identity(n, n) + (g.matrix(n, n) - g.matrix(n, n).transpose()) * 0.05;
+    let phi = DMatrix::identity(n, n)
+        + (g.matrix(Dyn(n), Dyn(n)) - g.matrix(Dyn(n), Dyn(n)).transpose()) * 0.05;
     let q = g.spd(n, 1e-3) * 1e-3;
     let mut r = g.spd(m, 0.1) * r_scale;
     if diagonal {
@@ -53,7 +31,7 @@ fn run(
     }
     let mut f = AnyFilter::new(kind, DVector::zeros(n), g.spd(n, 0.5)).unwrap();
     for k in 0..STEPS {
-        let h = g.matrix(m, n);
+        let h = g.matrix(Dyn(m), Dyn(n));
         let xp = &phi * f.state();
         f.propagate(xp, &phi, &q).unwrap();
         let nu = DVector::from_fn(m, |_, _| g.uniform() * r_scale.sqrt());

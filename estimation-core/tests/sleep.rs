@@ -5,31 +5,13 @@
 
 use estimation_core::filter::{Filter, Gate, Joseph, Kalman};
 use estimation_core::health::{SleepConfig, SleepMonitor};
+use estimation_core::problems::SplitMix64;
 use nalgebra::{Matrix1, Vector1};
-
-struct SplitMix64(u64);
-
-impl SplitMix64 {
-    fn next_u64(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^ (z >> 31)
-    }
-    fn unit(&mut self) -> f64 {
-        ((self.next_u64() >> 11) as f64 + 0.5) / (1u64 << 53) as f64
-    }
-    fn normal(&mut self) -> f64 {
-        let (u1, u2) = (self.unit(), self.unit());
-        (-2.0 * u1.ln()).sqrt() * (2.0 * std::f64::consts::PI * u2).cos()
-    }
-}
 
 /// Runs a scalar random-walk filter with process noise `q_filter` on a truth with
 /// `q_true = 1`, `r = 1`; returns (first step flagged asleep, steps flagged, last trace).
 fn run(q_filter: f64, seed: u64) -> (Option<usize>, usize, f64) {
-    let mut g = SplitMix64(seed);
+    let mut g = SplitMix64::new(seed);
     let (q_true, r) = (1.0f64, 1.0f64);
     let mut truth = 0.0;
     let mut f = Kalman::new(Vector1::new(0.0), Matrix1::new(10.0), Joseph).unwrap();

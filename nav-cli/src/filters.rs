@@ -3,15 +3,13 @@
 //! [`FilterChoice`] lists every name the command line accepts; [`build`] turns a name and an
 //! initial belief into a boxed [`RuntimeFilter`]. Any type implementing
 //! [`Filter<T, Dyn>`](estimation_core::filter::Filter) is a [`RuntimeFilter`] (blanket
-//! implementation), so wiring a new filter kind in is one arm of [`build`]. `nav lkf` and
+//! implementation); [`build`] makes the library's [`AnyFilter`] of the
+//! [`FilterKind`] a name maps to, so a new kind is one arm of [`FilterChoice::kind`]. `nav lkf` and
 //! `nav demo` both go through [`build`], so a filter wired in here appears in both.
 
 use crate::error::CliError;
 use clap::ValueEnum;
-use estimation_core::filter::{
-    CovarianceForm, Filter, Gate, Joseph, Kalman, Sequential, UpdateReport,
-};
-use estimation_core::ud::Ud;
+use estimation_core::filter::{AnyFilter, Filter, FilterKind, Gate, UpdateReport};
 use estimation_core::{EstimationError, Real};
 use nalgebra::{DMatrix, DVector, Dyn};
 
@@ -39,6 +37,17 @@ impl FilterChoice {
             FilterChoice::Devries => "devries",
             FilterChoice::Sequential => "sequential",
             FilterChoice::Ud => "ud",
+        }
+    }
+
+    /// The library's run-time filter kind for this name.
+    pub fn kind(self) -> FilterKind {
+        match self {
+            FilterChoice::Conventional => FilterKind::Conventional,
+            FilterChoice::Joseph => FilterKind::Joseph,
+            FilterChoice::Devries => FilterKind::DeVries,
+            FilterChoice::Sequential => FilterKind::Sequential,
+            FilterChoice::Ud => FilterKind::Ud,
         }
     }
 
@@ -122,12 +131,6 @@ pub fn build<T: Real>(
         filter: choice.name(),
         source,
     };
-    let kalman = |form| Kalman::new(x0.clone(), p0.clone(), form).map_err(start);
-    Ok(match choice {
-        FilterChoice::Conventional => Box::new(kalman(CovarianceForm::Conventional)?),
-        FilterChoice::Joseph => Box::new(kalman(CovarianceForm::Joseph)?),
-        FilterChoice::Devries => Box::new(kalman(CovarianceForm::DeVries)?),
-        FilterChoice::Sequential => Box::new(Sequential::new(x0, p0, Joseph).map_err(start)?),
-        FilterChoice::Ud => Box::new(Ud::new(x0, p0).map_err(start)?),
-    })
+    let filter = AnyFilter::new(choice.kind(), x0, p0).map_err(start)?;
+    Ok(Box::new(filter))
 }

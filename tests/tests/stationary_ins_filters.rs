@@ -6,6 +6,7 @@
 //! seeded simulation of the same linear model (time-averaged NEES near the state dimension).
 
 use estimation_core::filter::{Conventional, DeVries, Filter, Gate, Joseph, Kalman, Sequential};
+use estimation_core::problems::SplitMix64;
 use estimation_core::ud::Ud;
 use ins_models::error_model::{
     FifteenStateModel, NavPoint, StochasticModel, WhiteNoise, discretize_van_loan,
@@ -16,27 +17,8 @@ const N: usize = 15;
 type Mat = SMatrix<f64, N, N>;
 type Vec15 = SVector<f64, N>;
 
-/// splitmix64 with Box–Muller normals, seeded.
-struct Rng(u64);
-impl Rng {
-    fn next_u64(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^ (z >> 31)
-    }
-    fn uniform(&mut self) -> f64 {
-        ((self.next_u64() >> 11) as f64 + 0.5) / 9_007_199_254_740_992.0
-    }
-    fn normal(&mut self) -> f64 {
-        let (u1, u2) = (self.uniform(), self.uniform());
-        (-2.0 * u1.ln()).sqrt() * (2.0 * std::f64::consts::PI * u2).cos()
-    }
-}
-
 /// A sample of N(0, C) for a PSD C (possibly singular: random-constant states).
-fn sample(c: &Mat, rng: &mut Rng) -> Vec15 {
+fn sample(c: &Mat, rng: &mut SplitMix64) -> Vec15 {
     let eig = SymmetricEigen::new(*c);
     let mut w = Vec15::zeros();
     for i in 0..N {
@@ -103,7 +85,7 @@ fn run<F: Filter<f64, nalgebra::Const<N>>>(
 #[test]
 fn every_filter_agrees_on_the_fifteen_state_ins_model() {
     let p = problem();
-    let mut rng = Rng(2026);
+    let mut rng = SplitMix64::new(2026);
     let mut truth = sample(&p.p0, &mut rng);
     let mut zs = Vec::new();
     let mut truths = Vec::new();

@@ -1,23 +1,25 @@
 //! A filter chosen at run time (`nav lkf --filter …`).
 //!
-//! Adding a filter (the UD filter) takes one line in each of: the [`FilterKind`] enum,
+//! Adding a filter takes one line in each of: the [`FilterKind`] enum,
 //! [`FilterKind::ALL`], [`FilterKind::name`], the [`AnyFilter`] enum, [`AnyFilter::new`],
 //! [`AnyFilter::kind`] and the `dispatch!` macro. The parser and its error message follow
 //! from `ALL`.
 
 use super::{CovarianceForm, Filter, Gate, Kalman, Sequential, UpdateReport};
+use crate::ud::Ud;
 use crate::{Real, Result};
 use nalgebra::{DefaultAllocator, Dim, OMatrix, OVector, U1, allocator::Allocator};
 use std::fmt;
 use std::str::FromStr;
 
 /// Applies one expression to whichever filter an [`AnyFilter`] holds: one line per variant,
-/// so a new filter (the UD filter) is one line here and one variant below.
+/// so a new filter is one line here and one variant below.
 macro_rules! dispatch {
     ($self:expr, $f:ident => $body:expr) => {
         match $self {
             AnyFilter::Kalman($f) => $body,
             AnyFilter::Sequential($f) => $body,
+            AnyFilter::Ud($f) => $body,
         }
     };
 }
@@ -33,15 +35,18 @@ pub enum FilterKind {
     DeVries,
     /// Sequential scalar processing (Joseph form per scalar), decorrelating a non-diagonal R.
     Sequential,
+    /// The Bierman–Thornton UD factorization filter ([`Ud`]).
+    Ud,
 }
 
 impl FilterKind {
     /// Every kind, in the order reports list them.
-    pub const ALL: [FilterKind; 4] = [
+    pub const ALL: [FilterKind; 5] = [
         FilterKind::Conventional,
         FilterKind::Joseph,
         FilterKind::DeVries,
         FilterKind::Sequential,
+        FilterKind::Ud,
     ];
 
     /// The name used on the command line and in reports.
@@ -51,6 +56,7 @@ impl FilterKind {
             FilterKind::Joseph => "joseph",
             FilterKind::DeVries => "devries",
             FilterKind::Sequential => "sequential",
+            FilterKind::Ud => "ud",
         }
     }
 }
@@ -95,6 +101,8 @@ where
     Kalman(Kalman<T, N, CovarianceForm>),
     /// Sequential scalar processing.
     Sequential(Sequential<T, N, CovarianceForm>),
+    /// The UD factorization filter.
+    Ud(Ud<T, N>),
 }
 
 impl<T: Real, N: Dim> AnyFilter<T, N>
@@ -112,6 +120,7 @@ where
             FilterKind::Sequential => {
                 Self::Sequential(Sequential::new(x0, p0, CovarianceForm::Joseph)?)
             }
+            FilterKind::Ud => Self::Ud(Ud::new(x0, p0)?),
         })
     }
 
@@ -124,6 +133,7 @@ where
                 CovarianceForm::DeVries => FilterKind::DeVries,
             },
             AnyFilter::Sequential(_) => FilterKind::Sequential,
+            AnyFilter::Ud(_) => FilterKind::Ud,
         }
     }
 }
@@ -182,7 +192,7 @@ mod tests {
         let err = "kalman".parse::<FilterKind>().unwrap_err();
         assert_eq!(
             err.to_string(),
-            "unknown filter `kalman`: expected one of conventional, joseph, devries, sequential"
+            "unknown filter `kalman`: expected one of conventional, joseph, devries, sequential, ud"
         );
     }
 }

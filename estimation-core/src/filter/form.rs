@@ -38,9 +38,21 @@ pub trait CovarianceUpdate: Clone + Debug + PartialEq {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub struct Conventional;
 
-/// The Joseph form `P(+) = (I − K H) P(−) (I − K H)ᵀ + K R Kᵀ`, valid for any gain.
+/// The Joseph form `P(+) = (I − K H) P(−) (I − K H)ᵀ + K R Kᵀ`, valid for any gain,
+/// computed in `O(n² m)` without forming `I − K H` (the "stabilized" Joseph mechanization, Bierman 1977, ch. II):
+/// `M = P − K (H P)`, `P(+) = M − (M Hᵀ) Kᵀ + K R Kᵀ`, one triangle formed and mirrored.
+///
+/// Algebraically identical to the congruence for every gain; [`JosephCongruence`] keeps
+/// the explicit `O(n³)` congruence for comparison (the book chapter "Numerical stability"
+/// compares their round-off).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub struct Joseph;
+
+/// The Joseph form as the explicit congruence `(I − K H) P (I − K H)ᵀ + K R Kᵀ`: `I − K H`
+/// is formed and the congruence computed (`O(n³)`); a sum of two positive semi-definite
+/// terms for any `K` even in rounded arithmetic, up to the rounding of each product.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct JosephCongruence;
 
 /// The De Vries mechanization of the Joseph form (seed eqs. (1)–(3)):
 /// `G = F − K D / 2`, `P(+) = P(−) − G Kᵀ − (G Kᵀ)ᵀ`, with each element `(GKᵀ)_ij`
@@ -99,6 +111,44 @@ impl CovarianceUpdate for Conventional {
 impl CovarianceUpdate for Joseph {
     fn name(&self) -> &'static str {
         "joseph"
+    }
+    fn apply<T: Real, N: Dim, M: Dim>(
+        &self,
+        p: &OMatrix<T, N, N>,
+        k: &OMatrix<T, N, M>,
+        h: &OMatrix<T, M, N>,
+        r: &OMatrix<T, M, M>,
+        pht: &OMatrix<T, N, M>,
+        _s: &OMatrix<T, M, M>,
+    ) -> OMatrix<T, N, N>
+    where
+        DefaultAllocator: Allocator<N, N> + Allocator<N, M> + Allocator<M, N> + Allocator<M, M>,
+    {
+        // M = P − K (H P); P(+) = M − (M Hᵀ − K R) Kᵀ, lower triangle mirrored
+        let (nd, md) = k.shape_generic();
+        let (n, m) = (nd.value(), md.value());
+        let mut out = OMatrix::<T, N, N>::zeros_generic(nd, nd);
+        let mut m_buf = OMatrix::<T, N, N>::zeros_generic(nd, nd);
+        let mut w_buf = OMatrix::<T, N, M>::zeros_generic(nd, md);
+        kernels::joseph_stabilized(
+            out.as_mut_slice(),
+            m_buf.as_mut_slice(),
+            w_buf.as_mut_slice(),
+            p.as_slice(),
+            k.as_slice(),
+            pht.as_slice(),
+            h.as_slice(),
+            r.as_slice(),
+            n,
+            m,
+        );
+        out
+    }
+}
+
+impl CovarianceUpdate for JosephCongruence {
+    fn name(&self) -> &'static str {
+        "joseph-congruence"
     }
     fn apply<T: Real, N: Dim, M: Dim>(
         &self,

@@ -1,8 +1,11 @@
 //! The covariance-form Kalman filter, generic over the update form.
 
+use super::validate::{
+    ensure_finite_fast, validate_correct_inputs, validate_covariance, validate_initial_covariance,
+};
 use super::{CovarianceUpdate, Filter, Gate, Joseph, UpdateReport};
-use crate::linalg::{Cholesky, ensure_finite, ensure_shape, kernels, max_asymmetry};
-use crate::{EstimationError, Real, Result};
+use crate::linalg::{Cholesky, ensure_finite, ensure_shape, kernels};
+use crate::{Real, Result};
 use nalgebra::{DefaultAllocator, Dim, OMatrix, OVector, allocator::Allocator};
 
 /// The Kalman filter in covariance form: estimate `x̂`, covariance `P`, and an update form
@@ -20,32 +23,6 @@ where
     x: OVector<T, N>,
     p: OMatrix<T, N, N>,
     form: F,
-}
-
-/// Checks that a covariance-like matrix is square `n × n`, finite and symmetric to a
-/// tolerance relative to its largest entry.
-pub(crate) fn validate_covariance<T: Real, N: Dim>(
-    what: &'static str,
-    p: &OMatrix<T, N, N>,
-    n: usize,
-) -> Result<()>
-where
-    DefaultAllocator: Allocator<N, N>,
-{
-    ensure_shape(what, p, n, n)?;
-    ensure_finite_fast(what, p)?;
-    // fast scan first; the located error (row, col) only when the check fails
-    let (scale, d) = kernels::amax_and_asymmetry(p.as_slice(), n);
-    if d > scale * T::of(1e3) * T::default_epsilon() {
-        let (d, row, col) = max_asymmetry(p);
-        return Err(EstimationError::NotSymmetric {
-            what,
-            row,
-            col,
-            difference: d.to_f64_lossless(),
-        });
-    }
-    Ok(())
 }
 
 /// Checks the inputs of a time update and returns `P(−) = Φ P Φᵀ + Q` (one triangle of the
@@ -79,22 +56,6 @@ where
     );
     ensure_finite_fast("predicted covariance P(−)", &p_pred)?;
     Ok(p_pred)
-}
-
-/// [`ensure_finite`] with a branch-free scan first (the common, all-finite case vectorizes);
-/// the error, when there is one, is exactly [`ensure_finite`]'s.
-fn ensure_finite_fast<T: Real, R: Dim, C: Dim>(
-    what: &'static str,
-    a: &OMatrix<T, R, C>,
-) -> Result<()>
-where
-    DefaultAllocator: Allocator<R, C>,
-{
-    if kernels::all_finite(a.as_slice()) {
-        Ok(())
-    } else {
-        ensure_finite(what, a)
-    }
 }
 
 /// The seed's eq. (1) `F = P Hᵀ` and eq. (2) `D = H F + R` (the innovation covariance `S`).
@@ -136,14 +97,7 @@ where
     pub fn new(x0: OVector<T, N>, p0: OMatrix<T, N, N>, form: F) -> Result<Self> {
         let n = x0.nrows();
         ensure_finite("initial state x0", &x0)?;
-        validate_covariance("initial covariance P0", &p0, n)?;
-        if let Some(i) = (0..n).find(|&i| p0[(i, i)] < T::zero()) {
-            return Err(EstimationError::NotPositiveDefinite {
-                what: "initial covariance P0",
-                index: i,
-                pivot: p0[(i, i)].to_f64_lossless(),
-            });
-        }
+        validate_initial_covariance("initial covariance P0", &p0, n)?;
         Ok(Self { x: x0, p: p0, form })
     }
 
@@ -178,20 +132,81 @@ where
         DefaultAllocator: Allocator<M> + Allocator<M, M> + Allocator<M, N> + Allocator<N, M>,
     {
         let n = self.x.nrows();
-        let m = innovation.nrows();
-        ensure_shape("measurement matrix H", h, m, n)?;
-        ensure_shape("gain K", k, n, m)?;
-        validate_covariance("measurement noise R", r, m)?;
-        ensure_finite_fast("innovation", innovation)?;
-        ensure_finite_fast("measurement matrix H", h)?;
+        validate_correct_inputs(innovation, h, r, n, Gate::None)?;
+        ensure_shape("gain K", k, n, innovation.nrows())?;
         ensure_finite_fast("gain K", k)?;
         let (pht, s) = innovation_terms(&self.p, h, r);
-        let p_new = self.form.apply(&self.p, k, h, r, &pht, &s);
+        self.commit_gain(innovation, h, r, k, &pht, &s)?;
+        Ok(self.p.clone())
+    }
+
+    /// `x̂ += K ν`, `P = form(P, K, H, R)` (inputs already validated, `pht = P Hᵀ`,
+    /// `s = H P Hᵀ + R`); nothing changes when `P(+)` is not finite.
+    pub(crate) fn commit_gain<M: Dim>(
+        &mut self,
+        innovation: &OVector<T, M>,
+        h: &OMatrix<T, M, N>,
+        r: &OMatrix<T, M, M>,
+        k: &OMatrix<T, N, M>,
+        pht: &OMatrix<T, N, M>,
+        s: &OMatrix<T, M, M>,
+    ) -> Result<()>
+    where
+        DefaultAllocator: Allocator<M> + Allocator<M, M> + Allocator<M, N> + Allocator<N, M>,
+    {
+        let p_new = self.form.apply(&self.p, k, h, r, pht, s);
         ensure_finite_fast("updated covariance P(+)", &p_new)?;
         self.x += k * innovation;
-        self.p = p_new.clone();
-        Ok(p_new)
+        self.p = p_new;
+        Ok(())
     }
+}
+
+/// The optimal gain and the terms it is made of, for validated inputs.
+pub(crate) struct OptimalGain<T: Real, N: Dim, M: Dim>
+where
+    DefaultAllocator: Allocator<N, M> + Allocator<M, M>,
+{
+    /// `K = P Hᵀ S⁻¹`.
+    pub k: OMatrix<T, N, M>,
+    /// `P Hᵀ` (the seed's `F`, eq. (1)).
+    pub pht: OMatrix<T, N, M>,
+    /// `S = H P Hᵀ + R` (the seed's `D`, eq. (2)).
+    pub s: OMatrix<T, M, M>,
+    /// `νᵀ S⁻¹ ν`.
+    pub nis: T,
+}
+
+/// The seed's eqs. (1)–(2) and the gain `K = P Hᵀ S⁻¹` by a Cholesky factor of `S` (two
+/// triangular solves, no inverse), with the NIS of `innovation`. Fails when `S` is not
+/// positive definite.
+pub(crate) fn optimal_gain<T: Real, N: Dim, M: Dim>(
+    p: &OMatrix<T, N, N>,
+    innovation: &OVector<T, M>,
+    h: &OMatrix<T, M, N>,
+    r: &OMatrix<T, M, M>,
+) -> Result<OptimalGain<T, N, M>>
+where
+    DefaultAllocator:
+        Allocator<N, N> + Allocator<M> + Allocator<M, M> + Allocator<M, N> + Allocator<N, M>,
+{
+    // eq. (1): F = P Hᵀ ; eq. (2): D = H F + R
+    let (pht, s) = innovation_terms(p, h, r);
+    let chol = Cholesky::new(&s, "innovation covariance S")?;
+    let mut s_inv_nu = innovation.clone();
+    chol.solve_mut(&mut s_inv_nu);
+    let nis = innovation.dot(&s_inv_nu);
+    // K = P Hᵀ S⁻¹ = P Hᵀ L⁻ᵀ L⁻¹, by two triangular solves with the Cholesky factor
+    // S = L Lᵀ (no explicit inverse)
+    let mut k = pht.clone();
+    let (nd, md) = k.shape_generic();
+    kernels::right_solve_cholesky(
+        k.as_mut_slice(),
+        chol.l().as_slice(),
+        nd.value(),
+        md.value(),
+    );
+    Ok(OptimalGain { k, pht, s, nis })
 }
 
 impl<T: Real, N: Dim, F: CovarianceUpdate> Filter<T, N> for Kalman<T, N, F>
@@ -235,35 +250,11 @@ where
     where
         DefaultAllocator: Allocator<M> + Allocator<M, M> + Allocator<M, N> + Allocator<N, M>,
     {
-        let n = self.x.nrows();
-        let m = innovation.nrows();
-        ensure_shape("measurement matrix H", h, m, n)?;
-        ensure_finite_fast("innovation", innovation)?;
-        ensure_finite_fast("measurement matrix H", h)?;
-        validate_covariance("measurement noise R", r, m)?;
-        let threshold = gate.threshold(m)?;
-        // eq. (1): F = P Hᵀ ; eq. (2): D = H F + R
-        let (pht, s) = innovation_terms(&self.p, h, r);
-        let chol = Cholesky::new(&s, "innovation covariance S")?;
-        let mut s_inv_nu = innovation.clone();
-        chol.solve_mut(&mut s_inv_nu);
-        let nis = innovation.dot(&s_inv_nu);
+        let threshold = validate_correct_inputs(innovation, h, r, self.x.nrows(), gate)?;
+        let OptimalGain { k, pht, s, nis } = optimal_gain(&self.p, innovation, h, r)?;
         let accepted = threshold.is_none_or(|t| nis <= t);
         if accepted {
-            // K = P Hᵀ S⁻¹ = P Hᵀ L⁻ᵀ L⁻¹, by two triangular solves with the Cholesky
-            // factor S = L Lᵀ (no explicit inverse)
-            let mut k = pht.clone();
-            let (nd, md) = k.shape_generic();
-            kernels::right_solve_cholesky(
-                k.as_mut_slice(),
-                chol.l().as_slice(),
-                nd.value(),
-                md.value(),
-            );
-            let p_new = self.form.apply(&self.p, &k, h, r, &pht, &s);
-            ensure_finite_fast("updated covariance P(+)", &p_new)?;
-            self.x += &k * innovation;
-            self.p = p_new;
+            self.commit_gain(innovation, h, r, &k, &pht, &s)?;
         }
         Ok(UpdateReport {
             innovation: innovation.clone(),

@@ -3,10 +3,12 @@
 //! | type | covariance update | notes |
 //! |---|---|---|
 //! | [`Kalman<T, N, Conventional>`](Kalman) | `P(+) = (I − KH) P(−)` | the textbook form; loses symmetry and definiteness to round-off |
-//! | [`Kalman<T, N, Joseph>`](Kalman) | `(I − KH) P (I − KH)ᵀ + K R Kᵀ` | valid for any gain |
+//! | [`Kalman<T, N, Joseph>`](Kalman) | `(I − KH) P (I − KH)ᵀ + K R Kᵀ` | valid for any gain; `O(n² m)` as `M − (M Hᵀ) Kᵀ + K R Kᵀ`, `M = P − K H P` |
+//! | [`Kalman<T, N, JosephCongruence>`](Kalman) | the same, as the explicit congruence | `O(n³)`; kept for round-off comparison |
 //! | [`Kalman<T, N, DeVries>`](Kalman) | `P − G Kᵀ − (G Kᵀ)ᵀ`, `G = PHᵀ − K D/2` | the seed's eqs. (1)–(3); valid for any gain, symmetric by construction |
 //! | [`Kalman<T, N, CovarianceForm>`](Kalman) | chosen at run time | |
 //! | [`Sequential<T, N, F>`](Sequential) | one scalar at a time, form `F` per scalar | never inverts or factors for the gain; correlated `R` decorrelated by its Cholesky factor |
+//! | [`Consider<T, N>`](Consider) | Joseph form with the considered states' gain rows zero | Schmidt–Kalman: modelled, not estimated |
 //! | [`AnyFilter<T, N>`](AnyFilter) | chosen at run time by [`FilterKind`] | what `nav lkf --filter` uses |
 //!
 //! [`Extended`] and [`Linearized`] drive any of them with nonlinear models (Jacobians at the
@@ -18,19 +20,22 @@
 
 mod any;
 mod belief;
+mod consider;
 mod extended;
 mod form;
 mod gating;
 mod kalman;
 mod report;
 mod sequential;
+pub(crate) mod validate;
 
 pub use any::{AnyFilter, FilterKind, UnknownFilterKind};
+pub use consider::Consider;
 pub use extended::{Extended, Linearized};
 pub use sequential::Sequential;
 
 pub use belief::Gaussian;
-pub use form::{Conventional, CovarianceForm, CovarianceUpdate, DeVries, Joseph};
+pub use form::{Conventional, CovarianceForm, CovarianceUpdate, DeVries, Joseph, JosephCongruence};
 pub use gating::{Gate, chi_square_quantile};
 pub use kalman::Kalman;
 pub use report::UpdateReport;

@@ -1,6 +1,9 @@
 //! Sequential scalar processing of a vector measurement.
 
-use super::kalman::{predicted_covariance, validate_covariance};
+use super::kalman::predicted_covariance;
+use super::validate::{
+    is_diagonal, validate_correct_inputs, validate_covariance, validate_initial_covariance,
+};
 use super::{CovarianceUpdate, Filter, Gate, Joseph, UpdateReport};
 use crate::linalg::{Cholesky, ensure_finite, ensure_shape};
 use crate::{EstimationError, Real, Result};
@@ -47,14 +50,7 @@ where
     pub fn new(x0: OVector<T, N>, p0: OMatrix<T, N, N>, form: F) -> Result<Self> {
         let n = x0.nrows();
         ensure_finite("initial state x0", &x0)?;
-        validate_covariance("initial covariance P0", &p0, n)?;
-        if let Some(i) = (0..n).find(|&i| p0[(i, i)] < T::zero()) {
-            return Err(EstimationError::NotPositiveDefinite {
-                what: "initial covariance P0",
-                index: i,
-                pivot: p0[(i, i)].to_f64_lossless(),
-            });
-        }
+        validate_initial_covariance("initial covariance P0", &p0, n)?;
         Ok(Self { x: x0, p: p0, form })
     }
 
@@ -74,15 +70,6 @@ where
         self.p = p;
         Ok(())
     }
-}
-
-/// Whether every off-diagonal element of `r` is exactly zero.
-fn is_diagonal<T: Real, M: Dim>(r: &OMatrix<T, M, M>) -> bool
-where
-    DefaultAllocator: Allocator<M, M>,
-{
-    let m = r.nrows();
-    (0..m).all(|j| (0..m).all(|i| i == j || r[(i, j)] == T::zero()))
 }
 
 impl<T: Real, N: Dim, F: CovarianceUpdate> Filter<T, N> for Sequential<T, N, F>
@@ -126,13 +113,8 @@ where
     where
         DefaultAllocator: Allocator<M> + Allocator<M, M> + Allocator<M, N> + Allocator<N, M>,
     {
-        let n = self.x.nrows();
         let m = innovation.nrows();
-        ensure_shape("measurement matrix H", h, m, n)?;
-        ensure_finite("innovation", innovation)?;
-        ensure_finite("measurement matrix H", h)?;
-        validate_covariance("measurement noise R", r, m)?;
-        let threshold = gate.threshold(m)?;
+        let threshold = validate_correct_inputs(innovation, h, r, self.x.nrows(), gate)?;
         // S = H P(−) Hᵀ + R from the prior, for the report only (eq. (2), D = H F + R)
         let s = h * &self.p * h.transpose() + r;
 

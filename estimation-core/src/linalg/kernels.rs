@@ -191,6 +191,88 @@ pub fn congruence_plus<T: Real>(
     mirror_lower(out, n);
 }
 
+/// The Joseph update in `O(n² m)`, without forming `I − K H` (the "stabilized" Joseph
+/// mechanization; Bierman 1977, *Factorization Methods*, ch. II):
+///
+/// `M = P − K (P Hᵀ)ᵀ`, `W = M Hᵀ − K R`, `out = M − W Kᵀ`,
+///
+/// which is `(I − KH) P (I − KH)ᵀ + K R Kᵀ` expanded for any gain `K` (`n × m`):
+/// `M (I − KH)ᵀ + K R Kᵀ = M − (M Hᵀ) Kᵀ + K R Kᵀ`. Only the lower triangle of the last
+/// step is formed, then mirrored: the result is exactly symmetric. `pht = P Hᵀ` (`n × m`),
+/// `h` (`m × n`), `r` (`m × m`, symmetric); `m_buf` (`n × n`) and `w_buf` (`n × m`) are
+/// scratch.
+#[inline(always)]
+#[allow(clippy::too_many_arguments)] // a BLAS-style signature: operands, scratch and sizes
+pub fn joseph_stabilized<T: Real>(
+    out: &mut [T],
+    m_buf: &mut [T],
+    w_buf: &mut [T],
+    p: &[T],
+    k: &[T],
+    pht: &[T],
+    h: &[T],
+    r: &[T],
+    n: usize,
+    m: usize,
+) {
+    debug_assert!(p.len() == n * n && out.len() == n * n && m_buf.len() == n * n);
+    debug_assert!(k.len() == n * m && pht.len() == n * m && w_buf.len() == n * m);
+    debug_assert!(h.len() == m * n && r.len() == m * m);
+    // M = P − K (P Hᵀ)ᵀ   (H P = (P Hᵀ)ᵀ for the symmetric P)
+    m_buf.copy_from_slice(p);
+    axpy_product(m_buf, k, n, m, n, false, |j, l| -pht[j + l * n]);
+    // W = M Hᵀ − K R
+    w_buf.fill(T::zero());
+    axpy_product(w_buf, k, n, m, m, false, |j, l| -r[l + j * m]);
+    axpy_product(w_buf, m_buf, n, n, m, false, |j, l| h[j + l * m]);
+    // out = M − W Kᵀ, on and below the diagonal, then mirrored
+    out.copy_from_slice(m_buf);
+    axpy_product(out, w_buf, n, m, n, true, |j, l| -k[j + l * n]);
+    mirror_lower(out, n);
+}
+
+/// `out = a · u` for `n × n` matrices with `u` upper triangular (its entries below the
+/// diagonal must be zero): a block of output columns `j0 .. j0 + 4` only runs the inner
+/// index up to `j0 + 4`, a little over half the multiply-adds of a full product.
+#[inline(always)]
+pub fn gemm_upper_right<T: Real>(out: &mut [T], a: &[T], u: &[T], n: usize) {
+    debug_assert!(out.len() == n * n && a.len() == n * n && u.len() == n * n);
+    out.fill(T::zero());
+    let mut coef = |j: usize, k: usize| u[k + j * n];
+    let mut j0 = 0;
+    while j0 < n {
+        let jb = (n - j0).min(COL_BLOCK);
+        let inner = (j0 + jb).min(n);
+        let mut i0 = 0;
+        macro_rules! blocks {
+            ($w:literal) => {
+                match jb {
+                    4 => block::<T, $w, 4>(out, a, n, inner, i0, j0, &mut coef),
+                    3 => block::<T, $w, 3>(out, a, n, inner, i0, j0, &mut coef),
+                    2 => block::<T, $w, 2>(out, a, n, inner, i0, j0, &mut coef),
+                    _ => block::<T, $w, 1>(out, a, n, inner, i0, j0, &mut coef),
+                }
+            };
+        }
+        while i0 + ROW_BLOCK <= n {
+            blocks!(8);
+            i0 += ROW_BLOCK;
+        }
+        if i0 + 4 <= n {
+            blocks!(4);
+            i0 += 4;
+        }
+        if i0 + 2 <= n {
+            blocks!(2);
+            i0 += 2;
+        }
+        if i0 < n {
+            blocks!(1);
+        }
+        j0 += jb;
+    }
+}
+
 /// Copies the strict lower triangle of the `n × n` matrix `a` onto its upper triangle.
 #[inline(always)]
 pub fn mirror_lower<T: Real>(a: &mut [T], n: usize) {

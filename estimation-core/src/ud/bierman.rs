@@ -16,6 +16,7 @@
 //! `\bar d_j` is a product of non-negative numbers, `D` stays non-negative whatever the
 //! round-off: this is the property the covariance forms lack.
 
+use crate::linalg::kernels;
 use crate::{EstimationError, Real, Result};
 use nalgebra::{DefaultAllocator, Dim, OMatrix, OVector, allocator::Allocator};
 
@@ -43,36 +44,56 @@ where
         });
     }
     let n = d.nrows();
-    // f = Uᵀ hᵀ (U unit upper triangular), v = D f
+    // f = Uᵀ hᵀ (U unit upper triangular): f_j = h_j + U[0..j, j] · h[0..j]
     let mut f = h.clone();
-    for j in 0..n {
-        let mut s = h[j];
-        for i in 0..j {
-            s += u[(i, j)] * h[i];
-        }
-        f[j] = s;
+    let (u_s, h_s) = (u.as_mut_slice(), h.as_slice());
+    for (j, fj) in f.iter_mut().enumerate() {
+        let column = &u_s[j * n..j * n + j];
+        *fj = h_s[j] + dot(column, &h_s[..j]);
     }
     let mut b = f.clone();
+    let (b_s, d_s) = (b.as_mut_slice(), d.as_mut_slice());
     let mut alpha = r;
     for j in 0..n {
-        let vj = d[j] * f[j];
+        let fj = f[j];
+        let vj = d_s[j] * fj;
         let alpha_prev = alpha;
-        alpha += f[j] * vj;
-        d[j] *= alpha_prev / alpha;
-        let lambda = -f[j] / alpha_prev;
-        for i in 0..j {
-            let uij = u[(i, j)];
-            u[(i, j)] = uij + b[i] * lambda;
-            b[i] += uij * vj;
+        alpha += fj * vj;
+        d_s[j] *= alpha_prev / alpha;
+        let lambda = -fj / alpha_prev;
+        // Ū[0..j, j] = U[0..j, j] + λ b[0..j];  b[0..j] += U[0..j, j] v_j (old U)
+        let column = &mut u_s[j * n..j * n + j];
+        for (uij, bi) in column.iter_mut().zip(b_s[..j].iter_mut()) {
+            let old = *uij;
+            *uij = kernels::mul_add(*bi, lambda, old);
+            *bi = kernels::mul_add(old, vj, *bi);
         }
-        b[j] = vj;
+        b_s[j] = vj;
     }
     // K = b / α, x̂(+) = x̂(−) + K ν
     let scale = nu / alpha;
-    for i in 0..n {
-        x[i] += b[i] * scale;
+    for (xi, &bi) in x.iter_mut().zip(b_s.iter()) {
+        *xi = kernels::mul_add(bi, scale, *xi);
     }
     Ok(alpha)
+}
+
+/// `Σ a_i b_i` with four independent partial sums (so that it vectorizes).
+#[inline(always)]
+fn dot<T: Real>(a: &[T], b: &[T]) -> T {
+    let mut acc = [T::zero(); 4];
+    let (ca, cb) = (a.chunks_exact(4), b.chunks_exact(4));
+    let (ra, rb) = (ca.remainder(), cb.remainder());
+    for (x, y) in ca.zip(cb) {
+        for l in 0..4 {
+            acc[l] = kernels::mul_add(x[l], y[l], acc[l]);
+        }
+    }
+    let mut s = (acc[0] + acc[1]) + (acc[2] + acc[3]);
+    for (&x, &y) in ra.iter().zip(rb) {
+        s = kernels::mul_add(x, y, s);
+    }
+    s
 }
 
 #[cfg(test)]

@@ -1,10 +1,11 @@
 //! The UD filter: Bierman measurement update, Thornton time update, one `Filter` trait.
 
 use super::{UdFactors, agee_turner_update, bierman_update, factor::reconstruct, thornton_update};
+use crate::filter::validate::{is_diagonal, validate_correct_inputs, validate_covariance};
 use crate::filter::{Filter, Gate, Gaussian, UpdateReport};
-use crate::linalg::{Cholesky, ensure_finite, ensure_shape, max_asymmetry};
+use crate::linalg::{Cholesky, ensure_finite, ensure_shape, kernels};
 use crate::{EstimationError, Real, Result};
-use nalgebra::{DefaultAllocator, Dim, OMatrix, OVector, allocator::Allocator};
+use nalgebra::{DefaultAllocator, Dim, OMatrix, OVector, U1, allocator::Allocator};
 
 /// The Kalman filter in UD form (Bierman–Thornton): the estimate `x̂` and the factors of
 /// `P = U D Uᵀ` (U unit upper triangular, D diagonal and non-negative).
@@ -37,30 +38,6 @@ where
     d: OVector<T, N>,
 }
 
-/// Square, finite and symmetric to a tolerance relative to the largest entry (as the
-/// covariance filters check).
-fn validate_symmetric<T: Real, N: Dim>(
-    what: &'static str,
-    p: &OMatrix<T, N, N>,
-    n: usize,
-) -> Result<()>
-where
-    DefaultAllocator: Allocator<N, N>,
-{
-    ensure_shape(what, p, n, n)?;
-    ensure_finite(what, p)?;
-    let (diff, row, col) = max_asymmetry(p);
-    if diff > p.amax() * T::of(1e3) * T::default_epsilon() {
-        return Err(EstimationError::NotSymmetric {
-            what,
-            row,
-            col,
-            difference: diff.to_f64_lossless(),
-        });
-    }
-    Ok(())
-}
-
 impl<T: Real, N: Dim> Ud<T, N>
 where
     DefaultAllocator: Allocator<N, N> + Allocator<N>,
@@ -70,7 +47,7 @@ where
     pub fn new(x0: OVector<T, N>, p0: OMatrix<T, N, N>) -> Result<Self> {
         let n = x0.nrows();
         ensure_finite("initial state x0", &x0)?;
-        validate_symmetric("initial covariance P0", &p0, n)?;
+        validate_covariance("initial covariance P0", &p0, n)?;
         let f = UdFactors::factor(&p0, "initial covariance P0")?;
         Ok(Self {
             x: x0,
@@ -212,6 +189,60 @@ where
     }
 }
 
+/// `S = H U D Uᵀ Hᵀ + R` (for the report): `F = Uᵀ Hᵀ` by the triangular kernel, then
+/// `R + Fᵀ D F`.
+fn innovation_covariance<T: Real, N: Dim, M: Dim>(
+    u: &OMatrix<T, N, N>,
+    d: &OVector<T, N>,
+    h: &OMatrix<T, M, N>,
+    r: &OMatrix<T, M, M>,
+) -> OMatrix<T, M, M>
+where
+    DefaultAllocator:
+        Allocator<N, N> + Allocator<N> + Allocator<M, N> + Allocator<N, M> + Allocator<M, M>,
+{
+    let (md, nd) = h.shape_generic();
+    let (m, n) = (md.value(), nd.value());
+    // H U (m × n), then S = R + (H U) D (H U)ᵀ
+    let mut hu = OMatrix::<T, M, N>::zeros_generic(md, nd);
+    for (j, col) in hu
+        .as_mut_slice()
+        .chunks_exact_mut(m.max(1))
+        .enumerate()
+        .take(n)
+    {
+        for k in 0..=j {
+            let c = u[(k, j)];
+            for (o, &x) in col.iter_mut().zip(h.column(k).iter()) {
+                *o = kernels::mul_add(x, c, *o);
+            }
+        }
+    }
+    let mut hud = hu.clone();
+    for (j, col) in hud
+        .as_mut_slice()
+        .chunks_exact_mut(m.max(1))
+        .enumerate()
+        .take(n)
+    {
+        for o in col.iter_mut() {
+            *o *= d[j];
+        }
+    }
+    let mut s = r.clone();
+    kernels::gemm_nt_acc(
+        s.as_mut_slice(),
+        Some(r.as_slice()),
+        T::one(),
+        hud.as_slice(),
+        hu.as_slice(),
+        m,
+        n,
+        m,
+    );
+    s
+}
+
 impl<T: Real, N: Dim> Filter<T, N> for Ud<T, N>
 where
     DefaultAllocator: Allocator<N, N> + Allocator<N>,
@@ -238,7 +269,7 @@ where
         q: &OMatrix<T, N, N>,
     ) -> Result<()> {
         self.check_prediction(&x_pred, phi)?;
-        validate_symmetric("process noise Q", q, self.x.nrows())?;
+        validate_covariance("process noise Q", q, self.x.nrows())?;
         let qf = UdFactors::factor(q, "process noise Q")?;
         let (u, d) = thornton_update(phi, &self.u, &self.d, &qf.u, &qf.d);
         self.commit(x_pred, u, d)
@@ -256,27 +287,11 @@ where
     {
         let n = self.x.nrows();
         let m = innovation.nrows();
-        ensure_shape("measurement matrix H", h, m, n)?;
-        ensure_finite("innovation", innovation)?;
-        ensure_finite("measurement matrix H", h)?;
-        validate_symmetric("measurement noise R", r, m)?;
-        let threshold = gate.threshold(m)?;
-        // S = H U D Uᵀ Hᵀ + R, for the report (F = Uᵀ Hᵀ)
-        let f = self.u.transpose() * h.transpose();
-        let mut df = f.clone();
-        for i in 0..n {
-            for c in 0..m {
-                df[(i, c)] *= self.d[i];
-            }
-        }
-        let s = f.transpose() * df + r;
+        let threshold = validate_correct_inputs(innovation, h, r, n, gate)?;
+        let s = innovation_covariance(&self.u, &self.d, h, r);
         // decorrelate: R = L Lᵀ, z̃ = L⁻¹ z, H̃ = L⁻¹ H, R̃ = I; a diagonal R is used as is
-        let diagonal = (0..m).all(|j| (0..m).all(|i| i == j || r[(i, j)] == T::zero()));
-        let (h_w, nu_w, r_w) = if diagonal {
-            let mut r_w = innovation.clone();
-            for i in 0..m {
-                r_w[i] = r[(i, i)];
-            }
+        let (h_w, nu_w, r_w) = if is_diagonal(r) {
+            let r_w = OVector::<T, M>::from_fn_generic(r.shape_generic().0, U1, |i, _| r[(i, i)]);
             (h.clone(), innovation.clone(), r_w)
         } else {
             let chol = Cholesky::new(r, "measurement noise R")?;
@@ -287,13 +302,15 @@ where
             let ones = innovation.map(|_| T::one());
             (h_w, nu_w, ones)
         };
+        // the rows of H̃ as contiguous columns of H̃ᵀ
+        let h_t = h_w.transpose();
         // sequential scalar updates on working copies (the filter changes only on success)
         // the correction δx is accumulated on its own (not as x − x̂(−), which would cancel
         // catastrophically when |x̂| ≫ |δx|)
         let (mut dx, mut u, mut d) = (self.x.map(|_| T::zero()), self.u.clone(), self.d.clone());
         let mut nis = T::zero();
         for i in 0..m {
-            let h_row = h_w.row(i).transpose();
+            let h_row = h_t.column(i).into_owned();
             // innovation of the i-th decorrelated scalar given the updates so far
             let nu_i = nu_w[i] - h_row.dot(&dx);
             let alpha = bierman_update(&mut dx, &mut u, &mut d, &h_row, r_w[i], nu_i).map_err(

@@ -19,12 +19,20 @@
 //! the unit vector.
 
 use crate::Real;
+use crate::linalg::kernels;
 use nalgebra::{DefaultAllocator, Dim, OMatrix, OVector, allocator::Allocator};
 
 /// Returns the UD factors of `Φ U D Uᵀ Φᵀ + G diag(q) Gᵀ`.
 ///
 /// `g` is `G U_q` when the process noise is given in UD form, `G` when it is diagonal; `q`
 /// is the diagonal `D_q` (non-negative, checked by the caller).
+///
+/// The loops are column-oriented on nalgebra's column-major storage: for row `j` of `W`,
+/// the inner products `w_i D̃ w_jᵀ` of all rows `i < j` at once are a sum of columns of `W`
+/// (`c = Σ_k W[0..j, k] (D̃ w_j)_k`), and the Gram–Schmidt step `w_i ← w_i − Ū_ij w_j`
+/// for all `i < j` is one contiguous column update per column of `W`. Columns whose
+/// entry in row `j` is zero are skipped (an upper triangular `G U_q` stays upper triangular
+/// under the sweep, so with `G = I` half of that block is never touched).
 #[must_use]
 pub fn thornton_update<T: Real, N: Dim, P: Dim>(
     phi: &OMatrix<T, N, N>,
@@ -38,24 +46,20 @@ where
 {
     let (nn, _) = phi.shape_generic();
     let n = phi.nrows();
-    let p = g.ncols();
     // rows of W: a = Φ U (n × n) next to b = G U_q (n × p)
-    let mut a = phi * u;
+    let mut a = OMatrix::<T, N, N>::zeros_generic(nn, nn);
+    kernels::gemm_upper_right(a.as_mut_slice(), phi.as_slice(), u.as_slice(), n);
     let mut b = g.clone();
     let mut u_new = OMatrix::<T, N, N>::identity_generic(nn, nn);
     let mut d_new = OVector::<T, N>::zeros_generic(nn, nalgebra::Const::<1>);
     let mut wa = d.clone(); // D̃-weighted row j, first block
     let mut wb = q.clone(); // second block
+    let (a_s, b_s) = (a.as_mut_slice(), b.as_mut_slice());
+    let (wa_s, wb_s) = (wa.as_mut_slice(), wb.as_mut_slice());
+    let (d_s, q_s) = (d.as_slice(), q.as_slice());
+    let u_s = u_new.as_mut_slice();
     for j in (0..n).rev() {
-        let mut sigma = T::zero();
-        for k in 0..n {
-            wa[k] = a[(j, k)] * d[k];
-            sigma += a[(j, k)] * wa[k];
-        }
-        for l in 0..p {
-            wb[l] = b[(j, l)] * q[l];
-            sigma += b[(j, l)] * wb[l];
-        }
+        let sigma = weighted_row(a_s, d_s, wa_s, n, j) + weighted_row(b_s, q_s, wb_s, n, j);
         // (a non-finite σ from overflow passes on to D̄ and is caught by the caller)
         if sigma.is_finite() && sigma <= T::zero() {
             // zero weighted norm: D̄_j = 0, column j of Ū stays e_j
@@ -63,28 +67,63 @@ where
             continue;
         }
         d_new[j] = sigma;
-        for i in 0..j {
-            let mut c = T::zero();
-            for k in 0..n {
-                c += a[(i, k)] * wa[k];
-            }
-            for l in 0..p {
-                c += b[(i, l)] * wb[l];
-            }
-            let uij = c / sigma;
-            u_new[(i, j)] = uij;
-            // modified Gram–Schmidt: remove the w_j component from w_i at once
-            for k in 0..n {
-                let v = a[(j, k)];
-                a[(i, k)] -= uij * v;
-            }
-            for l in 0..p {
-                let v = b[(j, l)];
-                b[(i, l)] -= uij * v;
-            }
+        if j == 0 {
+            continue;
         }
+        // column j of Ū, rows 0..j: c = Σ_k W[0..j, k] (D̃ w_j)_k, then / σ
+        let col = &mut u_s[j * n..j * n + j];
+        accumulate_columns(col, a_s, wa_s, n, j);
+        accumulate_columns(col, b_s, wb_s, n, j);
+        let inv = T::one() / sigma;
+        for c in col.iter_mut() {
+            *c *= inv;
+        }
+        // modified Gram–Schmidt: w_i ← w_i − Ū_ij w_j for every i < j, column by column
+        let col = &u_s[j * n..j * n + j];
+        subtract_multiples(a_s, col, n, j);
+        subtract_multiples(b_s, col, n, j);
     }
     (u_new, d_new)
+}
+
+/// `w[k] = x[j, k] · weight[k]` for every column `k` of the column-major `x` (`n` rows);
+/// returns `Σ_k x[j, k] w[k]`.
+#[inline(always)]
+fn weighted_row<T: Real>(x: &[T], weight: &[T], w: &mut [T], n: usize, j: usize) -> T {
+    let mut sigma = T::zero();
+    for ((wk, &dk), column) in w.iter_mut().zip(weight).zip(x.chunks_exact(n)) {
+        let v = column[j];
+        *wk = v * dk;
+        sigma += v * *wk;
+    }
+    sigma
+}
+
+/// `out[0..j] += Σ_k x[0..j, k] w[k]`, skipping zero weights.
+#[inline(always)]
+fn accumulate_columns<T: Real>(out: &mut [T], x: &[T], w: &[T], n: usize, j: usize) {
+    for (column, &wk) in x.chunks_exact(n).zip(w) {
+        if wk == T::zero() {
+            continue;
+        }
+        for (o, &v) in out.iter_mut().zip(&column[..j]) {
+            *o = kernels::mul_add(v, wk, *o);
+        }
+    }
+}
+
+/// `x[0..j, k] −= coef[0..j] · x[j, k]` for every column `k` with a non-zero `x[j, k]`.
+#[inline(always)]
+fn subtract_multiples<T: Real>(x: &mut [T], coef: &[T], n: usize, j: usize) {
+    for column in x.chunks_exact_mut(n) {
+        let v = -column[j];
+        if v == T::zero() {
+            continue;
+        }
+        for (o, &c) in column[..j].iter_mut().zip(coef) {
+            *o = kernels::mul_add(c, v, *o);
+        }
+    }
 }
 
 #[cfg(test)]

@@ -5,7 +5,9 @@
 
 use super::Rng;
 use estimation_core::Real;
-use estimation_core::filter::{Conventional, DeVries, Filter, Gate, Joseph, Kalman};
+use estimation_core::filter::{
+    Conventional, DeVries, Filter, Gate, Joseph, JosephCongruence, Kalman,
+};
 use estimation_core::model::ContinuousLinear;
 use estimation_core::ud::Ud;
 use nalgebra::{Matrix1, Matrix3, RowVector3, SymmetricEigen, Vector1, Vector3};
@@ -105,7 +107,8 @@ impl<F: Filter<f32, nalgebra::U3>> Track for F {
 }
 
 /// Runs the experiment for `steps` steps with measurement noise drawn from a seeded
-/// generator; returns one summary per f32 form (conventional, Joseph, De Vries, UD).
+/// generator; returns one summary per f32 form (conventional, Joseph, Joseph as the explicit
+/// congruence, De Vries, UD).
 pub fn run(sys: System, steps: usize, seed: u64) -> Vec<Summary> {
     let mut rng = Rng::new(seed);
     let (phi, q) = sys.discretize();
@@ -123,6 +126,10 @@ pub fn run(sys: System, steps: usize, seed: u64) -> Vec<Summary> {
         (
             "joseph",
             Box::new(Kalman::new(Vector3::zeros(), p0_32, Joseph).unwrap()),
+        ),
+        (
+            "joseph-congruence",
+            Box::new(Kalman::new(Vector3::zeros(), p0_32, JosephCongruence).unwrap()),
         ),
         (
             "devries",

@@ -6,7 +6,7 @@
 
 use estimation_core::Real;
 use estimation_core::filter::{
-    Conventional, CovarianceUpdate, DeVries, Filter, Gate, Joseph, Kalman,
+    Conventional, CovarianceUpdate, DeVries, Filter, Gate, Joseph, JosephCongruence, Kalman,
 };
 use estimation_core::ud::Ud;
 use nalgebra::{
@@ -164,6 +164,11 @@ pub fn table<T: Real>() -> Vec<Row> {
     vec![
         classify::<T>("conventional", "batch", batch_kalman::<T, _>(Conventional)),
         classify::<T>("joseph", "batch", batch_kalman::<T, _>(Joseph)),
+        classify::<T>(
+            "joseph-congruence",
+            "batch",
+            batch_kalman::<T, _>(JosephCongruence),
+        ),
         classify::<T>("devries", "batch", batch_kalman::<T, _>(DeVries)),
         classify::<T>("ud", "batch", batch_ud::<T>()),
         classify::<T>(
@@ -172,6 +177,11 @@ pub fn table<T: Real>() -> Vec<Row> {
             seq_kalman::<T, _>(Conventional),
         ),
         classify::<T>("joseph", "sequential", seq_kalman::<T, _>(Joseph)),
+        classify::<T>(
+            "joseph-congruence",
+            "sequential",
+            seq_kalman::<T, _>(JosephCongruence),
+        ),
         classify::<T>("devries", "sequential", seq_kalman::<T, _>(DeVries)),
         classify::<T>(
             "ud",
@@ -210,30 +220,6 @@ pub fn markdown(rows: &[Row]) -> String {
     s
 }
 
-/// A small seeded generator (SplitMix64) with Gaussian samples (Box–Muller), so the tests
-/// and examples need no extra dependency.
-#[derive(Debug, Clone)]
-pub struct Rng(u64);
-
-impl Rng {
-    /// A generator from a seed.
-    pub fn new(seed: u64) -> Self {
-        Self(seed)
-    }
-    /// Uniform in `[0, 1)`.
-    pub fn uniform(&mut self) -> f64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^= z >> 31;
-        (z >> 11) as f64 / (1u64 << 53) as f64
-    }
-    /// Standard normal.
-    pub fn normal(&mut self) -> f64 {
-        let u1 = self.uniform().max(1e-300);
-        let u2 = self.uniform();
-        (-2.0 * u1.ln()).sqrt() * (2.0 * std::f64::consts::PI * u2).cos()
-    }
-}
+/// The seeded generator of the library's test problems (splitmix64, Box–Muller normals).
+pub use estimation_core::problems::SplitMix64 as Rng;
 pub mod long_run;
