@@ -256,8 +256,8 @@ fn f64_ill_conditioned() {
         assert!(lmin.abs() < 1e-15, "{name}: λmin {lmin:e}");
         assert!(rel > 0.05 && rel < 0.2, "{name}: {rel:e}");
     }
-    // sequential Joseph: the gain of the second scalar is O(1/δ); the congruence form keeps
-    // P(+) exactly symmetric and positive definite, but it is about 11 % off the exact
+    // sequential Joseph: the gain of the second scalar is O(1/δ); the O(n²m) form keeps
+    // P(+) exactly symmetric and positive definite, but it is about 12 % off the exact
     // posterior: a positive definite but wrong P, which no health check flags
     let (lmin, neg, chol, asym, rel) = done(&rows, "sequential joseph");
     assert_eq!((neg, chol, asym), (None, None, 0.0));
@@ -278,8 +278,11 @@ fn f32_ill_conditioned() {
         );
         assert_eq!(i, 1, "{name}");
     }
-    // sequential Joseph: a P(+) that is symmetric and positive definite but 19 % off
+    // sequential Joseph (the O(n²m) form M − (MHᵀ − KR)Kᵀ): exactly symmetric but
+    // indefinite (λmin ≈ −6e−5, Cholesky fails at pivot 2) and 12 % off; the explicit
+    // congruence (`JosephCongruence`, tests/ud_ill_conditioned.rs) stays positive definite
+    // here, 19 % off
     let (lmin, neg, chol, asym, rel) = done(&rows, "sequential joseph");
-    assert_eq!((neg, chol, asym), (None, None, 0.0));
-    assert!(lmin > 0.0 && rel > 0.1, "{lmin:e} {asym:e} {rel:e}");
+    assert_eq!((neg, chol, asym), (None, Some(2), 0.0));
+    assert!(lmin < 0.0 && rel > 0.1, "{lmin:e} {asym:e} {rel:e}");
 }

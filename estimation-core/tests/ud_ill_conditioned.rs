@@ -22,7 +22,11 @@ fn is_s_failure(r: &Row) -> bool {
     matches!(&r.outcome, Outcome::Error(e) if e.starts_with("innovation covariance S is not positive definite"))
 }
 
-fn check_precision<T: Real>(ud_tolerance: f64, joseph_error_at_least: f64) {
+fn check_precision<T: Real>(
+    ud_tolerance: f64,
+    joseph_error_at_least: f64,
+    joseph_outcome: Outcome,
+) {
     // the premise: 1 + δ² == 1, 1 + δ != 1
     let d = ud_common::delta::<T>();
     assert_eq!(T::one() + d * d, T::one());
@@ -31,7 +35,7 @@ fn check_precision<T: Real>(ud_tolerance: f64, joseph_error_at_least: f64) {
     println!("{}", ud_common::markdown(&rows));
     // batch: H P Hᵀ + R rounds to an indefinite S (its δ² terms are lost), so every
     // covariance form fails at the gain, reporting the failed Cholesky pivot of S
-    for form in ["conventional", "joseph", "devries"] {
+    for form in ["conventional", "joseph", "joseph-congruence", "devries"] {
         let r = row(&rows, form, "batch");
         assert!(is_s_failure(r), "{} batch {form}: {:?}", T::NAME, r.outcome);
     }
@@ -46,17 +50,22 @@ fn check_precision<T: Real>(ud_tolerance: f64, joseph_error_at_least: f64) {
             r.outcome
         );
     }
-    // Joseph survives the second row: its congruence form keeps P(+) exactly symmetric and
-    // positive definite, but the huge gain (~1/δ) amplifies round-off into a wrong P —
-    // positive definite and far from the exact posterior, with nothing to warn the user
+    // Joseph survives the second row, but the huge gain (~1/δ) amplifies round-off into a
+    // wrong P, exactly symmetric (one triangle mirrored) and far from the exact posterior,
+    // with nothing to warn the user. The explicit congruence stays positive definite; the
+    // O(n²m) form `M − (MHᵀ − KR)Kᵀ` is indefinite in f32 and positive definite in f64
+    let c = row(&rows, "joseph-congruence", "sequential");
+    assert_eq!(c.outcome, Outcome::SemiDefinite, "{} {c:?}", T::NAME);
     let j = row(&rows, "joseph", "sequential");
-    assert_eq!(j.outcome, Outcome::SemiDefinite, "{} {j:?}", T::NAME);
-    assert!(
-        j.relative_error > joseph_error_at_least,
-        "{} {j:?}",
-        T::NAME
-    );
-    assert_eq!(j.asymmetry, 0.0);
+    assert_eq!(j.outcome, joseph_outcome, "{} {j:?}", T::NAME);
+    for r in [c, j] {
+        assert!(
+            r.relative_error > joseph_error_at_least,
+            "{} {r:?}",
+            T::NAME
+        );
+        assert_eq!(r.asymmetry, 0.0);
+    }
     // UD: semi-definite and close to the exact posterior, batch and sequential alike
     for mode in ["batch", "sequential"] {
         let r = row(&rows, "ud", mode);
@@ -77,12 +86,12 @@ fn check_precision<T: Real>(ud_tolerance: f64, joseph_error_at_least: f64) {
 
 #[test]
 fn f32_forms_on_the_ill_conditioned_problem() {
-    check_precision::<f32>(1e-4, 0.1);
+    check_precision::<f32>(1e-4, 0.1, Outcome::NegativeEigenvalue);
 }
 
 #[test]
 fn f64_forms_on_the_ill_conditioned_problem() {
-    check_precision::<f64>(1e-9, 0.1);
+    check_precision::<f64>(1e-9, 0.1, Outcome::SemiDefinite);
 }
 
 #[test]

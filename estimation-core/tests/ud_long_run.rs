@@ -30,6 +30,14 @@ fn f32_forms_over_a_slowly_observed_long_run() {
     let jo = form(&rows, "joseph");
     assert!(jo.failed.is_none());
     assert_eq!(jo.first_negative_eigenvalue, None);
+    // the explicit congruence: the same here (both 1.7e−4 at worst when measured)
+    let jc = form(&rows, "joseph-congruence");
+    assert!(jc.failed.is_none());
+    assert_eq!(jc.first_negative_eigenvalue, None);
+    assert!(
+        (jc.max_relative_error - jo.max_relative_error).abs() < 0.1 * jo.max_relative_error,
+        "{jc:?} {jo:?}"
+    );
     // UD: never fails, never indefinite, and more than ten times closer to the f64
     // reference than Joseph
     let ud = form(&rows, "ud");

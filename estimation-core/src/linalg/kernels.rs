@@ -273,6 +273,50 @@ pub fn gemm_upper_right<T: Real>(out: &mut [T], a: &[T], u: &[T], n: usize) {
     }
 }
 
+/// `out[i] += Σ_k a[i, k] · w[k]` for the first `out.len()` rows of the column-major `a`
+/// (`n` rows, `w.len()` columns): a matrix–vector product on a leading block of rows, the
+/// inner step of the UD factorization and of Thornton's MWGS.
+///
+/// Blocks of 16, 8, 4, 2 and 1 rows are accumulated in local arrays (registers) across the
+/// whole `k` loop, so there is no store-to-load chain through `out`.
+#[inline(always)]
+pub fn gemv_prefix<T: Real>(out: &mut [T], a: &[T], n: usize, w: &[T]) {
+    let rows = out.len();
+    debug_assert!(rows <= n && a.len() >= n * w.len());
+    #[inline(always)]
+    fn rows_block<T: Real, const W: usize>(out: &mut [T], a: &[T], n: usize, w: &[T], i0: usize) {
+        let mut acc = [T::zero(); W];
+        acc.copy_from_slice(&out[i0..i0 + W]);
+        for (k, &wk) in w.iter().enumerate() {
+            let col = &a[i0 + k * n..i0 + k * n + W];
+            for (s, &x) in acc.iter_mut().zip(col) {
+                *s = mul_add(x, wk, *s);
+            }
+        }
+        out[i0..i0 + W].copy_from_slice(&acc);
+    }
+    let mut i0 = 0;
+    while i0 + 16 <= rows {
+        rows_block::<T, 16>(out, a, n, w, i0);
+        i0 += 16;
+    }
+    if i0 + 8 <= rows {
+        rows_block::<T, 8>(out, a, n, w, i0);
+        i0 += 8;
+    }
+    if i0 + 4 <= rows {
+        rows_block::<T, 4>(out, a, n, w, i0);
+        i0 += 4;
+    }
+    if i0 + 2 <= rows {
+        rows_block::<T, 2>(out, a, n, w, i0);
+        i0 += 2;
+    }
+    if i0 < rows {
+        rows_block::<T, 1>(out, a, n, w, i0);
+    }
+}
+
 /// Copies the strict lower triangle of the `n × n` matrix `a` onto its upper triangle.
 #[inline(always)]
 pub fn mirror_lower<T: Real>(a: &mut [T], n: usize) {

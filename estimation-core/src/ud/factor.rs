@@ -48,6 +48,8 @@ where
         let mut u = OMatrix::<T, N, N>::identity_generic(n, n);
         let mut d = OVector::<T, N>::zeros_generic(n, nalgebra::Const::<1>);
         let tol = T::of(m as f64) * T::default_epsilon();
+        // scratch: the weights −d_k U_jk of the current column
+        let mut w = OVector::<T, N>::zeros_generic(n, nalgebra::Const::<1>);
         for j in (0..m).rev() {
             // i == j: the pivot
             let mut pivot = p[(j, j)];
@@ -68,12 +70,16 @@ where
                 continue;
             }
             d[j] = pivot;
-            for i in (0..j).rev() {
-                let mut c = p[(i, j)];
-                for k in j + 1..m {
-                    c -= u[(i, k)] * d[k] * u[(j, k)];
-                }
-                u[(i, j)] = c / pivot;
+            // column j above the diagonal at once: c = P[0..j, j] − Σ_{k>j} U[0..j, k] d_k U_jk
+            for k in j + 1..m {
+                w[k] = -(d[k] * u[(j, k)]);
+            }
+            let (head, tail) = u.as_mut_slice().split_at_mut((j + 1) * m);
+            let column = &mut head[j * m..j * m + j];
+            column.copy_from_slice(&p.as_slice()[j * m..j * m + j]);
+            crate::linalg::kernels::gemv_prefix(column, tail, m, &w.as_slice()[j + 1..]);
+            for c in column.iter_mut() {
+                *c /= pivot;
             }
         }
         Ok(Self { u, d })

@@ -72,11 +72,10 @@ where
         }
         // column j of Ū, rows 0..j: c = Σ_k W[0..j, k] (D̃ w_j)_k, then / σ
         let col = &mut u_s[j * n..j * n + j];
-        accumulate_columns(col, a_s, wa_s, n, j);
-        accumulate_columns(col, b_s, wb_s, n, j);
-        let inv = T::one() / sigma;
+        accumulate_columns(col, a_s, wa_s, n);
+        accumulate_columns(col, b_s, wb_s, n);
         for c in col.iter_mut() {
-            *c *= inv;
+            *c /= sigma;
         }
         // modified Gram–Schmidt: w_i ← w_i − Ū_ij w_j for every i < j, column by column
         let col = &u_s[j * n..j * n + j];
@@ -99,17 +98,12 @@ fn weighted_row<T: Real>(x: &[T], weight: &[T], w: &mut [T], n: usize, j: usize)
     sigma
 }
 
-/// `out[0..j] += Σ_k x[0..j, k] w[k]`, skipping zero weights.
+/// `out[0..j] += Σ_k x[0..j, k] w[k]`, over the columns from the first non-zero weight on
+/// (an upper triangular `G U_q` has zero weights before column `j`).
 #[inline(always)]
-fn accumulate_columns<T: Real>(out: &mut [T], x: &[T], w: &[T], n: usize, j: usize) {
-    for (column, &wk) in x.chunks_exact(n).zip(w) {
-        if wk == T::zero() {
-            continue;
-        }
-        for (o, &v) in out.iter_mut().zip(&column[..j]) {
-            *o = kernels::mul_add(v, wk, *o);
-        }
-    }
+fn accumulate_columns<T: Real>(out: &mut [T], x: &[T], w: &[T], n: usize) {
+    let first = w.iter().position(|&v| v != T::zero()).unwrap_or(w.len());
+    kernels::gemv_prefix(out, &x[first * n..], n, &w[first..]);
 }
 
 /// `x[0..j, k] −= coef[0..j] · x[j, k]` for every column `k` with a non-zero `x[j, k]`.
