@@ -97,7 +97,7 @@ proptest! {
         // exactly singular when rank < n, so the zero pivots are met exactly or to round-off
         let rank = rank.min(n - 1);
         let mut rng = Rng::new(seed);
-        let a = DMatrix::from_fn(n, rank, |_, _| (rng.uniform() * 7.0).floor() - 3.0);
+        let a = DMatrix::from_fn(n, rank, |_, _| (rng.unit_open() * 7.0).floor() - 3.0);
         let p = &a * a.transpose();
         prop_assume!(p.norm() > 0.0);
         match UdFactors::factor(&p, "P") {

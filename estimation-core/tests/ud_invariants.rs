@@ -42,7 +42,7 @@ fn run(n: usize, seed: u64, steps: usize) -> Result<(), TestCaseError> {
     let mut ud = Ud::new(x0, p0).unwrap();
     let mut worst: f64 = 0.0;
     for _ in 0..steps {
-        match (rng.uniform() * 5.0) as usize {
+        match (rng.unit_open() * 5.0) as usize {
             0 => {
                 let q = random_spd(&mut rng, n, 1e-2);
                 let xp = &phi * joseph.state();
@@ -50,9 +50,9 @@ fn run(n: usize, seed: u64, steps: usize) -> Result<(), TestCaseError> {
                 ud.propagate(xp, &phi, &q).unwrap();
             }
             1 => {
-                let p = 1 + (rng.uniform() * n as f64) as usize;
+                let p = 1 + (rng.unit_open() * n as f64) as usize;
                 let g = DMatrix::from_fn(n, p, |_, _| rng.normal());
-                let q = DVector::from_fn(p, |_, _| 1e-2 * rng.uniform());
+                let q = DVector::from_fn(p, |_, _| 1e-2 * rng.unit_open());
                 let xp = &phi * joseph.state();
                 let gqg = &g * DMatrix::from_diagonal(&q) * g.transpose();
                 joseph.propagate(xp.clone(), &phi, &gqg).unwrap();
@@ -61,16 +61,16 @@ fn run(n: usize, seed: u64, steps: usize) -> Result<(), TestCaseError> {
             2 => {
                 // rank-one noise added with Agee–Turner (no transition)
                 let v = DVector::from_fn(n, |_, _| rng.normal());
-                let c = 1e-2 * rng.uniform();
+                let c = 1e-2 * rng.unit_open();
                 let p = joseph.covariance() + &v * v.transpose() * c;
                 joseph.set_covariance(p).unwrap();
                 ud.add_rank_one(c, &v).unwrap();
             }
             k => {
-                let m = 1 + (rng.uniform() * 3.0) as usize;
+                let m = 1 + (rng.unit_open() * 3.0) as usize;
                 let h = DMatrix::from_fn(m, n, |_, _| rng.normal());
                 let r = if k == 3 {
-                    DMatrix::from_diagonal(&DVector::from_fn(m, |_, _| 0.1 + rng.uniform()))
+                    DMatrix::from_diagonal(&DVector::from_fn(m, |_, _| 0.1 + rng.unit_open()))
                 } else {
                     random_spd(&mut rng, m, 1.0)
                 };
