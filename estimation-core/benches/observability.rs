@@ -51,6 +51,38 @@ fn peer_problem(n: usize, m: usize) -> (DMatrix<f64>, DMatrix<f64>) {
     (f, h)
 }
 
+/// Rank by faer's SVD of the whole (tall) matrix, singular values only: the route before the
+/// Householder compression.
+fn faer_direct_rank(a: &DMatrix<f64>) -> usize {
+    use faer::dyn_stack::{MemBuffer, MemStack};
+    use faer::linalg::svd::{ComputeSvdVectors, svd, svd_scratch};
+    let (m, n) = a.shape();
+    let mut s = faer::diag::Diag::<f64>::zeros(m.min(n));
+    let par = faer::Par::Seq;
+    let mut buf = MemBuffer::new(svd_scratch::<f64>(
+        m,
+        n,
+        ComputeSvdVectors::No,
+        ComputeSvdVectors::No,
+        par,
+        Default::default(),
+    ));
+    let view = faer::MatRef::from_column_major_slice(a.as_slice(), m, n);
+    svd(
+        view,
+        s.as_mut(),
+        None,
+        None,
+        par,
+        MemStack::new(&mut buf),
+        Default::default(),
+    )
+    .unwrap();
+    let sv: Vec<f64> = s.column_vector().iter().copied().collect();
+    let tau = m.max(n) as f64 * f64::EPSILON * sv[0];
+    sv.iter().filter(|&&v| v > tau).count()
+}
+
 fn bench(c: &mut Criterion) {
     let n = 21;
     for m in [3usize, 6] {
@@ -71,6 +103,10 @@ fn bench(c: &mut Criterion) {
         });
         c.bench_function(&format!("obsv_svd_rank/{tag}"), |b| {
             b.iter(|| numerical_rank(black_box(&o), Tolerance::Default).unwrap().0)
+        });
+        // the previous route, for comparison: faer's SVD of the tall matrix itself
+        c.bench_function(&format!("obsv_svd_rank_faer_direct/{tag}"), |b| {
+            b.iter(|| faer_direct_rank(black_box(&o)))
         });
         c.bench_function(&format!("obsv_build+svd_rank/{tag}"), |b| {
             b.iter(|| {

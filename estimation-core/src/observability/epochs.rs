@@ -17,7 +17,8 @@
 
 use super::matrix::check_pair;
 use super::scaling::StateScaling;
-use crate::linalg::{Cholesky, ensure_shape, faer_view, to_dmatrix};
+use super::triangular::triangular_factor;
+use crate::linalg::{Cholesky, ensure_shape};
 use crate::{EstimationError, Result};
 use nalgebra::{DMatrix, Dyn};
 
@@ -145,8 +146,7 @@ impl StackedObservability {
             let mut stack = DMatrix::zeros(old + rows.nrows(), n);
             stack.view_mut((0, 0), (old, n)).copy_from(&self.factor);
             stack.view_mut((old, 0), (rows.nrows(), n)).copy_from(&rows);
-            let qr = faer_view(&stack).qr();
-            self.factor = to_dmatrix(qr.thin_R());
+            self.factor = triangular_factor(&stack);
         }
         self.rows += epoch.h.nrows();
         self.epochs += 1;

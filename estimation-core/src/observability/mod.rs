@@ -34,6 +34,7 @@ mod report;
 mod scaling;
 mod subspace;
 mod trajectory;
+mod triangular;
 
 pub use basis::{NamedDirection, TERM_THRESHOLD, readable_basis};
 pub use degree::{
@@ -53,3 +54,4 @@ pub use report::{Analyzer, ObservabilityReport};
 pub use scaling::{ScalingKind, StateScaling};
 pub use subspace::largest_principal_angle;
 pub use trajectory::{EpochRank, TrajectoryObservability};
+pub use triangular::triangular_factor;

@@ -16,8 +16,10 @@ use crate::linalg::{ensure_finite, faer_view};
 use crate::{EstimationError, Result};
 use faer::dyn_stack::{MemBuffer, MemStack};
 use faer::linalg::svd::{ComputeSvdVectors, svd, svd_scratch};
+use super::triangular::triangular_factor;
 use faer::{Mat, Par, diag::Diag};
 use nalgebra::DMatrix;
+use std::borrow::Cow;
 
 /// How small a singular value must be to count as zero.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -55,9 +57,22 @@ impl Tolerance {
     }
 }
 
-/// Singular values (descending) of `a`, by faer, with no singular vectors.
+/// `a` itself, or for a tall matrix (`m > n`) its `n × n` triangular factor `R`
+/// ([`triangular_factor`]): the same singular values and right singular vectors.
+fn compressed(a: &DMatrix<f64>) -> Cow<'_, DMatrix<f64>> {
+    if a.nrows() > a.ncols() {
+        Cow::Owned(triangular_factor(a))
+    } else {
+        Cow::Borrowed(a)
+    }
+}
+
+/// Singular values (descending) of `a`, with no singular vectors: a tall matrix is first
+/// reduced to its triangular factor (Householder QR), whose SVD is faer's.
 pub fn singular_values(a: &DMatrix<f64>) -> Result<Vec<f64>> {
     ensure_finite("matrix for the SVD", a)?;
+    let a = compressed(a);
+    let a = a.as_ref();
     let (m, n) = a.shape();
     let mut s = Diag::<f64>::zeros(m.min(n));
     let par = Par::Seq;
@@ -124,6 +139,8 @@ impl SvdRank {
     ) -> Result<Self> {
         tolerance.validate()?;
         ensure_finite("matrix for the SVD", a)?;
+        let a = compressed(a);
+        let a = a.as_ref();
         let (m, n) = a.shape();
         if n == 0 {
             return Err(EstimationError::InvalidParameter {
