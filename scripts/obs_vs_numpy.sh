@@ -107,7 +107,8 @@ for m in (3, 6):
     ]
     for name, fn in cases:
         rows.append((name, rust.get(name), timeit(fn)))
-    for extra in (f"obsv_analyze_named/{t}", f"stack1000_incremental_qr/{ts}"):
+    for extra in (f"obsv_svd_rank_faer_direct/{t}", f"obsv_analyze_named/{t}",
+                  f"stack1000_incremental_qr/{ts}"):
         rows.append((extra, rust.get(extra), None))
 
 print(f"{'benchmark':36s} {'Rust µs':>10s} {'numpy µs':>10s} {'numpy/Rust':>11s}")

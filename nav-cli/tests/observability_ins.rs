@@ -28,7 +28,14 @@ fn names(v: &Value) -> Vec<String> {
 /// every bias state touched by one of them.
 #[test]
 fn stationary_position_aiding_leaves_three_directions() {
-    let j = json(&["--model", "ins15", "--aid", "gnss-position", "--interval", "5"]);
+    let j = json(&[
+        "--model",
+        "ins15",
+        "--aid",
+        "gnss-position",
+        "--interval",
+        "5",
+    ]);
     assert_eq!(j["whole_run"]["rank"], 12);
     let unobservable = names(&j["whole_run"]["unobservable"]);
     assert_eq!(unobservable.len(), 3, "{unobservable:?}");
@@ -53,7 +60,14 @@ fn stationary_position_aiding_leaves_three_directions() {
 /// Velocity aiding at rest: six directions (the three above and the position errors).
 #[test]
 fn stationary_velocity_aiding_leaves_six_directions() {
-    let j = json(&["--model", "ins15", "--aid", "gnss-velocity", "--interval", "5"]);
+    let j = json(&[
+        "--model",
+        "ins15",
+        "--aid",
+        "gnss-velocity",
+        "--interval",
+        "5",
+    ]);
     assert_eq!(j["whole_run"]["rank"], 9);
     assert_eq!(j["whole_run"]["unobservable"].as_array().unwrap().len(), 6);
 }
@@ -62,7 +76,14 @@ fn stationary_velocity_aiding_leaves_six_directions() {
 /// accelerate and turn legs, not while static.
 #[test]
 fn turns_make_the_fifteen_states_observable() {
-    let j = json(&["--model", "ins15", "--trajectory", "turns", "--interval", "2"]);
+    let j = json(&[
+        "--model",
+        "ins15",
+        "--trajectory",
+        "turns",
+        "--interval",
+        "2",
+    ]);
     assert_eq!(j["whole_run"]["rank"], 15);
     assert_eq!(j["whole_run"]["unobservable"].as_array().unwrap().len(), 0);
     let changes = j["rank_changes"].as_array().unwrap();

@@ -12,11 +12,11 @@
 //! matrix. Users who know the accuracy of their model (e.g. Φ from a truncated series) give
 //! their own relative or absolute threshold.
 
+use super::triangular::triangular_factor;
 use crate::linalg::{ensure_finite, faer_view};
 use crate::{EstimationError, Result};
 use faer::dyn_stack::{MemBuffer, MemStack};
 use faer::linalg::svd::{ComputeSvdVectors, svd, svd_scratch};
-use super::triangular::triangular_factor;
 use faer::{Mat, Par, diag::Diag};
 use nalgebra::DMatrix;
 use std::borrow::Cow;

@@ -80,7 +80,9 @@ mod tests {
     fn factor_reproduces_the_gram_matrix() {
         let mut state = 7u64;
         let mut next = || {
-            state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
             ((state >> 11) as f64 / (1u64 << 53) as f64) - 0.5
         };
         for (m, n, scale) in [(63, 21, 1.0), (5, 3, 1e200), (4, 4, 1e-200), (2, 5, 1.0)] {

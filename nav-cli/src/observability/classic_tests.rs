@@ -23,8 +23,7 @@ use super::ins_analysis::analyze;
 use estimation_core::observability::{Analyzer, StateScaling, Tolerance, largest_principal_angle};
 use ins_models::attitude::Euler;
 use ins_models::error_model::{
-    FifteenStateModel, NavPoint, NineStateModel, StochasticModel, TwentyOneStateModel,
-    WhiteNoise,
+    FifteenStateModel, NavPoint, NineStateModel, StochasticModel, TwentyOneStateModel, WhiteNoise,
 };
 use nalgebra::{DMatrix, DVector};
 
@@ -100,7 +99,10 @@ fn f_matrix(n: usize, p: &NavPoint<f64>) -> DMatrix<f64> {
         9 => DMatrix::from_column_slice(
             9,
             9,
-            NineStateModel::canonical(w).unwrap().dynamics_matrix(p).as_slice(),
+            NineStateModel::canonical(w)
+                .unwrap()
+                .dynamics_matrix(p)
+                .as_slice(),
         ),
         15 => DMatrix::from_column_slice(
             15,
@@ -143,7 +145,11 @@ fn derived_directions_are_invariant_and_unmeasured() {
         for v in &z {
             // relative to the size of the terms that cancel
             let scale = (f.abs() * v.abs()).amax().max(1e-30);
-            assert!((&f * v).amax() <= 1e-12 * scale, "{n} {aid:?}: F z = {}", &f * v);
+            assert!(
+                (&f * v).amax() <= 1e-12 * scale,
+                "{n} {aid:?}: F z = {}",
+                &f * v
+            );
             assert_eq!((&h * v).amax(), 0.0);
         }
     }
@@ -181,7 +187,15 @@ fn tool_recovers_the_derived_subspace() {
         let r = a.report();
         assert_eq!(r.rank(), n - count, "{model:?} {aid:?} trajectory");
         let angle = largest_principal_angle(&r.null_space_scaled(), &expected).unwrap();
-        assert!(angle < 1e-8, "{model:?} {aid:?} trajectory: angle {angle:e}");
+        // perturbation bound of a null space (Wedin): rounding ε‖𝒪‖ over the gap to the
+        // weakest observable singular value; the longitude direction of the 9-state
+        // velocity-aided case sits next to a weak (gravity-gradient) direction
+        let s = r.singular_values();
+        let bound = (1e3 * f64::EPSILON * s[0] / s[r.rank() - 1]).max(1e-8);
+        assert!(
+            angle < bound && angle < 1e-6,
+            "{model:?} {aid:?} trajectory: angle {angle:e}, bound {bound:e}"
+        );
         // and every static leg's own premise of the stripping theorem holds
         assert!(a.legs.iter().all(|l| l.premise_residual < 1e-12));
     }

@@ -14,8 +14,8 @@ use clap::ValueEnum;
 use estimation_core::StateLayout;
 use estimation_core::observability::{Epoch, Segment};
 use ins_models::error_model::{
-    ErrorModel, FifteenStateModel, NavPoint, NineStateModel, StochasticModel,
-    TwentyOneStateModel, WhiteNoise, discretize_van_loan,
+    ErrorModel, FifteenStateModel, NavPoint, NineStateModel, StochasticModel, TwentyOneStateModel,
+    WhiteNoise, discretize_van_loan,
 };
 use ins_models::simulator::{ImuSimulator, InitialState, Segment as Leg, Trajectory};
 use nalgebra::{DMatrix, SMatrix};
@@ -134,8 +134,6 @@ pub struct InsCase {
     pub legs: Vec<Leg>,
     /// One constant segment per leg: `Φ` at the leg's middle, `H`, the leg's epoch count.
     pub segments: Vec<Segment>,
-    /// The continuous `F` of each segment (at the leg's middle).
-    pub segment_dynamics: Vec<DMatrix<f64>>,
     /// The prior covariance `P0 = diag(σ²)`.
     pub p0: DMatrix<f64>,
 }
@@ -144,19 +142,23 @@ fn dynamic<const N: usize>(m: &SMatrix<f64, N, N>) -> DMatrix<f64> {
     DMatrix::from_column_slice(N, N, m.as_slice())
 }
 
-/// `F` and `Φ = e^{FΔt}` of `model` at `nav`.
+/// `Φ = e^{FΔt}` of `model` at `nav`.
 fn transition<const N: usize>(
     model: &ErrorModel<N>,
     nav: &NavPoint<f64>,
     dt: f64,
-) -> Result<(DMatrix<f64>, DMatrix<f64>), ObservabilityCliError> {
+) -> Result<DMatrix<f64>, ObservabilityCliError> {
     let f = model.dynamics_matrix(nav);
     let (phi, _) = discretize_van_loan(&f, &SMatrix::<f64, N, N>::zeros(), dt)?;
-    Ok((dynamic(&f), dynamic(&phi)))
+    Ok(dynamic(&phi))
 }
 
 /// The nav points of the truth at `t = i · step`, `i = 0 … count`.
-fn nav_points(legs: &[Leg], step: f64, count: usize) -> Result<Vec<NavPoint<f64>>, ObservabilityCliError> {
+fn nav_points(
+    legs: &[Leg],
+    step: f64,
+    count: usize,
+) -> Result<Vec<NavPoint<f64>>, ObservabilityCliError> {
     let trajectory = Trajectory::new(START, legs)?;
     let mut sim = ImuSimulator::new(trajectory, step, 4)?;
     let mut points = Vec::with_capacity(count + 1);
@@ -262,26 +264,24 @@ impl InsCase {
         let mut times = Vec::with_capacity(count);
         let mut leg_of_epoch = Vec::with_capacity(count);
         for k in 0..count {
-            let (_, phi) = transition(error_model, &points[2 * k + 1], interval)?;
+            let phi = transition(error_model, &points[2 * k + 1], interval)?;
             epochs.push(Epoch::new(phi, h.clone()).with_measurement_noise(r.clone()));
             let t = k as f64 * interval;
             times.push(t);
             leg_of_epoch.push(leg_at(t));
         }
         let mut segments = Vec::with_capacity(legs.len());
-        let mut segment_dynamics = Vec::with_capacity(legs.len());
         let mut start = 0.0;
         for (j, l) in legs.iter().enumerate() {
             let mid = start + 0.5 * leg_name(l).1;
             let index = ((mid / (0.5 * interval)).round() as usize).min(points.len() - 1);
-            let (f, phi) = transition(error_model, &points[index], interval)?;
+            let phi = transition(error_model, &points[index], interval)?;
             let steps = leg_of_epoch.iter().filter(|&&i| i == j).count();
             segments.push(Segment {
                 phi,
                 h: h.clone(),
                 steps,
             });
-            segment_dynamics.push(f);
             start = ends[j];
         }
         let sigma = prior_std(N);
@@ -300,7 +300,6 @@ impl InsCase {
             leg_of_epoch,
             legs,
             segments,
-            segment_dynamics,
             p0,
         })
     }

@@ -5,12 +5,12 @@
 use super::ins::{InsCase, leg_name};
 use super::json::{direction, finite_or_null, report};
 use super::{ObservabilityCliError, Scale};
+use clap::ValueEnum;
 use estimation_core::observability::{
     Analyzer, FilterObservability, NamedDirection, ObservabilityReport, StateScaling, Tolerance,
     TrajectoryObservability, filter_observability, stripped_observability_matrix,
     stripping_condition, total_observability_matrix,
 };
-use clap::ValueEnum;
 use serde_json::{Value, json};
 
 /// The stripped and total observability matrices of the legs up to one leg.

@@ -39,4 +39,3 @@ pub fn report(r: &ObservabilityReport) -> Value {
         })).collect::<Vec<_>>(),
     })
 }
-
