@@ -40,17 +40,27 @@ pub(crate) fn householder_in_place(a: &mut [f64], m: usize, n: usize) {
         if norm == 0.0 {
             continue;
         }
-        // reflect x onto α e₁, α = −sign(x₀)‖x‖ (no cancellation in v₀ = x₀ − α)
-        let alpha = if v[0] >= 0.0 { -norm } else { norm };
-        let v0 = v[0] - alpha;
-        v[0] = v0;
-        // H = I − τ v vᵀ with vᵀv = −2 α v₀, so τ = −1/(α v₀)
-        let tau = -1.0 / (alpha * v0);
+        // reflect x onto α e₁, α = −sign(x₀)‖x‖ (no cancellation in v₀ = x₀ − α); the
+        // vector is stored scaled to v₀ = 1 and H = I − τ v vᵀ with τ = (α − x₀)/α
+        // (LAPACK's dlarfg), so no product of two large entries can overflow
+        let x0 = v[0];
+        let alpha = if x0 >= 0.0 { -norm } else { norm };
+        let inv = 1.0 / (x0 - alpha);
+        for x in v[1..].iter_mut() {
+            *x *= inv;
+        }
+        let tau = (alpha - x0) / alpha;
         for j in 0..n - k - 1 {
             let c = &mut right[j * m + k..(j + 1) * m];
-            let dot: f64 = v.iter().zip(c.iter()).map(|(x, y)| x * y).sum();
+            let dot: f64 = c[0]
+                + v[1..]
+                    .iter()
+                    .zip(c[1..].iter())
+                    .map(|(x, y)| x * y)
+                    .sum::<f64>();
             let w = tau * dot;
-            for (y, x) in c.iter_mut().zip(v.iter()) {
+            c[0] -= w;
+            for (y, x) in c[1..].iter_mut().zip(v[1..].iter()) {
                 *y -= w * x;
             }
         }
