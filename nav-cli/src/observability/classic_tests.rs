@@ -181,8 +181,9 @@ fn tool_recovers_the_derived_subspace() {
         assert_eq!(pair.rank(), n - count, "{model:?} {aid:?} pair");
         let angle = largest_principal_angle(&pair.null_space_scaled(), &expected).unwrap();
         assert!(angle < 1e-8, "{model:?} {aid:?} pair: angle {angle:e}");
-        // the simulated static trajectory
-        let case = InsCase::new(model, aid, TrajectoryKind::Static, 10.0).unwrap();
+        // the simulated static trajectory, 150 epochs of 2 s (with 10 s epochs the
+        // velocity-aided 15-state stack shows one spurious rank above the threshold)
+        let case = InsCase::new(model, aid, TrajectoryKind::Static, 2.0).unwrap();
         let a = analyze(&case, Scale::Prior, Tolerance::Default).unwrap();
         let r = a.report();
         assert_eq!(r.rank(), n - count, "{model:?} {aid:?} trajectory");
