@@ -22,6 +22,7 @@
 #![warn(missing_docs)]
 
 pub mod consistency;
+pub mod convex;
 pub mod error;
 pub mod filter;
 pub mod health;

@@ -89,6 +89,15 @@ pub enum CliError {
     /// `nav evaluate` failed.
     #[error(transparent)]
     Evaluate(#[from] nav_cli::evaluate::EvaluationError),
+    /// A convex tool (`nav select-sensors`, `nav identify-noise`) failed.
+    #[error("{command} failed")]
+    Convex {
+        /// The subcommand.
+        command: &'static str,
+        /// The error of the convex tool.
+        #[source]
+        source: estimation_core::convex::ConvexError,
+    },
 }
 
 fn step_suffix(step: Option<usize>) -> String {

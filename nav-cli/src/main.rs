@@ -13,8 +13,10 @@ mod demo;
 mod error;
 mod filters;
 mod health;
+mod identify_noise;
 mod lkf;
 mod observability;
+mod select_sensors;
 mod simulate;
 
 use error::CliError;
@@ -46,6 +48,8 @@ commands! {
     Observability => observability,
     Simulate => simulate,
     Evaluate => nav_cli::evaluate_cmd,
+    SelectSensors => select_sensors,
+    IdentifyNoise => identify_noise,
 }
 
 fn main() -> ExitCode {

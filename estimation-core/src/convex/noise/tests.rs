@@ -1,0 +1,172 @@
+use super::*;
+use nalgebra::DVector;
+use rand::{SeedableRng, rngs::StdRng};
+use rand_distr::{Distribution, StandardNormal};
+
+/// A two-state system (position-like state driven by a damped rate), position measured.
+fn model() -> NoiseModel {
+    NoiseModel {
+        f: DMatrix::from_row_slice(2, 2, &[0.9, 0.2, 0.0, 0.7]),
+        g: DMatrix::identity(2, 2),
+        h: DMatrix::from_row_slice(1, 2, &[1.0, 0.0]),
+    }
+}
+
+fn true_noise() -> (DMatrix<f64>, DMatrix<f64>) {
+    (
+        DMatrix::from_diagonal(&DVector::from_vec(vec![0.5, 0.2])),
+        DMatrix::from_element(1, 1, 1.0),
+    )
+}
+
+/// Simulates `steps` measurements of `model` with noise `q`, `r` (diagonal), seeded.
+fn simulate(
+    model: &NoiseModel,
+    q: &DMatrix<f64>,
+    r: &DMatrix<f64>,
+    steps: usize,
+    seed: u64,
+) -> Vec<DVector<f64>> {
+    let mut rng = StdRng::seed_from_u64(seed);
+    let mut normal = |d: usize| DVector::from_fn(d, |_, _| StandardNormal.sample(&mut rng));
+    let sq = q.map(f64::sqrt);
+    let sr = r.map(f64::sqrt);
+    let mut x = DVector::zeros(2);
+    (0..steps)
+        .map(|_| {
+            x = &model.f * &x + &model.g * (&sq * normal(2));
+            &model.h * &x + &sr * normal(1)
+        })
+        .collect()
+}
+
+fn guessed_gain(model: &NoiseModel) -> DMatrix<f64> {
+    // a deliberately wrong tuning: Q = 0.05 I, R = 4
+    steady_state_gain(
+        model,
+        &(DMatrix::identity(2, 2) * 0.05),
+        &DMatrix::from_element(1, 1, 4.0),
+    )
+    .unwrap()
+}
+
+#[test]
+fn predicted_autocovariances_match_a_long_simulation() {
+    let model = model();
+    let (q, r) = true_noise();
+    let gain = guessed_gain(&model);
+    let c = predicted_autocovariances(&model, &gain, &q, &r, 8).unwrap();
+    // the linear map of ORR eqs. 10–12 against a long Monte Carlo run
+    let z = simulate(&model, &q, &r, 200_000, 11);
+    let e = innovations(&model, &gain, &DVector::zeros(2), &z, None).unwrap();
+    let c_hat = empirical_autocovariances(&e[100..], 8);
+    for j in 0..8 {
+        assert!(
+            (c[j][(0, 0)] - c_hat[j][(0, 0)]).abs() < 0.03 * c[0][(0, 0)],
+            "lag {j}: {} vs {}",
+            c[j],
+            c_hat[j]
+        );
+    }
+}
+
+#[test]
+fn the_optimal_gain_whitens_the_innovations() {
+    let model = model();
+    let (q, r) = true_noise();
+    let gain = steady_state_gain(&model, &q, &r).unwrap();
+    let c = predicted_autocovariances(&model, &gain, &q, &r, 6).unwrap();
+    for cj in &c[1..] {
+        assert!(cj.norm() < 1e-10 * c[0].norm(), "{cj}");
+    }
+}
+
+fn relative_error(estimate: &NoiseEstimate) -> f64 {
+    let (q, r) = true_noise();
+    let truth = DVector::from_vec(vec![q[(0, 0)], q[(1, 1)], r[(0, 0)]]);
+    let found = DVector::from_vec(vec![
+        estimate.q[(0, 0)],
+        estimate.q[(1, 1)],
+        estimate.r[(0, 0)],
+    ]);
+    (found - &truth).norm() / truth.norm()
+}
+
+/// The evidence of the issue: the relative error of the identified (Q, R), averaged over
+/// eight seeded data sets, shrinks as the data grow (roughly as 1/√T).
+#[test]
+fn relative_error_shrinks_as_data_grow() {
+    let model = model();
+    let (q, r) = true_noise();
+    let gain = guessed_gain(&model);
+    let mut previous = f64::INFINITY;
+    for steps in [1_000, 4_000, 16_000, 64_000] {
+        let mut total = 0.0;
+        for seed in 0..8 {
+            let z = simulate(&model, &q, &r, steps + 100, 100 + seed);
+            let e = innovations(&model, &gain, &DVector::zeros(2), &z, None).unwrap();
+            let estimate =
+                identify_noise(&model, &gain, &e[100..], 15, NoiseStructure::Diagonal).unwrap();
+            assert!(estimate.q.iter().all(|&v| v >= -1e-9) && estimate.r[(0, 0)] >= -1e-9);
+            total += relative_error(&estimate);
+        }
+        let mean = total / 8.0;
+        eprintln!("T = {steps}: mean relative error {mean:.4}");
+        assert!(mean < previous, "T = {steps}: {mean} not below {previous}");
+        previous = mean;
+    }
+    assert!(previous < 0.1, "{previous}");
+}
+
+#[test]
+fn unidentifiable_and_invalid_inputs_are_errors() {
+    let model = model();
+    let gain = guessed_gain(&model);
+    let e: Vec<DVector<f64>> = (0..50)
+        .map(|k| DVector::from_element(1, (k as f64).sin()))
+        .collect();
+    // one lag cannot separate three unknowns
+    assert!(matches!(
+        identify_noise(&model, &gain, &e, 1, NoiseStructure::Diagonal),
+        Err(ConvexError::NotIdentifiable {
+            parameters: 3,
+            rank: 1,
+            ..
+        })
+    ));
+    assert!(identify_noise(&model, &gain, &e, 50, NoiseStructure::Diagonal).is_err());
+    let unstable = DMatrix::zeros(2, 1);
+    let growing = NoiseModel {
+        f: DMatrix::identity(2, 2) * 1.1,
+        ..model.clone()
+    };
+    assert!(identify_noise(&growing, &unstable, &e, 5, NoiseStructure::Diagonal).is_err());
+    let mut bad = e.clone();
+    bad[3] = DVector::from_element(1, f64::NAN);
+    assert!(identify_noise(&model, &gain, &bad, 5, NoiseStructure::Diagonal).is_err());
+}
+
+use crate::convex::ConvexError;
+
+#[cfg(feature = "sdp")]
+#[test]
+fn full_structure_agrees_with_diagonal_truth() {
+    let model = model();
+    let (q, r) = true_noise();
+    let gain = guessed_gain(&model);
+    let z = simulate(&model, &q, &r, 64_100, 5);
+    let e = innovations(&model, &gain, &DVector::zeros(2), &z, None).unwrap();
+    let estimate = identify_noise(&model, &gain, &e[100..], 15, NoiseStructure::Full).unwrap();
+    // positive semidefinite by construction, and near the truth
+    assert!(estimate.q.clone().symmetric_eigenvalues().min() >= -1e-7);
+    assert!(
+        (&estimate.q - &q).norm() < 0.15 * q.norm(),
+        "{}",
+        estimate.q
+    );
+    assert!(
+        (&estimate.r - &r).norm() < 0.15 * r.norm(),
+        "{}",
+        estimate.r
+    );
+}
