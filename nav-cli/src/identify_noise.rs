@@ -94,10 +94,7 @@ pub fn run(args: Args) -> Result<(), CliError> {
         source,
     };
     let gain = steady_state_gain(&model, &problem.q, &problem.r).map_err(convex)?;
-    let input = problem
-        .input
-        .as_ref()
-        .map(|(b, u)| (b, u.as_slice()));
+    let input = problem.input.as_ref().map(|(b, u)| (b, u.as_slice()));
     let e = innovations(&model, &gain, &problem.x0, &z, input).map_err(convex)?;
     let estimate =
         identify_noise(&model, &gain, &e[args.burn_in..], args.lags, structure).map_err(convex)?;

@@ -105,7 +105,10 @@ pub fn write_json(value: &Value, output: Option<&Path>) -> Result<(), CliError> 
             })?;
             (format!("`{}`", path.display()), Box::new(file))
         }
-        None => ("standard output".to_string(), Box::new(std::io::stdout().lock())),
+        None => (
+            "standard output".to_string(),
+            Box::new(std::io::stdout().lock()),
+        ),
     };
     let text = serde_json::to_string_pretty(value).unwrap_or_default();
     writeln!(sink, "{text}")
@@ -132,7 +135,11 @@ pub fn run(args: Args) -> Result<(), CliError> {
     if args.count == 0 || args.count > blocks.len() {
         return Err(CliError::Option {
             option: "--count",
-            reason: format!("{}: must be between 1 and the {} candidates", args.count, blocks.len()),
+            reason: format!(
+                "{}: must be between 1 and the {} candidates",
+                args.count,
+                blocks.len()
+            ),
         });
     }
     let candidates: Vec<Candidate> = blocks
@@ -154,7 +161,11 @@ pub fn run(args: Args) -> Result<(), CliError> {
     let selection_problem =
         SelectionProblem::new(&problem.p0, &candidates, args.count).map_err(convex)?;
     let selection = select(&selection_problem, criterion, method).map_err(convex)?;
-    let chosen_rows: Vec<usize> = selection.chosen.iter().flat_map(|&b| blocks[b].clone()).collect();
+    let chosen_rows: Vec<usize> = selection
+        .chosen
+        .iter()
+        .flat_map(|&b| blocks[b].clone())
+        .collect();
     let mut weights = nalgebra::DVector::zeros(blocks.len());
     for &b in &selection.chosen {
         weights[b] = 1.0;

@@ -111,7 +111,7 @@ fn relative_error_shrinks_as_data_grow() {
             total += relative_error(&estimate);
         }
         let mean = total / 8.0;
-        eprintln!("T = {steps}: mean relative error {mean:.4}");
+        println!("T = {steps}: mean relative error {mean:.4}");
         assert!(mean < previous, "T = {steps}: {mean} not below {previous}");
         previous = mean;
     }

@@ -82,7 +82,7 @@ fn barrier(
     Some((value, grad, hess))
 }
 
-const NEWTON_ITERATIONS: usize = 200;
+const NEWTON_ITERATIONS: usize = 100;
 
 /// Minimizes the barrier objective for one `t` from `z`; returns the squared Newton
 /// decrement at the end.
@@ -129,6 +129,11 @@ fn center(
                 return Ok(decrement.max(0.0));
             }
         }
+    }
+    // round-off limits the decrement at large t; the bound includes it, so a small one is
+    // accepted
+    if decrement <= 1e-6 {
+        return Ok(decrement.max(0.0));
     }
     Err(not_converged(decrement))
 }

@@ -190,3 +190,43 @@ fn conic_relaxations_agree_with_the_newton_and_cutting_plane_solutions() {
         }
     }
 }
+
+/// The full study of the book (m = 16, n = 5, k = 4..8, 100 problems per criterion):
+/// `cargo test -p estimation-core --lib full_selection_study -- --ignored --nocapture`.
+/// The default-run test above is the same check at m = 10.
+#[test]
+#[ignore]
+fn full_selection_study() {
+    for criterion in [
+        Criterion::DOptimal,
+        Criterion::AOptimal,
+        Criterion::EOptimal,
+    ] {
+        let (mut optimal, mut rounded_optimal) = (0, 0);
+        let (mut gaps, mut bound_gaps, mut certified) = (Vec::new(), Vec::new(), Vec::new());
+        for seed in 0..100u64 {
+            let k = 4 + (seed as usize % 5);
+            let problem = random_problem(5000 + seed, 5, 16, k);
+            let (_, best) = exhaustive(&problem, criterion, 1e6).unwrap();
+            let selection = select(&problem, criterion, RelaxationMethod::Barrier).unwrap();
+            let tol = 1e-9 * (1.0 + best.abs());
+            assert!(selection.relaxation.bound >= best - tol);
+            assert!(selection.score <= best + tol);
+            optimal += usize::from(selection.score >= best - tol);
+            rounded_optimal += usize::from(selection.rounded_score >= best - tol);
+            gaps.push(best - selection.score);
+            bound_gaps.push(selection.relaxation.bound - best);
+            certified.push(selection.gap());
+        }
+        let mean = |v: &[f64]| v.iter().sum::<f64>() / v.len() as f64;
+        let max = |v: &[f64]| v.iter().copied().fold(0.0, f64::max);
+        println!(
+            "| {criterion:?} | {optimal}/100 | {rounded_optimal}/100 | {:.2e} | {:.2e} | {:.3e} | {:.3e} | {:.3e} |",
+            mean(&gaps),
+            max(&gaps),
+            mean(&bound_gaps),
+            max(&bound_gaps),
+            mean(&certified)
+        );
+    }
+}
