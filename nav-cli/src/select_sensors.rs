@@ -97,23 +97,25 @@ pub fn json_matrix(m: &DMatrix<f64>) -> Value {
 
 /// Writes `value` (pretty, with a final newline) to `output` or standard output.
 pub fn write_json(value: &Value, output: Option<&Path>) -> Result<(), CliError> {
-    let (target, mut sink): (String, Box<dyn Write>) = match output {
-        Some(path) => {
-            let file = std::fs::File::create(path).map_err(|source| CliError::Write {
-                target: format!("`{}`", path.display()),
-                source,
-            })?;
-            (format!("`{}`", path.display()), Box::new(file))
+    let text = format!(
+        "{}\n",
+        serde_json::to_string_pretty(value).unwrap_or_default()
+    );
+    match output {
+        Some(path) => std::fs::write(path, text).map_err(|source| CliError::Write {
+            target: format!("`{}`", path.display()),
+            source,
+        }),
+        None => {
+            let mut out = std::io::stdout().lock();
+            out.write_all(text.as_bytes())
+                .and_then(|()| out.flush())
+                .map_err(|source| CliError::Write {
+                    target: "standard output".to_string(),
+                    source,
+                })
         }
-        None => (
-            "standard output".to_string(),
-            Box::new(std::io::stdout().lock()),
-        ),
-    };
-    let text = serde_json::to_string_pretty(value).unwrap_or_default();
-    writeln!(sink, "{text}")
-        .and_then(|()| sink.flush())
-        .map_err(|source| CliError::Write { target, source })
+    }
 }
 
 /// Runs `nav select-sensors`.
