@@ -29,7 +29,7 @@ impl<'a> ClosedLoop<'a> {
             .iter()
             .map(|c| c.norm())
             .fold(0.0, f64::max);
-        if !(radius < 1.0) {
+        if radius.is_nan() || radius >= 1.0 {
             return Err(crate::EstimationError::InvalidParameter {
                 what: "gain L",
                 reason: "the closed loop F − F L H is not stable (spectral radius ≥ 1)",
