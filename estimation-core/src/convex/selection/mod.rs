@@ -21,7 +21,7 @@
 //! - [`relax`] with [`RelaxationMethod::Barrier`]: a log-barrier Newton method (D and A;
 //!   Joshi & Boyd's own method), and a cutting-plane linear program solved by clarabel (E).
 //!   No positive-semidefinite cone, so it runs in the default build.
-//! - [`RelaxationMethod::Conic`] (feature `sdp`): the same relaxations as conic programs with
+//! - `RelaxationMethod::Conic` (feature `sdp`): the same relaxations as conic programs with
 //!   positive-semidefinite (and, for D, exponential) cones, solved by clarabel.
 //!
 //! ## Reference
