@@ -5,3 +5,6 @@
 pub mod evaluate;
 pub mod evaluate_cmd;
 pub mod io;
+pub mod plot;
+pub mod progress;
+pub mod raw_run;

@@ -6,6 +6,7 @@
 //! to local level; Euler angles are roll `φ`, pitch `θ`, yaw (heading from north, clockwise)
 //! `ψ` in the aerospace 3-2-1 sequence.
 
+pub mod course;
 mod error;
 mod euler;
 mod fine;
