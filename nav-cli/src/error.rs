@@ -89,6 +89,9 @@ pub enum CliError {
     /// `nav evaluate` failed.
     #[error(transparent)]
     Evaluate(#[from] nav_cli::evaluate::EvaluationError),
+    /// `nav run` failed.
+    #[error(transparent)]
+    Run(#[from] nav_cli::run::RunError),
 }
 
 fn step_suffix(step: Option<usize>) -> String {

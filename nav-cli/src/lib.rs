@@ -1,7 +1,10 @@
-//! Sextant's `nav` command as a library: data readers and writers ([`io`]), the evaluation
+//! Sextant's `nav` command as a library: data readers and writers ([`io`]), the GNSS/INS
+//! integration engine ([`engine`]), the evaluation
 //! protocol ([`evaluate`]) and the `nav evaluate` command ([`evaluate_cmd`]).
 #![warn(missing_docs)]
 
+pub mod engine;
 pub mod evaluate;
 pub mod evaluate_cmd;
 pub mod io;
+pub mod run;

@@ -46,6 +46,7 @@ commands! {
     Observability => observability,
     Simulate => simulate,
     Evaluate => nav_cli::evaluate_cmd,
+    Run => nav_cli::run,
 }
 
 fn main() -> ExitCode {

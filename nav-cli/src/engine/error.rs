@@ -1,0 +1,63 @@
+//! The error type of the integration engine.
+
+use crate::io::IoError;
+use estimation_core::EstimationError;
+use ins_models::InsError;
+use ins_models::error_model::ErrorModelError;
+
+/// What can go wrong while integrating; every variant says when (GPS seconds of week) or
+/// which input.
+#[derive(Debug, thiserror::Error)]
+pub enum EngineError {
+    /// An input file is malformed (file, line and field are in the message).
+    #[error(transparent)]
+    Input(#[from] IoError),
+    /// The error model could not be built from the configuration.
+    #[error("error model: {0}")]
+    Model(#[from] ErrorModelError),
+    /// A setting is invalid.
+    #[error("invalid setting `{what}`: {reason}")]
+    Setting {
+        /// The setting.
+        what: &'static str,
+        /// Why it is invalid.
+        reason: String,
+    },
+    /// The filter failed (non-finite input, loss of positive definiteness, …); the filter
+    /// state is unchanged by the failed step.
+    #[error("t = {time:.3} s: {stage} failed")]
+    Filter {
+        /// GPS seconds of week.
+        time: f64,
+        /// `"start"`, `"propagate"`, `"update gnss_position"`, …
+        stage: &'static str,
+        /// The estimation error.
+        #[source]
+        source: EstimationError,
+    },
+    /// The mechanization rejected an IMU sample.
+    #[error("t = {time:.6} s: IMU sample rejected")]
+    Mechanization {
+        /// GPS seconds of week of the sample.
+        time: f64,
+        /// The mechanization error.
+        #[source]
+        source: InsError,
+    },
+    /// An input's time does not increase.
+    #[error("{what}: time goes backwards: {time} after {previous}")]
+    TimeBackwards {
+        /// Which input.
+        what: &'static str,
+        /// The offending time.
+        time: f64,
+        /// The time before it.
+        previous: f64,
+    },
+    /// The IMU data ended before the start time (or is empty).
+    #[error("no IMU data after the start time {start}")]
+    NoImuData {
+        /// The configured start \[s of week\].
+        start: f64,
+    },
+}

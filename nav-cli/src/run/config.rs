@@ -1,0 +1,336 @@
+//! The `nav run` configuration file (TOML). Units are those of KF-GINS's configuration
+//! (degrees, deg/√h, m/s/√h, deg/h, mGal, ppm, hours) so a KF-GINS YAML translates line by
+//! line; every table rejects unknown keys, and a bad file gets an error naming the file,
+//! line, column and key.
+//!
+//! Paths are relative to the directory of the configuration file.
+
+use serde::Deserialize;
+use std::path::{Path, PathBuf};
+
+use crate::engine::{FilterChoice, StateModel};
+
+/// The whole configuration.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RunConfig {
+    /// Input files and time span.
+    pub inputs: Inputs,
+    /// Output files.
+    pub output: Output,
+    /// Initial state.
+    pub initial: Initial,
+    /// Initial standard deviations.
+    pub initial_std: InitialStd,
+    /// IMU noise model.
+    pub imu_noise: ImuNoise,
+    /// Filter choices.
+    #[serde(default)]
+    pub filter: FilterConfig,
+    /// Non-holonomic constraint (absent: not used).
+    pub nhc: Option<NhcConfig>,
+    /// Zero-velocity updates (absent: not used).
+    pub zupt: Option<ZuptConfig>,
+    /// GNSS outages (absent: none).
+    pub outages: Option<OutageConfig>,
+    /// Evaluation against a reference (absent: none).
+    pub evaluation: Option<EvaluationConfigFile>,
+}
+
+/// Inputs.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Inputs {
+    /// KF-GINS IMU file (plain or gzip).
+    pub imu: PathBuf,
+    /// KF-GINS GNSS file (7 or 13 columns).
+    pub gnss: PathBuf,
+    /// First IMU time used \[s of week\].
+    pub start_time: f64,
+    /// Last IMU time used \[s of week\] (absent: to the end).
+    pub end_time: Option<f64>,
+}
+
+/// Outputs (each optional file is written only if named).
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Output {
+    /// Navigation result in the KF-GINS format.
+    pub navresult: Option<PathBuf>,
+    /// CSV solution with standard deviations and instrument errors.
+    pub solution_csv: Option<PathBuf>,
+    /// CSV of every aiding update: innovation, its standard deviation, NIS, accepted.
+    pub innovations_csv: Option<PathBuf>,
+    /// GPS week written in the navigation result (KF-GINS writes 0).
+    #[serde(default)]
+    pub week: u32,
+}
+
+/// Initial state (KF-GINS's `initpos`, `initvel`, `initatt`, `initgyrbias`, …).
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Initial {
+    /// Latitude \[deg\], longitude \[deg\], height \[m\].
+    pub position: [f64; 3],
+    /// Velocity north, east, down \[m/s\].
+    pub velocity_ned: [f64; 3],
+    /// Roll, pitch, yaw \[deg\].
+    pub attitude_deg: [f64; 3],
+    /// Gyro bias \[deg/h\].
+    #[serde(default)]
+    pub gyro_bias_dph: [f64; 3],
+    /// Accelerometer bias \[mGal\].
+    #[serde(default)]
+    pub accel_bias_mgal: [f64; 3],
+    /// Gyro scale factor \[ppm\].
+    #[serde(default)]
+    pub gyro_scale_ppm: [f64; 3],
+    /// Accelerometer scale factor \[ppm\].
+    #[serde(default)]
+    pub accel_scale_ppm: [f64; 3],
+}
+
+/// Initial standard deviations.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct InitialStd {
+    /// Position north, east, down \[m\].
+    pub position_ned: [f64; 3],
+    /// Velocity north, east, down \[m/s\].
+    pub velocity_ned: [f64; 3],
+    /// Roll, pitch, yaw \[deg\].
+    pub attitude_deg: [f64; 3],
+    /// Gyro bias \[deg/h\].
+    pub gyro_bias_dph: [f64; 3],
+    /// Accelerometer bias \[mGal\].
+    pub accel_bias_mgal: [f64; 3],
+    /// Gyro scale factor \[ppm\].
+    pub gyro_scale_ppm: [f64; 3],
+    /// Accelerometer scale factor \[ppm\].
+    pub accel_scale_ppm: [f64; 3],
+}
+
+/// IMU noise (KF-GINS's `imunoise`): white noise and first-order Gauss–Markov instrument
+/// errors with one correlation time.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ImuNoise {
+    /// Angle random walk \[deg/√h\].
+    pub arw: f64,
+    /// Velocity random walk \[m/s/√h\].
+    pub vrw: f64,
+    /// Gyro bias steady-state std \[deg/h\].
+    pub gyro_bias_std: f64,
+    /// Accelerometer bias steady-state std \[mGal\].
+    pub accel_bias_std: f64,
+    /// Gyro scale-factor steady-state std \[ppm\].
+    pub gyro_scale_std: f64,
+    /// Accelerometer scale-factor steady-state std \[ppm\].
+    pub accel_scale_std: f64,
+    /// Correlation time \[h\].
+    pub correlation_time: f64,
+}
+
+fn default_interval() -> usize {
+    1
+}
+
+fn default_gate() -> Option<f64> {
+    Some(0.9999)
+}
+
+fn default_scale() -> f64 {
+    1.0
+}
+
+/// Filter choices.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FilterConfig {
+    /// `conventional`, `joseph`, `devries` or `ud`.
+    #[serde(default)]
+    pub kind: FilterChoice,
+    /// `"15"` or `"21"`.
+    #[serde(default)]
+    pub states: StateModel,
+    /// IMU samples per covariance propagation.
+    #[serde(default = "default_interval")]
+    pub covariance_interval: usize,
+    /// χ² gate probability of the GNSS updates (0 disables the gate).
+    #[serde(default = "default_gate")]
+    pub gate_probability: Option<f64>,
+    /// Antenna lever arm, body front, right, down \[m\].
+    #[serde(default)]
+    pub lever_arm: [f64; 3],
+    /// Scale on the GNSS standard deviations of the input file.
+    #[serde(default = "default_scale")]
+    pub gnss_sigma_scale: f64,
+    /// Lower bound on the GNSS standard deviations \[m\].
+    #[serde(default)]
+    pub gnss_sigma_floor: f64,
+}
+
+impl Default for FilterConfig {
+    fn default() -> Self {
+        Self {
+            kind: FilterChoice::default(),
+            states: StateModel::default(),
+            covariance_interval: default_interval(),
+            gate_probability: default_gate(),
+            lever_arm: [0.0; 3],
+            gnss_sigma_scale: default_scale(),
+            gnss_sigma_floor: 0.0,
+        }
+    }
+}
+
+/// Non-holonomic constraint.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct NhcConfig {
+    /// Std of the lateral and vertical body velocity \[m/s\].
+    pub sigma: [f64; 2],
+    /// Seconds between applications.
+    pub interval: f64,
+    /// Speed below which it is not applied \[m/s\].
+    pub min_speed: f64,
+}
+
+/// Zero-velocity updates with a static detector.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ZuptConfig {
+    /// Std of each velocity component \[m/s\].
+    pub sigma: f64,
+    /// Seconds between applications.
+    pub interval: f64,
+    /// Angular-rate threshold \[deg/s\].
+    pub gyro_tolerance_dps: f64,
+    /// Specific-force threshold about gravity \[m/s²\].
+    pub accel_tolerance: f64,
+}
+
+/// GNSS outages: windows given here, or the `outages` array of a JSON file (`info.json`).
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct OutageConfig {
+    /// JSON file with an `outages` array.
+    pub file: Option<PathBuf>,
+    /// Windows `[start, end]` \[s of week\].
+    #[serde(default)]
+    pub windows: Vec<[f64; 2]>,
+}
+
+/// Evaluation against RTK-fixed GNSS (the protocol of `book/src/data-and-evaluation.md`).
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct EvaluationConfigFile {
+    /// RTKLIB `.pos` (Q = 1 epochs) or KF-GINS GNSS file.
+    pub reference: PathBuf,
+    /// JSON file with the outage windows to evaluate (`info.json`).
+    pub outages: Option<PathBuf>,
+    /// Seconds after the first reference epoch left out of the all-epoch figures.
+    #[serde(default = "default_skip")]
+    pub skip: f64,
+}
+
+fn default_skip() -> f64 {
+    100.0
+}
+
+/// A configuration error: the file and the parser's located message.
+#[derive(Debug, thiserror::Error)]
+pub enum ConfigError {
+    /// The file could not be read.
+    #[error("cannot read configuration `{}`", path.display())]
+    Read {
+        /// The file.
+        path: PathBuf,
+        /// The I/O error.
+        #[source]
+        source: std::io::Error,
+    },
+    /// The file is not valid (syntax, unknown key, wrong type, missing key).
+    #[error("{}:{line}:{column}: {message}", path.display())]
+    Invalid {
+        /// The file.
+        path: PathBuf,
+        /// 1-based line.
+        line: usize,
+        /// 1-based column.
+        column: usize,
+        /// The parser's message (names the key).
+        message: String,
+    },
+}
+
+impl RunConfig {
+    /// Reads and parses `path`; relative paths inside are resolved against its directory.
+    pub fn from_file(path: &Path) -> Result<Self, ConfigError> {
+        let text = std::fs::read_to_string(path).map_err(|source| ConfigError::Read {
+            path: path.to_path_buf(),
+            source,
+        })?;
+        let mut config = Self::parse(&text, path)?;
+        let base = path.parent().unwrap_or(Path::new(""));
+        config.resolve(base);
+        Ok(config)
+    }
+
+    /// Parses configuration text (`path` only names it in errors).
+    pub fn parse(text: &str, path: &Path) -> Result<Self, ConfigError> {
+        toml::from_str(text).map_err(|e: toml::de::Error| {
+            let (line, column) = e
+                .span()
+                .map(|s| line_column(text, s.start))
+                .unwrap_or((0, 0));
+            ConfigError::Invalid {
+                path: path.to_path_buf(),
+                line,
+                column,
+                message: e.message().to_owned(),
+            }
+        })
+    }
+
+    fn resolve(&mut self, base: &Path) {
+        let join = |p: &mut PathBuf| {
+            if p.is_relative() {
+                *p = base.join(&*p);
+            }
+        };
+        join(&mut self.inputs.imu);
+        join(&mut self.inputs.gnss);
+        for p in [
+            &mut self.output.navresult,
+            &mut self.output.solution_csv,
+            &mut self.output.innovations_csv,
+        ]
+        .into_iter()
+        .flatten()
+        {
+            join(p);
+        }
+        if let Some(o) = &mut self.outages
+            && let Some(f) = &mut o.file
+        {
+            join(f);
+        }
+        if let Some(e) = &mut self.evaluation {
+            join(&mut e.reference);
+            if let Some(f) = &mut e.outages {
+                join(f);
+            }
+        }
+    }
+}
+
+fn line_column(text: &str, offset: usize) -> (usize, usize) {
+    let before = &text[..offset.min(text.len())];
+    let line = before.matches('\n').count() + 1;
+    let column = before
+        .rfind('\n')
+        .map_or(before.len(), |i| before.len() - i - 1)
+        + 1;
+    (line, column)
+}

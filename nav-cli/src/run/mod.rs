@@ -1,0 +1,196 @@
+//! `nav run --config FILE.toml`: closed-loop GNSS/INS integration of KF-GINS-format inputs,
+//! the solution written in the KF-GINS result format and as CSV, innovations and NIS, and,
+//! given a reference, the evaluation of `book/src/data-and-evaluation.md`.
+
+pub mod build;
+pub mod config;
+pub mod output;
+
+use std::path::PathBuf;
+
+use crate::engine::{AnyEngine, EngineError, PositionFix, RunPlan, RunSummary, integrate};
+use crate::evaluate::{
+    Evaluation, EvaluationConfig, EvaluationError, Outages, Reference, evaluate,
+};
+use crate::io::IoError;
+use crate::io::kfgins_gnss::KfGinsGnssReader;
+use crate::io::kfgins_imu::KfGinsImuReader;
+use crate::io::kfgins_nav::NavResultReader;
+use config::{ConfigError, RunConfig};
+use nalgebra::Vector3;
+use output::RunOutput;
+
+/// Arguments of `nav run`.
+#[derive(Debug, Clone, clap::Args)]
+pub struct Args {
+    /// The run's configuration (TOML; see `configs/`).
+    #[arg(long)]
+    pub config: PathBuf,
+    /// Print the evaluation as JSON.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// Why a run failed.
+#[derive(Debug, thiserror::Error)]
+pub enum RunError {
+    /// The configuration is invalid.
+    #[error(transparent)]
+    Config(#[from] ConfigError),
+    /// The integration failed.
+    #[error(transparent)]
+    Engine(#[from] EngineError),
+    /// Writing or reading a file failed.
+    #[error(transparent)]
+    Io(#[from] IoError),
+    /// The evaluation failed.
+    #[error(transparent)]
+    Evaluation(#[from] EvaluationError),
+    /// An output directory could not be created.
+    #[error("cannot create directory `{}`", path.display())]
+    CreateDirectory {
+        /// The directory.
+        path: PathBuf,
+        /// The I/O error.
+        #[source]
+        source: std::io::Error,
+    },
+    /// The evaluation needs the navigation result file.
+    #[error("[evaluation] needs `output.navresult`")]
+    EvaluationNeedsNavresult,
+}
+
+/// What a run produced.
+#[derive(Debug, Clone)]
+pub struct RunResult {
+    /// Counts of samples and updates.
+    pub summary: RunSummary,
+    /// The files written.
+    pub files: Vec<PathBuf>,
+    /// The evaluation, if a reference was configured.
+    pub evaluation: Option<Evaluation>,
+}
+
+/// The outage windows of a configuration.
+pub fn outage_windows(c: &RunConfig) -> Result<Vec<(f64, f64)>, RunError> {
+    let mut windows = Vec::new();
+    if let Some(o) = &c.outages {
+        if let Some(f) = &o.file {
+            windows.extend(Outages::from_json_file(f)?.windows);
+        }
+        windows.extend(o.windows.iter().map(|w| (w[0], w[1])));
+    }
+    Ok(windows)
+}
+
+/// Runs a configuration: integrates, writes, evaluates.
+pub fn run_config(c: &RunConfig) -> Result<RunResult, RunError> {
+    let plan = RunPlan {
+        start_time: c.inputs.start_time,
+        end_time: c.inputs.end_time,
+        outages: outage_windows(c)?,
+    };
+    let spec = build::model_spec(c);
+    let init = build::initial_state(c);
+    let sigma = build::initial_uncertainty(c);
+    let settings = build::settings(c);
+    let imu = KfGinsImuReader::open(&c.inputs.imu)?;
+    let gnss = KfGinsGnssReader::open(&c.inputs.gnss)?.map(|r| {
+        r.map(|g| PositionFix {
+            time: g.time,
+            geodetic: Vector3::new(
+                g.latitude_deg.to_radians(),
+                g.longitude_deg.to_radians(),
+                g.height,
+            ),
+            sigma_ned: g.std_ned,
+        })
+    });
+    let o = &c.output;
+    for path in [&o.navresult, &o.solution_csv, &o.innovations_csv]
+        .into_iter()
+        .flatten()
+    {
+        if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
+            std::fs::create_dir_all(dir).map_err(|source| RunError::CreateDirectory {
+                path: dir.to_path_buf(),
+                source,
+            })?;
+        }
+    }
+    let mut out = RunOutput::create(
+        o.week,
+        o.navresult.as_deref(),
+        o.solution_csv.as_deref(),
+        o.innovations_csv.as_deref(),
+    )?;
+    let (_, summary) = integrate(
+        |t0| AnyEngine::new(&spec, t0, &init, &sigma, settings),
+        imu,
+        gnss,
+        &plan,
+        &mut out,
+    )?;
+    let files = out.finish()?;
+    let evaluation = match &c.evaluation {
+        None => None,
+        Some(e) => {
+            let nav = o
+                .navresult
+                .as_ref()
+                .ok_or(RunError::EvaluationNeedsNavresult)?;
+            let reference = Reference::from_file(&e.reference)?;
+            let outages = e
+                .outages
+                .as_ref()
+                .map(Outages::from_json_file)
+                .transpose()?;
+            let f = &c.filter.lever_arm;
+            let config = EvaluationConfig {
+                lever_arm: Vector3::new(f[0], f[1], f[2]),
+                skip: e.skip,
+            };
+            Some(evaluate(
+                NavResultReader::open(nav)?,
+                &reference,
+                outages.as_ref(),
+                &config,
+            )?)
+        }
+    };
+    Ok(RunResult {
+        summary,
+        files,
+        evaluation,
+    })
+}
+
+/// `nav run`.
+pub fn run(args: Args) -> Result<(), RunError> {
+    let config = RunConfig::from_file(&args.config)?;
+    let result = run_config(&config)?;
+    let s = &result.summary;
+    println!(
+        "IMU samples {}, GNSS fixes used {} (rejected by the gate {}, skipped in outages {}), NHC updates {}, ZUPT updates {}",
+        s.imu_samples,
+        s.gnss_accepted,
+        s.gnss_rejected,
+        s.gnss_in_outage,
+        s.nhc_updates,
+        s.zupt_updates
+    );
+    for f in &result.files {
+        println!("wrote {}", f.display());
+    }
+    if let Some(e) = &result.evaluation {
+        if args.json {
+            match serde_json::to_string_pretty(e) {
+                Ok(text) => println!("{text}"),
+                Err(err) => println!("{{\"error\": \"{err}\"}}"),
+            }
+        } else {
+            print!("{}", crate::evaluate_cmd::table(e));
+        }
+    }
+    Ok(())
+}

@@ -1,0 +1,220 @@
+//! `nav run` on the vendored drive_0708 data: accuracy on a short stretch, filter variants
+//! agreeing, gated GNSS outliers, and located errors for bad inputs and configurations.
+
+use std::path::{Path, PathBuf};
+
+use nav_cli::engine::FilterChoice;
+use nav_cli::run::config::RunConfig;
+use nav_cli::run::{RunError, run_config};
+
+const ROOT: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/..");
+
+fn scratch(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("sextant-run-{}-{name}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+/// The full-GNSS configuration, cut to `seconds` of data, writing into `dir`.
+fn config(seconds: f64, dir: &Path) -> RunConfig {
+    let mut c = RunConfig::from_file(&Path::new(ROOT).join("configs/drive_0708_full.toml"))
+        .expect("the shipped configuration parses");
+    c.inputs.end_time = Some(c.inputs.start_time + seconds);
+    c.output.navresult = Some(dir.join("out.nav"));
+    c.output.solution_csv = Some(dir.join("out.csv"));
+    c.output.innovations_csv = Some(dir.join("innovations.csv"));
+    if let Some(e) = &mut c.evaluation {
+        e.skip = 20.0;
+    }
+    c
+}
+
+fn last_line(path: &Path) -> Vec<f64> {
+    let text = std::fs::read_to_string(path).unwrap();
+    text.lines()
+        .last()
+        .unwrap()
+        .split_whitespace()
+        .map(|f| f.parse().unwrap())
+        .collect()
+}
+
+/// Horizontal distance between the positions of two KF-GINS result lines \[m\].
+fn horizontal_distance(a: &[f64], b: &[f64]) -> f64 {
+    let dn = (a[2] - b[2]).to_radians() * 6.36e6;
+    let de = (a[3] - b[3]).to_radians() * 6.36e6 * a[2].to_radians().cos();
+    dn.hypot(de)
+}
+
+#[test]
+fn a_short_full_gnss_run_follows_the_rtk_reference() {
+    let dir = scratch("short");
+    let result = run_config(&config(90.0, &dir)).unwrap();
+    let e = result.evaluation.expect("evaluation configured");
+    assert!(e.all_after_skip.n > 200, "{}", e.all_after_skip.n);
+    assert!(
+        e.all_after_skip.rms_h < 0.05,
+        "rms H {}",
+        e.all_after_skip.rms_h
+    );
+    assert!(
+        e.all_after_skip.rms_v < 0.05,
+        "rms V {}",
+        e.all_after_skip.rms_v
+    );
+    assert_eq!(result.summary.gnss_rejected, 0);
+    assert_eq!(result.files.len(), 3);
+    let csv = std::fs::read_to_string(dir.join("out.csv")).unwrap();
+    assert!(csv.starts_with("time,latitude_deg,longitude_deg,height,"));
+    let innovations = std::fs::read_to_string(dir.join("innovations.csv")).unwrap();
+    assert!(
+        innovations
+            .lines()
+            .any(|l| l.contains(",gnss_position,true,"))
+    );
+    assert!(innovations.lines().any(|l| l.contains(",nhc,true,")));
+}
+
+#[test]
+fn every_filter_form_gives_the_same_solution() {
+    let reference_dir = scratch("forms-joseph");
+    let mut reference = config(40.0, &reference_dir);
+    reference.evaluation = None;
+    run_config(&reference).unwrap();
+    let expected = last_line(&reference_dir.join("out.nav"));
+    for kind in FilterChoice::ALL {
+        let dir = scratch(kind.name());
+        let mut c = config(40.0, &dir);
+        c.evaluation = None;
+        c.filter.kind = kind;
+        run_config(&c).unwrap();
+        let got = last_line(&dir.join("out.nav"));
+        let d = horizontal_distance(&got, &expected);
+        assert!(d < 1e-5, "{}: {d} m from Joseph", kind.name());
+        assert!((got[4] - expected[4]).abs() < 1e-5);
+    }
+}
+
+#[test]
+fn injected_gnss_outliers_are_gated_and_leave_the_solution_unchanged() {
+    let clean_dir = scratch("clean");
+    let mut clean = config(60.0, &clean_dir);
+    clean.evaluation = None;
+    run_config(&clean).unwrap();
+    // 10 to 100 m jumps north, east or up at every 23rd epoch after the first 40 s
+    let dir = scratch("outliers");
+    let text = std::fs::read_to_string(&clean.inputs.gnss).unwrap();
+    let mut injected = 0;
+    let lines: Vec<String> = text
+        .lines()
+        .enumerate()
+        .map(|(k, line)| {
+            let mut f: Vec<f64> = line
+                .split_whitespace()
+                .map(|x| x.parse().unwrap())
+                .collect();
+            if k > 160 && k % 23 == 0 && f[0] < clean.inputs.start_time + 60.0 {
+                let jump = 10.0 + 90.0 * ((k * 7919) % 100) as f64 / 99.0;
+                match k % 3 {
+                    0 => f[1] += jump / 111_000.0,
+                    1 => f[2] += jump / 85_000.0,
+                    _ => f[3] += jump,
+                }
+                injected += 1;
+            }
+            f.iter()
+                .map(|x| format!("{x}"))
+                .collect::<Vec<_>>()
+                .join(" ")
+        })
+        .collect();
+    let gnss = dir.join("gnss_outliers.txt");
+    std::fs::write(&gnss, lines.join("\n") + "\n").unwrap();
+    let mut c = config(60.0, &dir);
+    c.evaluation = None;
+    c.inputs.gnss = gnss;
+    let result = run_config(&c).unwrap();
+    assert!(injected >= 4, "{injected}");
+    assert_eq!(result.summary.gnss_rejected, injected);
+    let d = horizontal_distance(
+        &last_line(&dir.join("out.nav")),
+        &last_line(&clean_dir.join("out.nav")),
+    );
+    assert!(d < 0.02, "outliers moved the solution by {d} m");
+}
+
+fn error_text(e: &RunError) -> String {
+    let mut s = e.to_string();
+    let mut source = std::error::Error::source(e);
+    while let Some(c) = source {
+        s.push_str(" | ");
+        s.push_str(&c.to_string());
+        source = c.source();
+    }
+    s
+}
+
+#[test]
+fn a_corrupted_or_truncated_imu_line_gives_a_located_error_and_no_output() {
+    let dir = scratch("corrupt");
+    let text = std::fs::read_to_string(
+        Path::new(ROOT).join("data/drive_0708/kf-gins-format/imu_kfgins.txt"),
+    )
+    .unwrap();
+    let mut lines: Vec<String> = text.lines().take(2000).map(str::to_owned).collect();
+    lines[1200] = lines[1200].replacen("e-0", "x-0", 1);
+    let bad = dir.join("imu_bad.txt");
+    std::fs::write(&bad, lines.join("\n") + "\n").unwrap();
+    let mut c = config(30.0, &dir);
+    c.inputs.imu = bad.clone();
+    let e = run_config(&c).unwrap_err();
+    let msg = error_text(&e);
+    assert!(msg.contains("imu_bad.txt:1201: field"), "{msg}");
+    assert!(!dir.join("out.nav").exists(), "no half-written output");
+    // truncated last line
+    lines.truncate(1500);
+    let cut = lines[1499].len() / 2;
+    lines[1499].truncate(cut);
+    std::fs::write(&bad, lines.join("\n")).unwrap();
+    let msg = error_text(&run_config(&c).unwrap_err());
+    assert!(msg.contains("imu_bad.txt:1500: expected 7 fields"), "{msg}");
+}
+
+#[test]
+fn gnss_time_going_backwards_is_an_error() {
+    let dir = scratch("backwards");
+    let c0 = config(30.0, &dir);
+    let text = std::fs::read_to_string(&c0.inputs.gnss).unwrap();
+    let mut lines: Vec<&str> = text.lines().take(200).collect();
+    lines.swap(50, 51);
+    let bad = dir.join("gnss_back.txt");
+    std::fs::write(&bad, lines.join("\n") + "\n").unwrap();
+    let mut c = c0;
+    c.inputs.gnss = bad;
+    let msg = error_text(&run_config(&c).unwrap_err());
+    assert!(
+        msg.contains("gnss_back.txt:52: time goes backwards"),
+        "{msg}"
+    );
+}
+
+#[test]
+fn configuration_errors_name_file_line_and_key() {
+    let base =
+        std::fs::read_to_string(Path::new(ROOT).join("configs/drive_0708_full.toml")).unwrap();
+    let typo = base.replace("min_speed = 0.5", "min_sped = 0.5");
+    let e = RunConfig::parse(&typo, Path::new("typo.toml")).unwrap_err();
+    let line = typo
+        .lines()
+        .position(|l| l.starts_with("min_sped"))
+        .unwrap()
+        + 1;
+    let msg = e.to_string();
+    assert!(msg.starts_with(&format!("typo.toml:{line}:")), "{msg}");
+    assert!(msg.contains("min_sped"), "{msg}");
+    let bad_kind = base.replace("kind = \"joseph\"", "kind = \"kalman\"");
+    let msg = RunConfig::parse(&bad_kind, Path::new("k.toml"))
+        .unwrap_err()
+        .to_string();
+    assert!(msg.contains("kalman") && msg.contains("joseph"), "{msg}");
+}
