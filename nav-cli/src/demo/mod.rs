@@ -1,10 +1,15 @@
-//! `nav demo`: the built-in problems through every available filter, in `f64` and `f32`.
+//! `nav demo`: the real drive and the built-in linear problems, in one run.
 //!
-//! The problems are a seeded constant-velocity tracking simulation and the classic
+//! 1. **drive_0708**: the vendored car drive through the 11-outage protocol
+//!    (`configs/drive_0708_outage.toml`) with the Joseph and the UD filter side by side, the
+//!    protocol's figures in one table, outputs and SVG figures under `--out` (default
+//!    `target/demo`), one folder per filter.
+//! 2. **Linear problems**: every available filter in `f64` and `f32`. The problems are a seeded constant-velocity tracking simulation and the classic
 //! ill-conditioned measurement problem (as one 2-vector update and as two scalar updates).
 //! The filters are every [`FilterChoice`] that [`build`](crate::filters::build) provides,
 //! so a filter wired in there appears here without a change to this module.
 
+mod drive;
 mod evaluate;
 mod rng;
 mod scenario;
@@ -16,6 +21,8 @@ use clap::ValueEnum;
 use estimation_core::Real;
 use evaluate::evaluate;
 use scenario::{Scenario, ill_conditioning_delta};
+use nav_cli::engine::FilterChoice as FilterKind;
+use std::io::Write;
 use table::Row;
 
 /// Run the built-in problems through every available filter and print one table.
@@ -24,6 +31,15 @@ pub struct Args {
     /// Seed of the simulations.
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
+    /// Folder of the drive's outputs and figures.
+    #[arg(long, default_value = "target/demo")]
+    pub out: std::path::PathBuf,
+    /// Use only this many seconds of the drive (default: all 548 s).
+    #[arg(long)]
+    pub drive_seconds: Option<f64>,
+    /// Leave the drive out (only the linear problems).
+    #[arg(long)]
+    pub no_drive: bool,
 }
 
 /// The problems for precision `T` (the ill-conditioned one depends on its round-off).
@@ -64,9 +80,22 @@ pub fn run(args: Args) -> Result<(), CliError> {
     }
     // problem-major order: each problem's rows together, f64 then f32
     all.sort_by_key(|r| r.problem_index);
+    let drive = if args.no_drive {
+        Vec::new()
+    } else {
+        let filters = [FilterKind::Joseph, FilterKind::Ud];
+        drive::run_drive(&filters, args.drive_seconds, &args.out)?
+    };
     let mut out = std::io::stdout().lock();
-    table::print(&mut out, &all).map_err(|source| CliError::Write {
+    let write = |source| CliError::Write {
         target: "standard output".to_string(),
         source,
-    })
+    };
+    if !drive.is_empty() {
+        drive::print(&mut out, &drive).map_err(write)?;
+        writeln!(out, "outputs and figures: {}/<filter>/", args.out.display()).map_err(write)?;
+        writeln!(out).map_err(write)?;
+    }
+    writeln!(out, "linear problems, every filter in f64 and f32").map_err(write)?;
+    table::print(&mut out, &all).map_err(write)
 }

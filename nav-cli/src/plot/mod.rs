@@ -18,6 +18,7 @@ mod figures;
 mod frame;
 mod nis;
 mod reference_errors;
+pub mod run_sink;
 mod track;
 
 pub use decimate::decimate;

@@ -25,9 +25,11 @@
 //! precision (`nav-cli/tests/io_raw_convert.rs`), but computed here from the recording.
 
 mod alignment;
+pub mod config;
 mod gnss;
 
 pub use alignment::{AlignFromDataError, AlignmentOptions, InitialAlignment, align};
+pub use config::{RawRunConfig, initial_from_alignment, is_raw_config, run_file};
 pub use gnss::{PosFixes, fix_from_pos, horizontal_speed};
 
 use crate::io::IoError;

@@ -293,7 +293,7 @@ impl RunConfig {
         })
     }
 
-    fn resolve(&mut self, base: &Path) {
+    pub(crate) fn resolve(&mut self, base: &Path) {
         let join = |p: &mut PathBuf| {
             if p.is_relative() {
                 *p = base.join(&*p);

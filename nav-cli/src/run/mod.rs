@@ -29,6 +29,10 @@ pub struct Args {
     /// Print the evaluation as JSON.
     #[arg(long)]
     pub json: bool,
+    /// Write the figures (track, errors with ±3σ, NIS) as SVG into this folder (needs an
+    /// `[evaluation]` reference).
+    #[arg(long)]
+    pub plots: Option<PathBuf>,
 }
 
 /// Why a run failed.
@@ -55,6 +59,12 @@ pub enum RunError {
         #[source]
         source: std::io::Error,
     },
+    /// The alignment from the raw data failed.
+    #[error(transparent)]
+    Alignment(#[from] crate::raw_run::AlignFromDataError),
+    /// A figure could not be drawn or written.
+    #[error(transparent)]
+    Plot(#[from] crate::plot::PlotError),
     /// The evaluation needs the navigation result file.
     #[error("[evaluation] needs `output.navresult`")]
     EvaluationNeedsNavresult,
@@ -85,6 +95,41 @@ pub fn outage_windows(c: &RunConfig) -> Result<Vec<(f64, f64)>, RunError> {
 
 /// Runs a configuration: integrates, writes, evaluates.
 pub fn run_config(c: &RunConfig) -> Result<RunResult, RunError> {
+    run_config_with(c, None)
+}
+
+/// [`run_config`], and the figures into `plots` when given.
+pub fn run_config_with(c: &RunConfig, plots: Option<&std::path::Path>) -> Result<RunResult, RunError> {
+    let imu = KfGinsImuReader::open(&c.inputs.imu)?;
+    let gnss = KfGinsGnssReader::open(&c.inputs.gnss)?;
+    run_streams(c, imu, gnss, plots)
+}
+
+/// The GNSS position fix of a GNSS record.
+pub fn position_fix(g: &crate::io::kfgins_gnss::GnssFix) -> PositionFix {
+    PositionFix {
+        time: g.time,
+        geodetic: Vector3::new(
+            g.latitude_deg.to_radians(),
+            g.longitude_deg.to_radians(),
+            g.height,
+        ),
+        sigma_ned: g.std_ned,
+    }
+}
+
+/// Runs a configuration on given IMU and GNSS streams (the configuration's input files are
+/// not opened): integrates, writes, evaluates, and draws the figures into `plots`.
+pub fn run_streams<I, G>(
+    c: &RunConfig,
+    imu: I,
+    gnss: G,
+    plots: Option<&std::path::Path>,
+) -> Result<RunResult, RunError>
+where
+    I: IntoIterator<Item = Result<crate::io::kfgins_imu::ImuIncrement, IoError>>,
+    G: IntoIterator<Item = Result<crate::io::kfgins_gnss::GnssFix, IoError>>,
+{
     let plan = RunPlan {
         start_time: c.inputs.start_time,
         end_time: c.inputs.end_time,
@@ -94,18 +139,7 @@ pub fn run_config(c: &RunConfig) -> Result<RunResult, RunError> {
     let init = build::initial_state(c);
     let sigma = build::initial_uncertainty(c);
     let settings = build::settings(c);
-    let imu = KfGinsImuReader::open(&c.inputs.imu)?;
-    let gnss = KfGinsGnssReader::open(&c.inputs.gnss)?.map(|r| {
-        r.map(|g| PositionFix {
-            time: g.time,
-            geodetic: Vector3::new(
-                g.latitude_deg.to_radians(),
-                g.longitude_deg.to_radians(),
-                g.height,
-            ),
-            sigma_ned: g.std_ned,
-        })
-    });
+    let gnss = gnss.into_iter().map(|r| r.map(|g| position_fix(&g)));
     let o = &c.output;
     for path in [&o.navresult, &o.solution_csv, &o.innovations_csv]
         .into_iter()
@@ -124,14 +158,22 @@ pub fn run_config(c: &RunConfig) -> Result<RunResult, RunError> {
         o.solution_csv.as_deref(),
         o.innovations_csv.as_deref(),
     )?;
-    let (_, summary) = integrate(
-        |t0| AnyEngine::new(&spec, t0, &init, &sigma, settings),
-        imu,
-        gnss,
-        &plan,
-        &mut out,
-    )?;
-    let files = out.finish()?;
+    let make = |t0| AnyEngine::new(&spec, t0, &init, &sigma, settings);
+    let (summary, files) = match plots {
+        None => {
+            let (_, summary) = integrate(make, imu, gnss, &plan, &mut out)?;
+            (summary, out.finish()?)
+        }
+        Some(dir) => {
+            let (reference, lever_arm) = crate::plot::run_sink::plot_reference(c)?;
+            let mut sink = crate::plot::run_sink::PlotSink::new(out, &reference.epochs, lever_arm);
+            let (_, summary) = integrate(make, imu, gnss, &plan, &mut sink)?;
+            let (out, figures) = sink.finish(dir, &crate::plot::run_sink::run_label(c), &plan.outages)?;
+            let mut files = out.finish()?;
+            files.extend(figures);
+            (summary, files)
+        }
+    };
     let evaluation = match &c.evaluation {
         None => None,
         Some(e) => {
@@ -167,8 +209,11 @@ pub fn run_config(c: &RunConfig) -> Result<RunResult, RunError> {
 
 /// `nav run`.
 pub fn run(args: Args) -> Result<(), RunError> {
-    let config = RunConfig::from_file(&args.config)?;
-    let result = run_config(&config)?;
+    let result = if crate::raw_run::is_raw_config(&args.config)? {
+        crate::raw_run::run_file(&args.config, args.plots.as_deref())?
+    } else {
+        run_config_with(&RunConfig::from_file(&args.config)?, args.plots.as_deref())?
+    };
     let s = &result.summary;
     println!(
         "IMU samples {}, GNSS fixes used {} (rejected by the gate {}, skipped in outages {}), NHC updates {}, ZUPT updates {}",
