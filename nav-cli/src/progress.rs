@@ -111,14 +111,18 @@ mod tests {
         assert!(!should_show(false, None));
         assert!(!should_show(true, Some("true".into())));
         assert!(!should_show(true, Some("".into())));
-        // the test harness captures stderr (or CI is set): the public constructor hides
-        assert!(Progress::bytes(100, "imu").is_hidden());
+        // the public constructor follows the rule for this process's stderr and environment
+        let show = should_show(std::io::stderr().is_terminal(), std::env::var_os("CI"));
+        if !show {
+            assert!(Progress::bytes(100, "imu").is_hidden());
+        }
         assert!(Progress::hidden().is_hidden());
     }
 
     #[test]
     fn a_hidden_bar_still_counts_bytes_and_maps_time() {
-        let p = Progress::with_visibility(6_500_000, "imu_kfgins.txt", false).with_time_span(243_261.739, 243_810.46);
+        let p = Progress::with_visibility(6_500_000, "imu_kfgins.txt", false)
+            .with_time_span(243_261.739, 243_810.46);
         assert!(p.is_hidden());
         p.set_time(243_261.739);
         assert_eq!(p.position(), 0);

@@ -93,7 +93,13 @@ fn demo_is_deterministic_for_a_seed() {
 fn demo_runs_the_drive_with_two_filters_and_writes_figures() {
     let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join("nav-demo-drive");
     let _ = std::fs::remove_dir_all(&dir);
-    let out = nav(&["demo", "--drive-seconds", "60", "--out", dir.to_str().unwrap()]);
+    let out = nav(&[
+        "demo",
+        "--drive-seconds",
+        "60",
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
     assert!(out.status.success(), "{}", stderr(&out));
     let text = stdout(&out);
     let figures: Vec<Vec<f64>> = ["joseph", "ud"]
@@ -103,7 +109,10 @@ fn demo_runs_the_drive_with_two_filters_and_writes_figures() {
                 .lines()
                 .find(|l| l.split_whitespace().next() == Some(*f))
                 .unwrap_or_else(|| panic!("no {f} row in\n{text}"));
-            line.split_whitespace().skip(1).map(|c| c.parse().unwrap()).collect()
+            line.split_whitespace()
+                .skip(1)
+                .map(|c| c.parse().unwrap())
+                .collect()
         })
         .collect();
     for row in &figures {
@@ -114,10 +123,20 @@ fn demo_runs_the_drive_with_two_filters_and_writes_figures() {
     // Joseph and UD are the same filter in exact arithmetic: same figures to a millimetre
     assert!((figures[0][0] - figures[1][0]).abs() < 1e-3, "{figures:?}");
     for f in ["joseph", "ud"] {
-        for svg in ["track.svg", "position_error.svg", "velocity_error.svg", "nis_gnss_position.svg"] {
+        for svg in [
+            "track.svg",
+            "position_error.svg",
+            "velocity_error.svg",
+            "nis_gnss_position.svg",
+        ] {
             let path = dir.join(f).join("plots").join(svg);
-            let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
-            assert!(text.starts_with("<svg") && text.trim_end().ends_with("</svg>"), "{}", path.display());
+            let text = std::fs::read_to_string(&path)
+                .unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+            assert!(
+                text.starts_with("<svg") && text.trim_end().ends_with("</svg>"),
+                "{}",
+                path.display()
+            );
         }
     }
 }

@@ -181,7 +181,11 @@ impl StationaryDetector {
     fn at_rest(&self, reference: &Sums, window: &Sums) -> bool {
         let c = &self.config;
         (0..6).all(|i| {
-            let floor = if i < 3 { c.min_force_std } else { c.min_rate_std };
+            let floor = if i < 3 {
+                c.min_force_std
+            } else {
+                c.min_rate_std
+            };
             let s0 = reference.std(i).max(floor);
             let sk = window.std(i);
             let standard_error = ((s0 * s0 + sk * sk) / c.window as f64).sqrt();
@@ -308,10 +312,18 @@ mod tests {
         let mut rng = StdRng::seed_from_u64(708);
         let f0 = Vector3::new(0.05, -0.1, -9.8);
         let bias = Vector3::new(4e-4, -1e-3, 3e-3);
-        let mut samples: Vec<ImuSample> = (0..2050).map(|_| sample(&mut rng, f0, bias, 0.05, 0.01)).collect();
+        let mut samples: Vec<ImuSample> = (0..2050)
+            .map(|_| sample(&mut rng, f0, bias, 0.05, 0.01))
+            .collect();
         // the vehicle pulls away: 0.3 m/s² forward and a 2 deg/s turn
         samples.extend((0..500).map(|_| {
-            sample(&mut rng, f0 + Vector3::new(0.3, 0.0, 0.0), bias + Vector3::new(0.0, 0.0, 0.035), 0.05, 0.01)
+            sample(
+                &mut rng,
+                f0 + Vector3::new(0.3, 0.0, 0.0),
+                bias + Vector3::new(0.0, 0.0, 0.035),
+                0.05,
+                0.01,
+            )
         }));
         let s = detect_stationary_start(&samples, StationaryConfig::default()).unwrap();
         // 20 whole windows; the window that holds the pull-away fails
@@ -320,8 +332,16 @@ mod tests {
         // means within 4 standard errors of the truth
         let se_f = 0.05 / (2000.0_f64).sqrt();
         let se_w = 0.01 / (2000.0_f64).sqrt();
-        assert!((s.mean_specific_force - f0).amax() < 4.0 * se_f, "{}", s.mean_specific_force - f0);
-        assert!((s.mean_angular_rate - bias).amax() < 4.0 * se_w, "{}", s.mean_angular_rate - bias);
+        assert!(
+            (s.mean_specific_force - f0).amax() < 4.0 * se_f,
+            "{}",
+            s.mean_specific_force - f0
+        );
+        assert!(
+            (s.mean_angular_rate - bias).amax() < 4.0 * se_w,
+            "{}",
+            s.mean_angular_rate - bias
+        );
         assert!((s.angular_rate_std.x - 0.01).abs() < 1e-3);
     }
 
@@ -330,7 +350,15 @@ mod tests {
         let mut rng = StdRng::seed_from_u64(1);
         let f0 = Vector3::new(0.0, 0.0, -9.8);
         let samples: Vec<ImuSample> = (0..1000)
-            .map(|k| sample(&mut rng, f0 + Vector3::new(0.002 * k as f64, 0.0, 0.0), Vector3::zeros(), 0.01, 1e-3))
+            .map(|k| {
+                sample(
+                    &mut rng,
+                    f0 + Vector3::new(0.002 * k as f64, 0.0, 0.0),
+                    Vector3::zeros(),
+                    0.01,
+                    1e-3,
+                )
+            })
             .collect();
         let s = detect_stationary_start(&samples, StationaryConfig::default()).unwrap();
         assert_eq!(s.samples, 100);
@@ -338,19 +366,37 @@ mod tests {
             detect_stationary_start(&samples[..99], StationaryConfig::default()),
             Err(AlignmentError::NoSamples { .. })
         ));
-        let bad = StationaryConfig { window: 1, ..StationaryConfig::default() };
+        let bad = StationaryConfig {
+            window: 1,
+            ..StationaryConfig::default()
+        };
         assert!(StationaryDetector::new(bad).is_err());
         let mut nan = samples.clone();
         nan[150].dt = f64::NAN;
-        assert_eq!(detect_stationary_start(&nan, StationaryConfig::default()).unwrap().samples, 100);
+        assert_eq!(
+            detect_stationary_start(&nan, StationaryConfig::default())
+                .unwrap()
+                .samples,
+            100
+        );
     }
 
     #[test]
     fn course_heading_quadrants_and_its_sigma_against_monte_carlo() {
         let deg = |h: f64| h.to_degrees();
-        for (vn, ve, want) in [(5.0, 0.0, 0.0), (0.0, 5.0, 90.0), (-5.0, 0.0, 180.0), (0.0, -5.0, 270.0), (3.0, -3.0, 315.0)] {
+        for (vn, ve, want) in [
+            (5.0, 0.0, 0.0),
+            (0.0, 5.0, 90.0),
+            (-5.0, 0.0, 180.0),
+            (0.0, -5.0, 270.0),
+            (3.0, -3.0, 315.0),
+        ] {
             let c = heading_from_course(vn, ve, 0.0, 0.0, 1.0).unwrap();
-            assert!((deg(c.heading) - want).abs() < 1e-12, "{vn} {ve}: {}", deg(c.heading));
+            assert!(
+                (deg(c.heading) - want).abs() < 1e-12,
+                "{vn} {ve}: {}",
+                deg(c.heading)
+            );
         }
         assert!(heading_from_course(0.5, 0.5, 0.01, 0.01, 1.0).is_err());
         assert!(heading_from_course(f64::NAN, 5.0, 0.01, 0.01, 1.0).is_err());
@@ -361,11 +407,24 @@ mod tests {
         let (nn, ne) = (Normal::new(0.0, sn).unwrap(), Normal::new(0.0, se).unwrap());
         let draws: Vec<f64> = (0..20_000)
             .map(|_| {
-                let h = heading_from_course(vn + nn.sample(&mut rng), ve + ne.sample(&mut rng), sn, se, 0.1).unwrap().heading;
-                (h - c.heading + std::f64::consts::PI).rem_euclid(std::f64::consts::TAU) - std::f64::consts::PI
+                let h = heading_from_course(
+                    vn + nn.sample(&mut rng),
+                    ve + ne.sample(&mut rng),
+                    sn,
+                    se,
+                    0.1,
+                )
+                .unwrap()
+                .heading;
+                (h - c.heading + std::f64::consts::PI).rem_euclid(std::f64::consts::TAU)
+                    - std::f64::consts::PI
             })
             .collect();
         let spread = (draws.iter().map(|d| d * d).sum::<f64>() / draws.len() as f64).sqrt();
-        assert!((spread / c.sigma - 1.0).abs() < 0.03, "{spread} vs {}", c.sigma);
+        assert!(
+            (spread / c.sigma - 1.0).abs() < 0.03,
+            "{spread} vs {}",
+            c.sigma
+        );
     }
 }

@@ -35,7 +35,8 @@ pub fn run_drive(
 ) -> Result<Vec<DriveRow>, CliError> {
     let mut rows = Vec::new();
     for &filter in filters {
-        let mut c = RunConfig::from_file(&outage_config_path()).map_err(nav_cli::run::RunError::from)?;
+        let mut c =
+            RunConfig::from_file(&outage_config_path()).map_err(nav_cli::run::RunError::from)?;
         let dir = out.join(filter.name());
         c.filter.kind = filter;
         c.inputs.end_time = seconds.map(|s| c.inputs.start_time + s);
@@ -55,11 +56,20 @@ pub fn run_drive(
 
 /// Prints the drive table: per filter, the protocol's headline figures and KF-GINS's.
 pub fn print(out: &mut impl Write, rows: &[DriveRow]) -> std::io::Result<()> {
-    writeln!(out, "drive_0708, 11 GNSS outages of 15 s (forward filter; KF-GINS: 7.350 / 1.034 m)")?;
+    writeln!(
+        out,
+        "drive_0708, 11 GNSS outages of 15 s (forward filter; KF-GINS: 7.350 / 1.034 m)"
+    )?;
     writeln!(
         out,
         "{:<14}{:>14}{:>14}{:>14}{:>14}{:>10}{:>9}",
-        "filter", "rms max H [m]", "rms max V [m]", "worst H [m]", "rms H all [m]", "outages", "time [s]"
+        "filter",
+        "rms max H [m]",
+        "rms max V [m]",
+        "worst H [m]",
+        "rms H all [m]",
+        "outages",
+        "time [s]"
     )?;
     for r in rows {
         let e = r.result.evaluation.as_ref();

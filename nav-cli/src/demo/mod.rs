@@ -20,8 +20,8 @@ use crate::filters::{FilterChoice, Precision};
 use clap::ValueEnum;
 use estimation_core::Real;
 use evaluate::evaluate;
-use scenario::{Scenario, ill_conditioning_delta};
 use nav_cli::engine::FilterChoice as FilterKind;
+use scenario::{Scenario, ill_conditioning_delta};
 use std::io::Write;
 use table::Row;
 

@@ -31,7 +31,11 @@ pub fn decimate(time: &[f64], values: &[f64], buckets: usize) -> Vec<(f64, f64)>
                 high = i;
             }
         }
-        let (first, second) = if low <= high { (low, high) } else { (high, low) };
+        let (first, second) = if low <= high {
+            (low, high)
+        } else {
+            (high, low)
+        };
         out.push(run[first]);
         if second != first {
             out.push(run[second]);

@@ -40,7 +40,12 @@ pub fn error_svg(plot: &ErrorPlot<'_>) -> Result<String, PlotError> {
     for axis in plot.axes {
         check_length(title, axis.label, plot.time.len(), axis.error)?;
         if let Some(sigma) = axis.sigma {
-            check_length(title, &format!("{} sigma", axis.label), plot.time.len(), sigma)?;
+            check_length(
+                title,
+                &format!("{} sigma", axis.label),
+                plot.time.len(),
+                sigma,
+            )?;
         }
     }
     if plot.axes.is_empty() {
@@ -66,7 +71,10 @@ pub fn error_svg(plot: &ErrorPlot<'_>) -> Result<String, PlotError> {
             let envelope = axis.sigma.map(|sigma| {
                 let upper: Vec<f64> = sigma.iter().map(|s| 3.0 * s).collect();
                 let lower: Vec<f64> = sigma.iter().map(|s| -3.0 * s).collect();
-                (decimate(&shifted, &upper, BUCKETS), decimate(&shifted, &lower, BUCKETS))
+                (
+                    decimate(&shifted, &upper, BUCKETS),
+                    decimate(&shifted, &lower, BUCKETS),
+                )
             });
             let mut all = vec![line.as_slice()];
             if let Some((u, l)) = &envelope {
@@ -92,26 +100,34 @@ pub fn error_svg(plot: &ErrorPlot<'_>) -> Result<String, PlotError> {
             shade_outages(&mut chart, plot.outages, t0, range, title)?;
             let c = colour(i);
             if let Some((upper, lower)) = &envelope {
-                let band: Vec<(f64, f64)> = upper.iter().chain(lower.iter().rev()).copied().collect();
+                let band: Vec<(f64, f64)> =
+                    upper.iter().chain(lower.iter().rev()).copied().collect();
                 chart
                     .draw_series(std::iter::once(Polygon::new(band, c.mix(0.15).filled())))
                     .map_err(drawing(title))?;
                 for edge in [upper, lower] {
                     chart
-                        .draw_series(LineSeries::new(edge.iter().copied(), c.mix(0.6).stroke_width(1)))
+                        .draw_series(LineSeries::new(
+                            edge.iter().copied(),
+                            c.mix(0.6).stroke_width(1),
+                        ))
                         .map_err(drawing(title))?;
                 }
                 chart
                     .draw_series(std::iter::empty::<Circle<(f64, f64), u32>>())
                     .map_err(drawing(title))?
                     .label("±3σ")
-                    .legend(move |(x, y)| Rectangle::new([(x, y - 4), (x + 20, y + 4)], c.mix(0.3).filled()));
+                    .legend(move |(x, y)| {
+                        Rectangle::new([(x, y - 4), (x + 20, y + 4)], c.mix(0.3).filled())
+                    });
             }
             chart
                 .draw_series(LineSeries::new(line.iter().copied(), c.stroke_width(1)))
                 .map_err(drawing(title))?
                 .label(format!("{} error", axis.label))
-                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(2)));
+                .legend(move |(x, y)| {
+                    PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(2))
+                });
             chart
                 .configure_series_labels()
                 .position(SeriesLabelPosition::UpperRight)
@@ -141,35 +157,96 @@ mod tests {
     fn panels_envelopes_and_outages_are_in_the_svg() {
         let (t, e, s) = series();
         let axes = [
-            AxisError { label: "north", error: &e, sigma: Some(&s) },
-            AxisError { label: "east", error: &e, sigma: Some(&s) },
-            AxisError { label: "down", error: &e, sigma: None },
+            AxisError {
+                label: "north",
+                error: &e,
+                sigma: Some(&s),
+            },
+            AxisError {
+                label: "east",
+                error: &e,
+                sigma: Some(&s),
+            },
+            AxisError {
+                label: "down",
+                error: &e,
+                sigma: None,
+            },
         ];
         let outages = [(243_020.0, 243_035.0), (243_065.0, 243_080.0)];
-        let svg = error_svg(&ErrorPlot { title: "position error", unit: "m", time: &t, axes: &axes, outages: &outages }).unwrap();
+        let svg = error_svg(&ErrorPlot {
+            title: "position error",
+            unit: "m",
+            time: &t,
+            axes: &axes,
+            outages: &outages,
+        })
+        .unwrap();
         let doc = parse(&svg);
         let texts = text_nodes(&doc);
-        for label in ["position error", "north error", "east error", "down error", "±3σ", "north [m]"] {
-            assert!(texts.iter().any(|x| x == label), "{label} missing: {texts:?}");
+        for label in [
+            "position error",
+            "north error",
+            "east error",
+            "down error",
+            "±3σ",
+            "north [m]",
+        ] {
+            assert!(
+                texts.iter().any(|x| x == label),
+                "{label} missing: {texts:?}"
+            );
         }
         // one band polygon per axis with sigma; error line + 2 edges, + 1 error line
         assert_eq!(count(&doc, "polygon"), 2);
         assert!(count(&doc, "polyline") >= 2 * 3 + 1);
         // the outage fill appears once per window and panel
         let fill = "#FFE0B2";
-        let shaded = doc.descendants().filter(|n| n.has_tag_name("rect") && n.attribute("fill").is_some_and(|f| f.eq_ignore_ascii_case(fill))).count();
+        let shaded = doc
+            .descendants()
+            .filter(|n| {
+                n.has_tag_name("rect")
+                    && n.attribute("fill")
+                        .is_some_and(|f| f.eq_ignore_ascii_case(fill))
+            })
+            .count();
         assert_eq!(shaded, outages.len() * axes.len());
     }
 
     #[test]
     fn a_short_series_is_refused_with_its_name() {
         let (t, e, s) = series();
-        let axes = [AxisError { label: "up", error: &e[..10], sigma: Some(&s) }];
-        let err = error_svg(&ErrorPlot { title: "velocity error", unit: "m/s", time: &t, axes: &axes, outages: &[] }).unwrap_err();
-        assert_eq!(err.to_string(), "plot `velocity error`: up has 10 values, expected 20000");
+        let axes = [AxisError {
+            label: "up",
+            error: &e[..10],
+            sigma: Some(&s),
+        }];
+        let err = error_svg(&ErrorPlot {
+            title: "velocity error",
+            unit: "m/s",
+            time: &t,
+            axes: &axes,
+            outages: &[],
+        })
+        .unwrap_err();
+        assert_eq!(
+            err.to_string(),
+            "plot `velocity error`: up has 10 values, expected 20000"
+        );
         let nan = vec![f64::NAN; t.len()];
-        let axes = [AxisError { label: "up", error: &nan, sigma: None }];
-        let err = error_svg(&ErrorPlot { title: "v", unit: "m/s", time: &t, axes: &axes, outages: &[] }).unwrap_err();
+        let axes = [AxisError {
+            label: "up",
+            error: &nan,
+            sigma: None,
+        }];
+        let err = error_svg(&ErrorPlot {
+            title: "v",
+            unit: "m/s",
+            time: &t,
+            axes: &axes,
+            outages: &[],
+        })
+        .unwrap_err();
         assert!(matches!(err, PlotError::Empty { .. }), "{err}");
     }
 }

@@ -98,7 +98,10 @@ pub fn write_run_figures(
             probability: 0.95,
             outages,
         })?;
-        files.push(write_svg(dir.join(format!("nis_{}.svg", series.name)), &svg)?);
+        files.push(write_svg(
+            dir.join(format!("nis_{}.svg", series.name)),
+            &svg,
+        )?);
     }
     Ok(files)
 }

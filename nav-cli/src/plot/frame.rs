@@ -67,22 +67,32 @@ pub fn time_axis(time: &[f64]) -> (f64, String) {
 pub fn time_span(time: &[f64]) -> Option<(f64, f64)> {
     let first = time.iter().copied().find(|t| t.is_finite())?;
     let last = time.iter().rev().copied().find(|t| t.is_finite())?;
-    Some(if last > first { (first, last) } else { (first - 0.5, first + 0.5) })
+    Some(if last > first {
+        (first, last)
+    } else {
+        (first - 0.5, first + 0.5)
+    })
 }
 
 /// Shades the outage windows (given in the same time as the series, before the origin
 /// shift) over the full height of `chart`.
 pub fn shade_outages<DB: DrawingBackend>(
-    chart: &mut ChartContext<'_, DB, Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>>,
+    chart: &mut ChartContext<
+        '_,
+        DB,
+        Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>,
+    >,
     outages: &[(f64, f64)],
     t0: f64,
     (low, high): (f64, f64),
     plot: &str,
 ) -> Result<(), PlotError> {
     chart
-        .draw_series(outages.iter().map(|&(a, b)| {
-            Rectangle::new([(a - t0, low), (b - t0, high)], OUTAGE_FILL.filled())
-        }))
+        .draw_series(
+            outages.iter().map(|&(a, b)| {
+                Rectangle::new([(a - t0, low), (b - t0, high)], OUTAGE_FILL.filled())
+            }),
+        )
         .map_err(drawing(plot))?;
     Ok(())
 }

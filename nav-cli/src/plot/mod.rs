@@ -90,12 +90,7 @@ pub fn write_svg(path: impl AsRef<Path>, svg: &str) -> Result<PathBuf, PlotError
 }
 
 /// Checks that `values` has `expected` entries.
-fn check_length(
-    plot: &str,
-    what: &str,
-    expected: usize,
-    values: &[f64],
-) -> Result<(), PlotError> {
+fn check_length(plot: &str, what: &str, expected: usize, values: &[f64]) -> Result<(), PlotError> {
     if values.len() == expected {
         Ok(())
     } else {

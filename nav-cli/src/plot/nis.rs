@@ -43,16 +43,15 @@ pub fn nis_band(dof: usize, probability: f64) -> Option<(f64, f64)> {
 pub fn nis_svg(plot: &NisPlot<'_>) -> Result<String, PlotError> {
     let title = plot.title;
     check_length(title, "NIS", plot.time.len(), plot.nis)?;
-    let (low, high) = nis_band(plot.dof, plot.probability).ok_or_else(|| {
-        PlotError::InvalidParameter {
+    let (low, high) =
+        nis_band(plot.dof, plot.probability).ok_or_else(|| PlotError::InvalidParameter {
             plot: title.to_string(),
             what: "χ² band",
             reason: format!(
                 "needs dof > 0 and 0 < probability < 1 (dof {}, probability {})",
                 plot.dof, plot.probability
             ),
-        }
-    })?;
+        })?;
     let finite: Vec<f64> = plot.nis.iter().copied().filter(|v| v.is_finite()).collect();
     if finite.is_empty() {
         return Err(PlotError::Empty {
@@ -60,8 +59,8 @@ pub fn nis_svg(plot: &NisPlot<'_>) -> Result<String, PlotError> {
         });
     }
     let mean = finite.iter().sum::<f64>() / finite.len() as f64;
-    let inside = finite.iter().filter(|v| (low..=high).contains(*v)).count() as f64
-        / finite.len() as f64;
+    let inside =
+        finite.iter().filter(|v| (low..=high).contains(*v)).count() as f64 / finite.len() as f64;
     let top = finite
         .iter()
         .copied()
@@ -104,7 +103,9 @@ pub fn nis_svg(plot: &NisPlot<'_>) -> Result<String, PlotError> {
                 100.0 * plot.probability,
                 100.0 * inside
             ))
-            .legend(move |(x, y)| Rectangle::new([(x, y - 4), (x + 20, y + 4)], band.mix(0.4).filled()));
+            .legend(move |(x, y)| {
+                Rectangle::new([(x, y - 4), (x + 20, y + 4)], band.mix(0.4).filled())
+            });
         let c = colour(0);
         chart
             .draw_series(LineSeries::new(points.iter().copied(), c.stroke_width(1)))
@@ -142,14 +143,40 @@ mod tests {
     fn nis_svg_has_the_series_the_band_and_its_statistics() {
         let t: Vec<f64> = (0..2000).map(|i| 1000.0 + 0.25 * i as f64).collect();
         // alternating 1 and 5: mean 3 = dof, every value inside the 95 % band of χ²(3)
-        let nis: Vec<f64> = (0..2000).map(|i| if i % 2 == 0 { 1.0 } else { 5.0 }).collect();
-        let svg = nis_svg(&NisPlot { title: "GNSS NIS", time: &t, nis: &nis, dof: 3, probability: 0.95, outages: &[(1100.0, 1115.0)] }).unwrap();
+        let nis: Vec<f64> = (0..2000)
+            .map(|i| if i % 2 == 0 { 1.0 } else { 5.0 })
+            .collect();
+        let svg = nis_svg(&NisPlot {
+            title: "GNSS NIS",
+            time: &t,
+            nis: &nis,
+            dof: 3,
+            probability: 0.95,
+            outages: &[(1100.0, 1115.0)],
+        })
+        .unwrap();
         let doc = parse(&svg);
         let texts = text_nodes(&doc);
         assert!(texts.iter().any(|x| x == "GNSS NIS"), "{texts:?}");
-        assert!(texts.iter().any(|x| x == "NIS (mean 3.00, expected 3)"), "{texts:?}");
-        assert!(texts.iter().any(|x| x == "95 % band [0.22, 9.35]: 100.0 % inside"), "{texts:?}");
-        let err = nis_svg(&NisPlot { title: "x", time: &t, nis: &nis, dof: 0, probability: 0.95, outages: &[] }).unwrap_err();
+        assert!(
+            texts.iter().any(|x| x == "NIS (mean 3.00, expected 3)"),
+            "{texts:?}"
+        );
+        assert!(
+            texts
+                .iter()
+                .any(|x| x == "95 % band [0.22, 9.35]: 100.0 % inside"),
+            "{texts:?}"
+        );
+        let err = nis_svg(&NisPlot {
+            title: "x",
+            time: &t,
+            nis: &nis,
+            dof: 0,
+            probability: 0.95,
+            outages: &[],
+        })
+        .unwrap_err();
         assert!(matches!(err, PlotError::InvalidParameter { .. }), "{err}");
     }
 }

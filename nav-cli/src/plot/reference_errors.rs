@@ -69,10 +69,18 @@ impl<'a> ReferenceErrorCollector<'a> {
     /// Feeds the next solution epoch.
     pub fn push(&mut self, point: &SolutionPoint) {
         let a = antenna_position(&point.nav, &self.lever_arm);
-        let current = (a.time, Vector3::new(a.latitude, a.longitude, a.height), *point);
+        let current = (
+            a.time,
+            Vector3::new(a.latitude, a.longitude, a.height),
+            *point,
+        );
         let Some(previous) = self.previous.replace(current) else {
             // reference epochs before the solution starts are skipped
-            while self.reference.get(self.next).is_some_and(|r| r.time < a.time) {
+            while self
+                .reference
+                .get(self.next)
+                .is_some_and(|r| r.time < a.time)
+            {
                 self.next += 1;
             }
             return;
@@ -81,14 +89,21 @@ impl<'a> ReferenceErrorCollector<'a> {
             self.next += 1;
             let (t0, p0, s0) = &previous;
             let (t1, p1, s1) = &current;
-            let u = if t1 > t0 { (r.time - t0) / (t1 - t0) } else { 0.0 };
+            let u = if t1 > t0 {
+                (r.time - t0) / (t1 - t0)
+            } else {
+                0.0
+            };
             let lerp3 = |x: Vector3<f64>, y: Vector3<f64>| x + (y - x) * u;
             let p = lerp3(*p0, *p1);
             let v = lerp3(velocity(&s0.nav), velocity(&s1.nav));
             let sp = lerp3(s0.sd_position_ned, s1.sd_position_ned);
             let sv = lerp3(s0.sd_velocity_ned, s1.sd_velocity_ned);
             let e = &mut self.errors;
-            let (m, n) = (meridian_radius(r.latitude), prime_vertical_radius(r.latitude));
+            let (m, n) = (
+                meridian_radius(r.latitude),
+                prime_vertical_radius(r.latitude),
+            );
             let d = Vector3::new(
                 (p.x - r.latitude) * (m + r.height),
                 (p.y - r.longitude) * (n + r.height) * r.latitude.cos(),
@@ -102,7 +117,9 @@ impl<'a> ReferenceErrorCollector<'a> {
                 ]
             };
             e.time.push(r.time);
-            let dv = r.velocity_ned.map_or(Vector3::repeat(f64::NAN), |rv| v - rv);
+            let dv = r
+                .velocity_ned
+                .map_or(Vector3::repeat(f64::NAN), |rv| v - rv);
             for i in 0..3 {
                 e.position[i].push(d[i]);
                 e.position_sd[i].push(sp[i]);
@@ -175,7 +192,11 @@ mod tests {
         // 0.5 precedes the solution, 3.0 follows it
         assert_eq!(e.time, vec![1.25, 1.5, 2.0]);
         for i in 0..3 {
-            assert!((e.position[0][i] - 1.0).abs() < 1e-6, "{}", e.position[0][i]);
+            assert!(
+                (e.position[0][i] - 1.0).abs() < 1e-6,
+                "{}",
+                e.position[0][i]
+            );
             assert!(e.position[1][i].abs() < 1e-9 && e.position[2][i].abs() < 1e-9);
         }
         // interpolated velocity error 1 + 2u - 1 and sigma 0.1 t

@@ -44,7 +44,12 @@ impl<'a, S: Sink> PlotSink<'a, S> {
         let series: Vec<NisSeries<'_>> = self
             .nis
             .iter()
-            .map(|(name, (time, nis, dof))| NisSeries { name, time, nis, dof: *dof })
+            .map(|(name, (time, nis, dof))| NisSeries {
+                name,
+                time,
+                nis,
+                dof: *dof,
+            })
             .collect();
         let files = write_run_figures(dir, label, &errors, &series, outages)?;
         Ok((self.inner, files))
@@ -79,7 +84,10 @@ impl<S: Sink> Sink for PlotSink<'_, S> {
     }
 
     fn aid(&mut self, outcome: &AidOutcome) -> Result<(), EngineError> {
-        let entry = self.nis.entry(outcome.aid).or_insert((Vec::new(), Vec::new(), outcome.dim));
+        let entry = self
+            .nis
+            .entry(outcome.aid)
+            .or_insert((Vec::new(), Vec::new(), outcome.dim));
         entry.0.push(outcome.time);
         entry.1.push(outcome.nis);
         self.inner.aid(outcome)
@@ -90,13 +98,14 @@ impl<S: Sink> Sink for PlotSink<'_, S> {
 pub fn plot_reference(
     c: &crate::run::config::RunConfig,
 ) -> Result<(crate::evaluate::Reference, Vector3<f64>), crate::run::RunError> {
-    let e = c.evaluation.as_ref().ok_or_else(|| {
-        PlotError::InvalidParameter {
+    let e = c
+        .evaluation
+        .as_ref()
+        .ok_or_else(|| PlotError::InvalidParameter {
             plot: "run figures".to_string(),
             what: "reference",
             reason: "--plots needs an [evaluation] reference in the configuration".to_string(),
-        }
-    })?;
+        })?;
     let reference = crate::evaluate::Reference::from_file(&e.reference)?;
     let l = c.filter.lever_arm;
     Ok((reference, Vector3::new(l[0], l[1], l[2])))

@@ -23,7 +23,12 @@ const SIZE: u32 = 800;
 pub fn track_svg(title: &str, lines: &[TrackLine<'_>]) -> Result<String, PlotError> {
     let mut thinned = Vec::with_capacity(lines.len());
     for line in lines {
-        check_length(title, &format!("{} north", line.label), line.east.len(), line.north)?;
+        check_length(
+            title,
+            &format!("{} north", line.label),
+            line.east.len(),
+            line.north,
+        )?;
         // thin by index: the track is a curve, not a function of east
         let index: Vec<f64> = (0..line.east.len()).map(|i| i as f64).collect();
         let east = decimate(&index, line.east, BUCKETS * 2);
@@ -34,8 +39,14 @@ pub fn track_svg(title: &str, lines: &[TrackLine<'_>]) -> Result<String, PlotErr
             .collect();
         thinned.push(points);
     }
-    let east: Vec<Vec<(f64, f64)>> = thinned.iter().map(|p| p.iter().map(|&(e, _)| (0.0, e)).collect()).collect();
-    let north: Vec<Vec<(f64, f64)>> = thinned.iter().map(|p| p.iter().map(|&(_, n)| (0.0, n)).collect()).collect();
+    let east: Vec<Vec<(f64, f64)>> = thinned
+        .iter()
+        .map(|p| p.iter().map(|&(e, _)| (0.0, e)).collect())
+        .collect();
+    let north: Vec<Vec<(f64, f64)>> = thinned
+        .iter()
+        .map(|p| p.iter().map(|&(_, n)| (0.0, n)).collect())
+        .collect();
     let empty = || PlotError::Empty {
         plot: title.to_string(),
     };
@@ -64,10 +75,15 @@ pub fn track_svg(title: &str, lines: &[TrackLine<'_>]) -> Result<String, PlotErr
             let c = colour(i);
             let width = if i == 0 { 3 } else { 1 };
             chart
-                .draw_series(LineSeries::new(points.iter().copied(), c.stroke_width(width)))
+                .draw_series(LineSeries::new(
+                    points.iter().copied(),
+                    c.stroke_width(width),
+                ))
                 .map_err(drawing(title))?
                 .label(line.label)
-                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(2)));
+                .legend(move |(x, y)| {
+                    PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(2))
+                });
         }
         chart
             .configure_series_labels()
@@ -95,8 +111,16 @@ mod tests {
         let svg = track_svg(
             "track",
             &[
-                TrackLine { label: "reference", east: &east, north: &north },
-                TrackLine { label: "solution", east: &east2, north: &north },
+                TrackLine {
+                    label: "reference",
+                    east: &east,
+                    north: &north,
+                },
+                TrackLine {
+                    label: "solution",
+                    east: &east2,
+                    north: &north,
+                },
             ],
         )
         .unwrap();
@@ -105,20 +129,36 @@ mod tests {
         for label in ["track", "reference", "solution", "east [m]", "north [m]"] {
             assert!(texts.iter().any(|x| x == label), "{label}: {texts:?}");
         }
-        // two data lines and two legend lines
-        assert_eq!(count(&doc, "polyline"), 4);
-        let longest = doc
+        // two data lines (every point kept: 5000 <= 2 x buckets) besides the legend and axes
+        assert!(count(&doc, "polyline") >= 4);
+        let mut lengths: Vec<usize> = doc
             .descendants()
             .filter(|n| n.has_tag_name("polyline"))
-            .map(|n| n.attribute("points").unwrap_or("").split_whitespace().count())
-            .max()
-            .unwrap();
-        assert!(longest > 1000 && longest <= 5000, "{longest}");
+            .map(|n| {
+                n.attribute("points")
+                    .unwrap_or("")
+                    .split_whitespace()
+                    .count()
+            })
+            .collect();
+        lengths.sort_unstable();
+        assert_eq!(&lengths[lengths.len() - 2..], &[5000, 5000], "{lengths:?}");
     }
 
     #[test]
     fn mismatched_track_is_refused() {
-        let err = track_svg("t", &[TrackLine { label: "ref", east: &[0.0, 1.0], north: &[0.0] }]).unwrap_err();
-        assert_eq!(err.to_string(), "plot `t`: ref north has 1 values, expected 2");
+        let err = track_svg(
+            "t",
+            &[TrackLine {
+                label: "ref",
+                east: &[0.0, 1.0],
+                north: &[0.0],
+            }],
+        )
+        .unwrap_err();
+        assert_eq!(
+            err.to_string(),
+            "plot `t`: ref north has 1 values, expected 2"
+        );
     }
 }

@@ -24,11 +24,11 @@
 //! The increments of the alignment are buffered (at most `max_alignment_time` seconds of
 //! them), so memory stays bounded whatever the length of the log.
 
+use crate::evaluate::antenna::antenna_position;
 use crate::io::IoError;
 use crate::io::kfgins_gnss::GnssFix;
 use crate::io::kfgins_imu::ImuIncrement;
 use crate::io::kfgins_nav::NavRecord;
-use crate::evaluate::antenna::antenna_position;
 use ins_models::alignment::course::{
     CourseHeading, StationaryConfig, StationaryDetector, StationaryStart, heading_from_course,
 };
@@ -142,7 +142,9 @@ where
 {
     let mut increments = increments.into_iter();
     // the first increment only fixes the start time (its interval precedes it)
-    let first = increments.next().ok_or(AlignmentError::NoSamples { what: "IMU" })??;
+    let first = increments
+        .next()
+        .ok_or(AlignmentError::NoSamples { what: "IMU" })??;
     let start = first.time;
     let mut detector = StationaryDetector::new(options.stationary)?;
     let mut buffer = vec![first];
@@ -180,7 +182,10 @@ where
             let speed = v.velocity_ned.x.hypot(v.velocity_ned.y);
             if speed >= options.min_course_speed {
                 let (n, e) = (v.velocity_ned.x, v.velocity_ned.y);
-                course = Some((fix.time, heading_from_course(n, e, v.std_ned.x, v.std_ned.y, options.min_course_speed)?));
+                course = Some((
+                    fix.time,
+                    heading_from_course(n, e, v.std_ned.x, v.std_ned.y, options.min_course_speed)?,
+                ));
                 break;
             }
         }
@@ -210,17 +215,23 @@ where
     let gravity = normal_gravity(latitude, start_fix.height);
     let level = coarse_level(&stationary.mean_specific_force, gravity)?;
     let omega_ie_l = earth_rate_enu(latitude);
-    let mut yaw = course.heading;
-    let mut gyro_bias = stationary.mean_angular_rate;
-    let mut heading_change = 0.0;
-    for _ in 0..3 {
+    // one pass of steps 4-5 from a trial start heading: (bias, heading change, new heading)
+    let pass = |yaw: f64| {
         let c_b_l = body_to_enu(level.roll, level.pitch, yaw);
-        gyro_bias = stationary.mean_angular_rate - c_b_l.transpose() * omega_ie_l;
-        let yaw_at_course =
-            integrated_yaw(&buffer, course_time, (level.roll, level.pitch, yaw), &gyro_bias, &omega_ie_l);
-        heading_change = wrap_pi(yaw_at_course - yaw);
-        yaw = (yaw + wrap_pi(course.heading - yaw_at_course)).rem_euclid(std::f64::consts::TAU);
-    }
+        let bias = stationary.mean_angular_rate - c_b_l.transpose() * omega_ie_l;
+        let at_course = integrated_yaw(
+            &buffer,
+            course_time,
+            (level.roll, level.pitch, yaw),
+            &bias,
+            &omega_ie_l,
+        );
+        let next = (yaw + wrap_pi(course.heading - at_course)).rem_euclid(std::f64::consts::TAU);
+        (bias, wrap_pi(at_course - yaw), next)
+    };
+    let (_, _, yaw) = pass(course.heading);
+    let (_, _, yaw) = pass(yaw);
+    let (gyro_bias, heading_change, yaw) = pass(yaw);
     let c_b_l = body_to_enu(level.roll, level.pitch, yaw);
     // the IMU is at the antenna less the lever arm
     let antenna = NavRecord {

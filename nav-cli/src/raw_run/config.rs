@@ -111,7 +111,10 @@ impl RawRunConfig {
             ConfigError::Invalid {
                 path: path.to_path_buf(),
                 line: before.matches('\n').count() + 1,
-                column: before.rfind('\n').map_or(before.len(), |i| before.len() - i - 1) + 1,
+                column: before
+                    .rfind('\n')
+                    .map_or(before.len(), |i| before.len() - i - 1)
+                    + 1,
                 message: e.message().to_owned(),
             }
         })?;
@@ -138,7 +141,11 @@ impl RawRunConfig {
             imu_tag: r.imu_tag.clone(),
             pos: r.pos.clone(),
             conversion: RawImuConversion {
-                c_vehicle_sensor: mounting_rotation(r.mounting_deg[0], r.mounting_deg[1], r.mounting_deg[2]),
+                c_vehicle_sensor: mounting_rotation(
+                    r.mounting_deg[0],
+                    r.mounting_deg[1],
+                    r.mounting_deg[2],
+                ),
                 logging_delay: r.logging_delay,
                 ..RawImuConversion::drive_0708()
             },
@@ -189,7 +196,11 @@ pub fn initial_from_alignment(a: &super::InitialAlignment) -> Initial {
     Initial {
         position: [a.latitude_deg, a.longitude_deg, a.height],
         velocity_ned: [a.velocity_ned.x, a.velocity_ned.y, a.velocity_ned.z],
-        attitude_deg: [a.roll.to_degrees(), a.pitch.to_degrees(), a.yaw.to_degrees()],
+        attitude_deg: [
+            a.roll.to_degrees(),
+            a.pitch.to_degrees(),
+            a.yaw.to_degrees(),
+        ],
         gyro_bias_dph: [dph(a.gyro_bias.x), dph(a.gyro_bias.y), dph(a.gyro_bias.z)],
         accel_bias_mgal: [0.0; 3],
         gyro_scale_ppm: [0.0; 3],
@@ -210,12 +221,12 @@ pub fn run_file(path: &Path, plots: Option<&Path>) -> Result<RunResult, RunError
 /// At rest at the origin, level, north: a placeholder before the alignment.
 fn at_rest() -> Initial {
     Initial {
-            position: [0.0; 3],
-            velocity_ned: [0.0; 3],
-            attitude_deg: [0.0; 3],
-            gyro_bias_dph: [0.0; 3],
-            accel_bias_mgal: [0.0; 3],
-            gyro_scale_ppm: [0.0; 3],
+        position: [0.0; 3],
+        velocity_ned: [0.0; 3],
+        attitude_deg: [0.0; 3],
+        gyro_bias_dph: [0.0; 3],
+        accel_bias_mgal: [0.0; 3],
+        gyro_scale_ppm: [0.0; 3],
         accel_scale_ppm: [0.0; 3],
     }
 }

@@ -100,7 +100,10 @@ impl RawRun {
     }
 
     /// The initial state aligned from the first minutes of both streams.
-    pub fn align(&self, options: &AlignmentOptions) -> Result<InitialAlignment, AlignFromDataError> {
+    pub fn align(
+        &self,
+        options: &AlignmentOptions,
+    ) -> Result<InitialAlignment, AlignFromDataError> {
         align(self.increments()?, self.fixes()?, options)
     }
 }

@@ -99,7 +99,10 @@ pub fn run_config(c: &RunConfig) -> Result<RunResult, RunError> {
 }
 
 /// [`run_config`], and the figures into `plots` when given.
-pub fn run_config_with(c: &RunConfig, plots: Option<&std::path::Path>) -> Result<RunResult, RunError> {
+pub fn run_config_with(
+    c: &RunConfig,
+    plots: Option<&std::path::Path>,
+) -> Result<RunResult, RunError> {
     let imu = KfGinsImuReader::open(&c.inputs.imu)?;
     let gnss = KfGinsGnssReader::open(&c.inputs.gnss)?;
     run_streams(c, imu, gnss, plots)
@@ -168,7 +171,8 @@ where
             let (reference, lever_arm) = crate::plot::run_sink::plot_reference(c)?;
             let mut sink = crate::plot::run_sink::PlotSink::new(out, &reference.epochs, lever_arm);
             let (_, summary) = integrate(make, imu, gnss, &plan, &mut sink)?;
-            let (out, figures) = sink.finish(dir, &crate::plot::run_sink::run_label(c), &plan.outages)?;
+            let (out, figures) =
+                sink.finish(dir, &crate::plot::run_sink::run_label(c), &plan.outages)?;
             let mut files = out.finish()?;
             files.extend(figures);
             (summary, files)
