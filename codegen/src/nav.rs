@@ -2,7 +2,9 @@
 //! read in the generated code from `nav: &NavPoint<f64>`.
 
 use crate::sym::Sym;
+use estimation_core::Scalar;
 use ins_models::error_model::{EarthShape, NavPoint};
+use ins_models::transport_rate::Azimuth;
 use nalgebra::{Matrix3, Vector3};
 
 fn vector(
@@ -19,6 +21,10 @@ fn vector(
 /// `C_ij` (of `C_B^L`), `a_x`… (`a_sf^B`), `ω_x`… (`ω_IB^B`), `R_M`, `R_N`, `g`, `R`, `Ω`.
 /// The generated code reads them from the argument `arg` (a `&NavPoint<f64>`); `nominal`
 /// gives the values at which branches of the model (if any) are taken.
+///
+/// The local-level frame is the geographic one (wander angle `α = 0`, north-slaved azimuth,
+/// as in the course notes' F): the generated functions serve geographic mechanizations; a
+/// wander- or free-azimuth F would trace `α` as one more input.
 pub fn nav_point_symbols(arg: &str, nominal: &NavPoint<f64>) -> NavPoint<Sym> {
     let s = |text: &str, latex: &str, rust: &str, v: f64| {
         Sym::input(text, latex, format!("{arg}.{rust}"), v)
@@ -68,5 +74,7 @@ pub fn nav_point_symbols(arg: &str, nominal: &NavPoint<f64>) -> NavPoint<Sym> {
             arg,
         ),
         earth,
+        wander_angle: Sym::from_f64(0.0),
+        azimuth: Azimuth::Geographic,
     }
 }

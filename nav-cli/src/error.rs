@@ -98,6 +98,9 @@ pub enum CliError {
         #[source]
         source: estimation_core::convex::ConvexError,
     },
+    /// `nav run` failed.
+    #[error(transparent)]
+    Run(#[from] nav_cli::run::RunError),
 }
 
 fn step_suffix(step: Option<usize>) -> String {

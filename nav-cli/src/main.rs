@@ -50,6 +50,7 @@ commands! {
     Evaluate => nav_cli::evaluate_cmd,
     SelectSensors => select_sensors,
     IdentifyNoise => identify_noise,
+    Run => nav_cli::run,
 }
 
 fn main() -> ExitCode {
