@@ -40,6 +40,7 @@ pub struct Engine<const N: usize> {
     instruments: InstrumentOffsets,
     settings: EngineSettings,
     time: f64,
+    rejected_in_a_row: usize,
     last_rates: (Vector3<f64>, Vector3<f64>),
 }
 
@@ -106,6 +107,7 @@ impl<const N: usize> Engine<N> {
             instruments,
             settings,
             time,
+            rejected_in_a_row: 0,
             last_rates: (Vector3::zeros(), Vector3::zeros()),
         })
     }
@@ -180,9 +182,15 @@ impl<const N: usize> Engine<N> {
     }
 
     fn gate(&self) -> Gate<f64> {
-        self.settings
-            .gate_probability
-            .map_or(Gate::None, Gate::Probability)
+        let s = &self.settings;
+        if self.rejected_in_a_row >= s.gate_reopen_after {
+            return Gate::None;
+        }
+        match (s.gate_nis, s.gate_probability) {
+            (Some(t), _) => Gate::Threshold(t),
+            (None, Some(p)) => Gate::Probability(p),
+            (None, None) => Gate::None,
+        }
     }
 
     /// Linearizes `aid`, updates with gating, feeds the estimate back and resets it.
@@ -241,7 +249,13 @@ impl<const N: usize> Engine<N> {
             sigma_enu: Vector3::new(sigma[1], sigma[0], sigma[2]),
             index: self.index,
         };
-        self.update::<GnssPosition, 3>(&aid, self.gate(), "update gnss_position")
+        let outcome = self.update::<GnssPosition, 3>(&aid, self.gate(), "update gnss_position")?;
+        self.rejected_in_a_row = if outcome.accepted {
+            0
+        } else {
+            self.rejected_in_a_row + 1
+        };
+        Ok(outcome)
     }
 
     /// Non-holonomic constraint at the current time, if configured and moving.

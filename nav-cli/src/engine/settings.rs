@@ -75,6 +75,12 @@ pub struct EngineSettings {
     pub lever_arm_b: Vector3<f64>,
     /// χ² gate probability of the GNSS updates (`None`: no gate).
     pub gate_probability: Option<f64>,
+    /// A fixed NIS threshold instead of the probability gate (for inputs whose standard
+    /// deviations are known to be optimistic).
+    pub gate_nis: Option<f64>,
+    /// After this many consecutive rejected GNSS fixes the next one is used ungated, so a
+    /// filter that has drifted cannot lock itself out.
+    pub gate_reopen_after: usize,
     /// Scale on the GNSS position standard deviations of the input file.
     pub gnss_sigma_scale: f64,
     /// Lower bound on the GNSS position standard deviations \[m\].
@@ -92,6 +98,8 @@ impl Default for EngineSettings {
             covariance_interval: 1,
             lever_arm_b: Vector3::zeros(),
             gate_probability: Some(0.9999),
+            gate_nis: None,
+            gate_reopen_after: 8,
             gnss_sigma_scale: 1.0,
             gnss_sigma_floor: 0.0,
             nhc: None,

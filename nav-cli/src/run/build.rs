@@ -91,6 +91,8 @@ pub fn settings(c: &RunConfig) -> EngineSettings {
         covariance_interval: f.covariance_interval,
         lever_arm_b: v3(f.lever_arm, 1.0),
         gate_probability: f.gate_probability.filter(|&p| p > 0.0),
+        gate_nis: f.gate_nis,
+        gate_reopen_after: f.gate_reopen_after,
         gnss_sigma_scale: f.gnss_sigma_scale,
         gnss_sigma_floor: f.gnss_sigma_floor,
         nhc: c.nhc.as_ref().map(|n| NhcSettings {

@@ -139,6 +139,10 @@ fn default_gate() -> Option<f64> {
     Some(0.9999)
 }
 
+fn default_reopen() -> usize {
+    8
+}
+
 fn default_scale() -> f64 {
     1.0
 }
@@ -159,6 +163,11 @@ pub struct FilterConfig {
     /// χ² gate probability of the GNSS updates (0 disables the gate).
     #[serde(default = "default_gate")]
     pub gate_probability: Option<f64>,
+    /// Fixed NIS threshold instead of the probability gate.
+    pub gate_nis: Option<f64>,
+    /// Consecutive rejections after which the next fix is used ungated.
+    #[serde(default = "default_reopen")]
+    pub gate_reopen_after: usize,
     /// Antenna lever arm, body front, right, down \[m\].
     #[serde(default)]
     pub lever_arm: [f64; 3],
@@ -177,6 +186,8 @@ impl Default for FilterConfig {
             states: StateModel::default(),
             covariance_interval: default_interval(),
             gate_probability: default_gate(),
+            gate_nis: None,
+            gate_reopen_after: default_reopen(),
             lever_arm: [0.0; 3],
             gnss_sigma_scale: default_scale(),
             gnss_sigma_floor: 0.0,
