@@ -146,7 +146,7 @@ impl<const N: usize> Engine<N> {
         dv: &Vector3<f64>,
     ) -> Result<(), EngineError> {
         let dt = time - self.time;
-        if !(dt > 0.0) {
+        if dt.is_nan() || dt <= 0.0 {
             return Err(EngineError::TimeBackwards {
                 what: "IMU",
                 time,

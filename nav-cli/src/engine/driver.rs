@@ -141,7 +141,7 @@ where
         }
         let t_prev = engine.time();
         let dt = s.time - t_prev;
-        if !(dt > 0.0) {
+        if dt.is_nan() || dt <= 0.0 {
             return Err(EngineError::TimeBackwards {
                 what: "IMU",
                 time: s.time,
