@@ -297,8 +297,8 @@ lon_deg = 114.3
 height_m = 500.0
 speed_m_s = 80.0
 [[waypoints]]
-lat_deg = 30.04
-lon_deg = 114.33
+lat_deg = 30.2
+lon_deg = 114.45
 height_m = 700.0
 speed_m_s = 100.0
 "#,

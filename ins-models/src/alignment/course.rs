@@ -83,10 +83,10 @@ impl Sums {
         let x = channels(s);
         self.n += 1;
         self.time += s.dt;
-        for i in 0..6 {
-            self.weighted[i] += x[i] * s.dt;
-            self.sum[i] += x[i];
-            self.squares[i] += x[i] * x[i];
+        for (i, xi) in x.iter().enumerate() {
+            self.weighted[i] += xi * s.dt;
+            self.sum[i] += xi;
+            self.squares[i] += xi * xi;
         }
     }
 

@@ -38,9 +38,9 @@ pub fn psi21_dynamics_matrix(nav: &NavPoint<f64>, block_decay: &[f64; 4]) -> SMa
     let nav_angular_rate_b_1 = nav.angular_rate_b[1];
     let nav_angular_rate_b_2 = nav.angular_rate_b[2];
     let t0 = nav_latitude.cos();
-    let t1 = nav_earth_earth_rate * t0;
-    let t2 = nav_latitude.sin();
-    let t3 = nav_earth_earth_rate * t2;
+    let t1 = nav_latitude.sin();
+    let t2 = nav_earth_earth_rate * t0;
+    let t3 = nav_earth_earth_rate * t1;
     let t4 = nav_earth_meridian_radius + nav_height;
     let t5 = nav_earth_transverse_radius + nav_height;
     let t6 = nav_velocity_l_1 / t4;
@@ -67,11 +67,11 @@ pub fn psi21_dynamics_matrix(nav: &NavPoint<f64>, block_decay: &[f64; 4]) -> SMa
     let t27 = nav_earth_gravity / nav_earth_gravity_radius;
     let t28 = -t27;
     let t29 = 2.0 * t27;
-    let t30 = 2.0 * t1;
+    let t30 = 2.0 * t2;
     let t31 = 2.0 * t3;
     let t32 = t8 + t30;
     let t33 = t11 + t31;
-    let t34 = t1 + t8;
+    let t34 = t2 + t8;
     let t35 = t3 + t11;
     let block_decay_0 = block_decay[0];
     let block_decay_1 = block_decay[1];

@@ -40,6 +40,12 @@ pub fn run_drive(
         let dir = out.join(filter.name());
         c.filter.kind = filter;
         c.inputs.end_time = seconds.map(|s| c.inputs.start_time + s);
+        // a shortened drive keeps its all-epoch figures: no skip longer than the run
+        if let (Some(s), Some(e)) = (seconds, c.evaluation.as_mut()) {
+            if e.skip >= s {
+                e.skip = 0.0;
+            }
+        }
         c.output.navresult = Some(dir.join("outage.nav"));
         c.output.solution_csv = Some(dir.join("outage_solution.csv"));
         c.output.innovations_csv = Some(dir.join("outage_innovations.csv"));

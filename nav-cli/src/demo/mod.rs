@@ -4,10 +4,11 @@
 //!    (`configs/drive_0708_outage.toml`) with the Joseph and the UD filter side by side, the
 //!    protocol's figures in one table, outputs and SVG figures under `--out` (default
 //!    `target/demo`), one folder per filter.
-//! 2. **Linear problems**: every available filter in `f64` and `f32`. The problems are a seeded constant-velocity tracking simulation and the classic
-//! ill-conditioned measurement problem (as one 2-vector update and as two scalar updates).
-//! The filters are every [`FilterChoice`] that [`build`](crate::filters::build) provides,
-//! so a filter wired in there appears here without a change to this module.
+//! 2. **Linear problems**: every available filter in `f64` and `f32`. The problems are a
+//!    seeded constant-velocity tracking simulation and the classic ill-conditioned
+//!    measurement problem (as one 2-vector update and as two scalar updates). The filters
+//!    are every [`FilterChoice`] that [`build`](crate::filters::build) provides, so a filter
+//!    wired in there appears here without a change to this module.
 
 mod drive;
 mod evaluate;

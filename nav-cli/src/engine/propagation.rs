@@ -13,13 +13,13 @@ use ins_models::error_model::{ErrorModel, NavPoint, SeriesOrder, discretize_seri
 use ins_models::mechanization::{ImuIncrement, NavState};
 use nalgebra::{SMatrix, Vector3};
 
-/// `F` of the error model at `nav`.
-// TEMP until ins merge: replace the body by `model.dynamics_matrix_written_out(nav)`.
+/// `F` of the error model at `nav`: the written-out assembly of ins-models (equal to the
+/// num-dual F to 1e-12, tested there), about 30x cheaper than differentiating at run time.
 fn dynamics_matrix<const N: usize>(
     model: &ErrorModel<N>,
     nav: &NavPoint<f64>,
 ) -> SMatrix<f64, N, N> {
-    model.dynamics_matrix(nav)
+    model.dynamics_matrix_written_out(nav)
 }
 
 /// Accumulates corrected IMU increments between covariance steps.

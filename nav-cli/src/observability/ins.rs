@@ -88,6 +88,7 @@ pub fn leg_name(leg: &Leg) -> (&'static str, f64) {
         Leg::Accelerate { duration_s, .. } => ("accelerate", duration_s),
         Leg::Turn { duration_s, .. } => ("turn", duration_s),
         Leg::Climb { duration_s, .. } => ("climb", duration_s),
+        Leg::Transition { duration_s, .. } => ("transition", duration_s),
     }
 }
 

@@ -199,7 +199,7 @@ mod tests {
         }
         // one band polygon per axis with sigma; error line + 2 edges, + 1 error line
         assert_eq!(count(&doc, "polygon"), 2);
-        assert!(count(&doc, "polyline") >= 2 * 3 + 1);
+        assert!(count(&doc, "polyline") > 2 * 3);
         // the outage fill appears once per window and panel
         let fill = "#FFE0B2";
         let shaded = doc
