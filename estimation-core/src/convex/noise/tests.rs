@@ -150,23 +150,19 @@ use crate::convex::ConvexError;
 
 #[cfg(feature = "sdp")]
 #[test]
-fn full_structure_agrees_with_diagonal_truth() {
+fn full_structure_on_a_scalar_measurement_is_reported_unidentifiable() {
+    // A full 2x2 Q and a scalar R are 4 unknowns, but the innovation autocovariances of this
+    // one-output system span only 3 of them (the ALS rank condition of Odelson, Rajamani &
+    // Rawlings 2006 fails): the fit must say so instead of returning one of many answers.
     let model = model();
     let (q, r) = true_noise();
     let gain = guessed_gain(&model);
-    let z = simulate(&model, &q, &r, 64_100, 5);
+    let z = simulate(&model, &q, &r, 16_100, 5);
     let e = innovations(&model, &gain, &DVector::zeros(2), &z, None).unwrap();
-    let estimate = identify_noise(&model, &gain, &e[100..], 15, NoiseStructure::Full).unwrap();
-    // positive semidefinite by construction, and near the truth
-    assert!(estimate.q.clone().symmetric_eigenvalues().min() >= -1e-7);
-    assert!(
-        (&estimate.q - &q).norm() < 0.15 * q.norm(),
-        "{}",
-        estimate.q
-    );
-    assert!(
-        (&estimate.r - &r).norm() < 0.15 * r.norm(),
-        "{}",
-        estimate.r
-    );
+    match identify_noise(&model, &gain, &e[100..], 15, NoiseStructure::Full) {
+        Err(ConvexError::NotIdentifiable {
+            parameters, rank, ..
+        }) => assert_eq!((parameters, rank), (4, 3)),
+        other => panic!("expected NotIdentifiable, got {other:?}"),
+    }
 }
