@@ -41,10 +41,10 @@ pub fn run_drive(
         c.filter.kind = filter;
         c.inputs.end_time = seconds.map(|s| c.inputs.start_time + s);
         // a shortened drive keeps its all-epoch figures: no skip longer than the run
-        if let (Some(s), Some(e)) = (seconds, c.evaluation.as_mut()) {
-            if e.skip >= s {
-                e.skip = 0.0;
-            }
+        if let (Some(s), Some(e)) = (seconds, c.evaluation.as_mut())
+            && e.skip >= s
+        {
+            e.skip = 0.0;
         }
         c.output.navresult = Some(dir.join("outage.nav"));
         c.output.solution_csv = Some(dir.join("outage_solution.csv"));
