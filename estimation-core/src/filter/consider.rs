@@ -115,21 +115,16 @@ where
         // uncertainty is part of the innovation's)
         let OptimalGain { mut k, pht, s, nis } =
             optimal_gain(self.filter.covariance_ref(), innovation, h, r)?;
-        let accepted = threshold.is_none_or(|t| nis <= t);
-        if accepted {
+        let report = UpdateReport::decide(innovation, s, nis, threshold);
+        if report.accepted {
             // Schmidt's gain: the rows of the considered states are zero
             for (i, _) in self.considered.iter().enumerate().filter(|(_, c)| **c) {
                 k.row_mut(i).fill(T::zero());
             }
-            self.filter.commit_gain(innovation, h, r, &k, &pht, &s)?;
+            self.filter
+                .commit_gain(innovation, h, r, &k, &pht, &report.innovation_covariance)?;
         }
-        Ok(UpdateReport {
-            innovation: innovation.clone(),
-            innovation_covariance: s,
-            nis,
-            threshold,
-            accepted,
-        })
+        Ok(report)
     }
 }
 

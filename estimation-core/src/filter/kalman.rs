@@ -252,17 +252,11 @@ where
     {
         let threshold = validate_correct_inputs(innovation, h, r, self.x.nrows(), gate)?;
         let OptimalGain { k, pht, s, nis } = optimal_gain(&self.p, innovation, h, r)?;
-        let accepted = threshold.is_none_or(|t| nis <= t);
-        if accepted {
-            self.commit_gain(innovation, h, r, &k, &pht, &s)?;
+        let report = UpdateReport::decide(innovation, s, nis, threshold);
+        if report.accepted {
+            self.commit_gain(innovation, h, r, &k, &pht, &report.innovation_covariance)?;
         }
-        Ok(UpdateReport {
-            innovation: innovation.clone(),
-            innovation_covariance: s,
-            nis,
-            threshold,
-            accepted,
-        })
+        Ok(report)
     }
 }
 

@@ -21,3 +21,25 @@ where
     /// Whether the measurement was used (false: rejected by the gate, filter unchanged).
     pub accepted: bool,
 }
+
+impl<T: Real, M: Dim> UpdateReport<T, M>
+where
+    DefaultAllocator: Allocator<M, M> + Allocator<M>,
+{
+    /// The gate decision every filter shares: the measurement is accepted when no gate was
+    /// applied or when its NIS does not exceed the threshold.
+    pub fn decide(
+        innovation: &OVector<T, M>,
+        innovation_covariance: OMatrix<T, M, M>,
+        nis: T,
+        threshold: Option<T>,
+    ) -> Self {
+        Self {
+            innovation: innovation.clone(),
+            innovation_covariance,
+            nis,
+            threshold,
+            accepted: threshold.is_none_or(|t| nis <= t),
+        }
+    }
+}

@@ -166,20 +166,14 @@ where
             p = self.form.apply(&p, &k, &h_i, &r_mat, &pht, &s_mat);
             dx += &k * nu_i;
         }
-        let accepted = threshold.is_none_or(|t| nis <= t);
-        if accepted {
+        let report = UpdateReport::decide(innovation, s, nis, threshold);
+        if report.accepted {
             ensure_finite("updated covariance P(+)", &p)?;
             ensure_finite("state correction", &dx)?;
             self.x += dx;
             self.p = p;
         }
-        Ok(UpdateReport {
-            innovation: innovation.clone(),
-            innovation_covariance: s,
-            nis,
-            threshold,
-            accepted,
-        })
+        Ok(report)
     }
 }
 

@@ -328,8 +328,8 @@ where
             // νᵀ S⁻¹ ν = Σ ν_i² / α_i (the decorrelated sequential innovations are independent)
             nis += nu_i * nu_i / alpha;
         }
-        let accepted = threshold.is_none_or(|t| nis <= t);
-        if accepted {
+        let report = UpdateReport::decide(innovation, s, nis, threshold);
+        if report.accepted {
             let x = &self.x + dx;
             ensure_finite("updated state", &x)?;
             ensure_finite("updated factor U", &u)?;
@@ -338,12 +338,6 @@ where
             self.u = u;
             self.d = d;
         }
-        Ok(UpdateReport {
-            innovation: innovation.clone(),
-            innovation_covariance: s,
-            nis,
-            threshold,
-            accepted,
-        })
+        Ok(report)
     }
 }
