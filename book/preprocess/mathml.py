@@ -86,10 +86,11 @@ _TEXT = re.compile(r">([^<]+)<")
 # characters that Markdown would read inside inline HTML text (emphasis, escapes, links,
 # table cells, code spans, strikethrough)
 _MD_SPECIAL = {c: "&#%d;" % ord(c) for c in "*_\\`[]|~$#!"}
+_MD_SPECIAL.update({"&": "&amp;", "<": "&lt;", ">": "&gt;"})
 
 
 def _protect(text: str) -> str:
-    return "".join(_MD_SPECIAL.get(c, c) for c in text)
+    return "".join(_MD_SPECIAL.get(c, c) for c in html.unescape(text))
 
 
 def to_mathml(latex: str, display: bool) -> str:
