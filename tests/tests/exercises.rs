@@ -9,9 +9,7 @@ use estimation_core::StateLayout;
 use estimation_core::jacobian::central_difference;
 use estimation_core::observability::Analyzer;
 use estimation_core::ud::UdFactors;
-use ins_models::error_model::{
-    InstrumentErrors, NavPoint, NineStateModel, WhiteNoise, phi_rates,
-};
+use ins_models::error_model::{InstrumentErrors, NavPoint, NineStateModel, WhiteNoise, phi_rates};
 use ins_models::frames::{Dcm, Enu, LocalLevel};
 use ins_models::transport_rate::{geographic_exact, geographic_first_order, latitude_rate};
 use nalgebra::{Matrix1x2, Matrix2, Matrix3, SMatrix, SVector, SymmetricEigen, Vector2, Vector3};
@@ -39,7 +37,9 @@ fn nine_state_f(nav: &NavPoint<f64>) -> SMatrix<f64, 9, 9> {
         accel_vrw: 1e-3,
         gyro_arw: 1e-5,
     };
-    NineStateModel::canonical(noise).unwrap().dynamics_matrix(nav)
+    NineStateModel::canonical(noise)
+        .unwrap()
+        .dynamics_matrix(nav)
 }
 
 // ANCHOR: segment1
@@ -124,9 +124,15 @@ fn segment3_exercise1_eq20_in_canonical_order() {
     // position angle e = (−ΔR_N/R_M, ΔR_E/R_N, ΔR_E tanφ/R_N) and transport-rate error δω_EL
     let de_dr = Matrix3::new(0.0, -1.0 / rm, 0.0, 1.0 / rn, 0.0, 0.0, t / rn, 0.0, 0.0);
     let dwel_dr = Matrix3::new(
-        0.0, 0.0, vn / rm.powi(2), //
-        0.0, 0.0, -ve / rn.powi(2), //
-        0.0, ve * sec2 / (rn * rm), -ve * t / rn.powi(2),
+        0.0,
+        0.0,
+        vn / rm.powi(2), //
+        0.0,
+        0.0,
+        -ve / rn.powi(2), //
+        0.0,
+        ve * sec2 / (rn * rm),
+        -ve * t / rn.powi(2),
     );
     let dwel_dv = Matrix3::new(0.0, -1.0 / rm, 0.0, 1.0 / rn, 0.0, 0.0, t / rn, 0.0, 0.0);
     let w_ie = nav.earth_rate_l();
