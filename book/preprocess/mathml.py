@@ -108,10 +108,61 @@ def to_mathml(latex: str, display: bool) -> str:
     if "merror" in mathml:
         raise MathError("latex2mathml reported an error")
     mathml = mathml.replace(' xmlns="http://www.w3.org/1998/Math/MathML"', "")
+    mathml = _table_lines_as_borders(mathml)
     mathml = _TEXT.sub(lambda m: ">" + _protect(m.group(1)) + "<", mathml)
     if display:
         return '<span class="math-display">' + mathml + "</span>"
     return mathml
+
+
+_TAG = re.compile(r"<(/?)(mtable|mtr|mtd)\b([^>]*)>")
+_LINES = re.compile(r'(columnlines|rowlines)="([^"]*)"')
+
+
+def _table_lines_as_borders(mathml: str) -> str:
+    """`columnlines`/`rowlines` (the `|` and `\\hline` of an array) as cell borders.
+
+    MathML Core, which browsers implement, dropped these attributes; a border on the cells
+    draws the same lines.
+    """
+    out: list[str] = []
+    stack: list[dict] = []
+    last = 0
+    for m in _TAG.finditer(mathml):
+        out.append(mathml[last : m.start()])
+        last = m.end()
+        closing, tag, attrs = m.group(1), m.group(2), m.group(3)
+        if tag == "mtable":
+            if closing:
+                stack.pop() if stack else None
+            else:
+                lines = dict(_LINES.findall(attrs))
+                stack.append({"cols": lines.get("columnlines", "").split(),
+                              "rows": lines.get("rowlines", "").split(), "row": -1, "col": 0})
+            out.append(m.group(0))
+            continue
+        if not stack or closing:
+            out.append(m.group(0))
+            continue
+        table = stack[-1]
+        if tag == "mtr":
+            table["row"] += 1
+            table["col"] = 0
+            out.append(m.group(0))
+            continue
+        style = []
+        col, row = table["col"], table["row"]
+        if col < len(table["cols"]) and table["cols"][col] in ("solid", "dashed"):
+            style.append("border-right:1px %s currentcolor" % table["cols"][col])
+        if 0 <= row < len(table["rows"]) and table["rows"][row] in ("solid", "dashed"):
+            style.append("border-bottom:1px %s currentcolor" % table["rows"][row])
+        table["col"] += 1
+        if style:
+            out.append("<mtd%s style=\"%s\">" % (attrs, ";".join(style)))
+        else:
+            out.append(m.group(0))
+    out.append(mathml[last:])
+    return "".join(out)
 
 
 _FENCE = re.compile(r"^\s*(```|~~~)")
