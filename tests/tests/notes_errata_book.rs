@@ -1,5 +1,5 @@
 //! Errata of the course notes (Day 3) found while writing the book, each with the numbers
-//! that settle it (the book's "Errata" chapter, entries 22–24). Run with `--nocapture` to
+//! that settle it (the book's "Errata" chapter, entries 22–24 and 26). Run with `--nocapture` to
 //! see the figures the book quotes.
 
 use estimation_core::filter::{Filter, Gate, Joseph, Kalman};
@@ -135,3 +135,43 @@ fn ekf_takes_h_at_the_prediction_not_at_the_previous_estimate() {
     assert!(var_prev > 1.15 * var_pred, "{var_prev} vs {var_pred}");
 }
 // ANCHOR_END: ekf_point
+
+// ANCHOR: specific_force
+/// Erratum 26 (Segment 2, "Solution in Inertial Space" and "Inertial Reference Frame
+/// Integrations"): "inertial instruments sense acceleration", "integrate accelerometer
+/// outputs once to get inertial velocity". Accelerometers sense the **specific force**
+/// `a_sf = r̈ − g_grav`, not `r̈`: eq. (4) itself adds the gravitation, and (5), (6) also drop
+/// the initial velocity and position. At rest on the equator the simulator's ideal IMU (built
+/// by inverse mechanization, independent of this claim) integrates to ≈ 97.8 m/s in 10 s,
+/// while the inertial velocity changes by only `Ω² R · 10 s` ≈ 0.34 m/s (the centripetal
+/// acceleration of the earth's rotation).
+#[test]
+fn accelerometers_sense_specific_force_not_acceleration() {
+    use ins_models::simulator::{ImuSimulator, InitialState, Segment, Trajectory};
+    let initial = InitialState {
+        lat_deg: 0.0,
+        lon_deg: 0.0,
+        height_m: 0.0,
+        speed_m_s: 0.0,
+        heading_deg: 0.0,
+        flight_path_deg: 0.0,
+    };
+    let traj = Trajectory::new(initial, &[Segment::Static { duration_s: 10.0 }]).unwrap();
+    let mut sim = ImuSimulator::new(traj, 0.01, 1).unwrap();
+    let mut dv = nalgebra::Vector3::zeros();
+    for _ in 0..1000 {
+        let (imu, _) = sim.advance();
+        dv += imu.dv;
+    }
+    let omega = ins_models::earth::EARTH_RATE;
+    let inertial = omega * omega * 6_378_137.0 * 10.0;
+    println!(
+        "∫ accelerometer output over 10 s: {:.3} m/s; inertial velocity change {inertial:.3} m/s",
+        dv.norm()
+    );
+    assert!((dv.norm() - 97.8).abs() < 0.1, "{dv}");
+    assert!((inertial - 0.339).abs() < 0.001);
+    // the output points up (body z is down at rest, level): it is the reaction to gravity
+    assert!(dv[2] < -97.0);
+}
+// ANCHOR_END: specific_force
