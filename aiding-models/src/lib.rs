@@ -14,6 +14,7 @@
 //! | [`GnssVelocity`] | `gnss_velocity.rs` | antenna velocity ENU, lever arm with `ω × l` |
 //! | [`NonHolonomic`] | `nhc.rs` | lateral and vertical body velocity ≈ 0 (land vehicle) |
 //! | [`ZeroVelocity`] | `zupt.rs` | velocity ≈ 0 (vehicle at rest) |
+//! | [`Pseudorange`], [`PseudorangeRate`] | `pseudorange.rs` | one satellite's pseudorange / rate, with the receiver clock ([`ReceiverClock`], `clock.rs`) as appended states, on a simulated [`Constellation`] (`constellation.rs`, `pseudorange_simulator.rs`) |
 //!
 //! A new aid is one file: a struct holding its linearization context, one
 //! `impl Measurement<N, M>` (the predicted measurement) and one `impl Aid<M>` (its name, its
@@ -25,6 +26,15 @@ mod gnss_velocity;
 mod index;
 mod nhc;
 mod zupt;
+
+// tightly coupled GNSS: constellation, receiver clock, pseudorange and rate
+pub mod clock;
+pub mod constellation;
+mod pseudorange;
+pub mod pseudorange_simulator;
+pub use clock::{CLOCK_BLOCK, ReceiverClock, SPEED_OF_LIGHT};
+pub use constellation::{Constellation, ConstellationDesign, Transmission, Visibility};
+pub use pseudorange::{Pseudorange, PseudorangeRate, Receiver, sagnac_range, sagnac_range_rate};
 
 pub use gnss_position::GnssPosition;
 pub use gnss_velocity::GnssVelocity;
@@ -40,6 +50,18 @@ use nalgebra::{Matrix3, SMatrix, SVector, Vector3};
 /// An error-state block an aid appends to the state layout: name and component names.
 pub type AppendedBlock = (&'static str, &'static [&'static str]);
 
+/// Continuous-time dynamics of the states an aid appends, in the order of
+/// [`Aid::appended_states`]: `ẋ_a = F x_a + w`, `E[w(t) w(τ)ᵀ] = Q_c δ(t − τ)` (the same
+/// form as the INS error model, so the engine puts `F` and `Q_c` on the diagonal of the
+/// augmented system and discretizes them with it).
+#[derive(Debug, Clone, PartialEq)]
+pub struct AppendedDynamics {
+    /// `F` of the appended block.
+    pub f: nalgebra::DMatrix<f64>,
+    /// `Q_c` of the appended block.
+    pub q_c: nalgebra::DMatrix<f64>,
+}
+
 /// What an aiding measurement adds to [`Measurement`]: its name, the measured value `z`, and
 /// the error states it brings (appended after the INS blocks).
 pub trait Aid<const M: usize> {
@@ -52,6 +74,12 @@ pub trait Aid<const M: usize> {
     /// Error-state blocks this aid appends to the layout (none by default).
     fn appended_states() -> &'static [AppendedBlock] {
         &[]
+    }
+
+    /// The dynamics of the appended blocks (`None`: no appended states, or random
+    /// constants the engine models itself).
+    fn appended_dynamics(&self) -> Option<AppendedDynamics> {
+        None
     }
 
     /// Appends this aid's blocks to `layout` (no-op for aids without states of their own).
