@@ -15,6 +15,8 @@
 //!   the error filter chosen by [`FilterChoice`] (conventional, Joseph, De Vries, UD); the
 //!   aids are the models of [`aiding_models`].
 //! - [`AnyEngine`]: the state model (15 or 21 states) chosen at run time.
+//! - [`TightEngine<N, A>`]: tightly coupled, the `N` INS states and the receiver clock
+//!   (`A = N + 2`), updated per satellite with pseudorange and pseudorange rate.
 //! - [`integrate`]: the streaming loop over IMU and GNSS readers, with outages by
 //!   configuration; memory does not grow with the data length.
 
@@ -37,3 +39,9 @@ pub use filter::{ErrorFilter, FilterChoice};
 pub use propagation::CovariancePropagator;
 pub use settings::{EngineSettings, InitialState, InitialUncertainty, NhcSettings, ZuptSettings};
 pub use solution::{AidOutcome, Solution};
+
+// tightly coupled integration: INS states + receiver clock, pseudorange and rate updates
+mod augmented;
+mod tight;
+pub use augmented::{AugmentedPropagator, augment};
+pub use tight::{TightEngine, TightSettings};
