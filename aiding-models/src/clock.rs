@@ -124,7 +124,11 @@ mod tests {
 
     #[test]
     fn closed_form_discrete_noise_equals_van_loan() {
-        for clock in [ReceiverClock::TCXO, ReceiverClock::OCXO, ReceiverClock::RUBIDIUM] {
+        for clock in [
+            ReceiverClock::TCXO,
+            ReceiverClock::OCXO,
+            ReceiverClock::RUBIDIUM,
+        ] {
             for dt in [0.01, 0.1, 1.0, 30.0] {
                 let (phi, qd) = clock.discrete(dt);
                 let (phi_vl, qd_vl) =

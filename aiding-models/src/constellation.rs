@@ -82,8 +82,7 @@ impl Orbit {
         for _ in 0..8 {
             big_e -= (big_e - e * big_e.sin() - m) / (S::one() - e * big_e.cos());
         }
-        let nu = (c((1.0 - self.eccentricity.powi(2)).sqrt()) * big_e.sin())
-            .atan2(big_e.cos() - e);
+        let nu = (c((1.0 - self.eccentricity.powi(2)).sqrt()) * big_e.sin()).atan2(big_e.cos() - e);
         let r = a * (S::one() - e * big_e.cos());
         let u = c(self.perigee) + nu;
         let node = c(self.node) - c(EARTH_RATE) * t;
@@ -241,7 +240,12 @@ impl Visibility {
     ) -> Vec<usize> {
         let mut all: Vec<(f64, usize)> = (0..constellation.orbits.len())
             .filter_map(|k| constellation.transmission(k, t_rx, receiver_ecef))
-            .map(|tx| (Constellation::elevation(receiver_ecef, &tx.position), tx.satellite))
+            .map(|tx| {
+                (
+                    Constellation::elevation(receiver_ecef, &tx.position),
+                    tx.satellite,
+                )
+            })
             .filter(|(el, _)| *el >= self.mask)
             .collect();
         all.sort_by(|a, b| b.0.total_cmp(&a.0));
@@ -258,7 +262,7 @@ mod tests {
     fn gps_orbits_have_the_radius_period_and_speed_of_gps() {
         let c = Constellation::walker(&ConstellationDesign::GPS);
         assert_eq!(c.orbits.len(), 24);
-        let sidereal_half_day = 86_164.0905 / 2.0;
+        let sidereal_half_day = 86_164.090_5 / 2.0;
         for orbit in &c.orbits {
             let (p0, v0) = orbit.state(0.0);
             let a = ConstellationDesign::GPS.semi_major_axis;
@@ -326,6 +330,9 @@ mod tests {
         let mut sorted = best;
         sorted.sort();
         assert_eq!(inside, sorted);
-        assert_eq!(window.tracked(&c, 600.0, &rx).len(), vis.tracked(&c, 600.0, &rx).len());
+        assert_eq!(
+            window.tracked(&c, 600.0, &rx).len(),
+            vis.tracked(&c, 600.0, &rx).len()
+        );
     }
 }

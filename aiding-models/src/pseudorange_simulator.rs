@@ -150,3 +150,75 @@ impl PseudorangeSimulator {
         Ok(out)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::constellation::ConstellationDesign;
+    use ins_models::earth::geodetic_to_ecef;
+
+    fn simulator(clock: ReceiverClock, seed: u64) -> PseudorangeSimulator {
+        PseudorangeSimulator::new(
+            Constellation::walker(&ConstellationDesign::GPS),
+            Visibility {
+                mask: 0.1,
+                windows: vec![],
+            },
+            clock,
+            Vector2::new(100.0, 2.0),
+            (0.0, 0.0),
+            seed,
+        )
+    }
+
+    #[test]
+    fn noise_free_measurements_are_exact_range_plus_clock_and_time_must_advance() {
+        let mut s = simulator(ReceiverClock::RUBIDIUM, 1);
+        let r = geodetic_to_ecef(0.7, 0.3, 100.0);
+        let obs = s.observe(10.0, &r, &Vector3::zeros()).unwrap();
+        assert!(obs.len() >= 5);
+        for o in &obs {
+            let exact = exact_range(&s.constellation, o.satellite, 10.0, &r).unwrap();
+            assert_eq!(o.pseudorange, exact + 100.0);
+        }
+        // one second later the rubidium clock has run on with its drift (the bias walk over
+        // 1 s has σ = c √(h₀/2) ≈ 3 cm, the drift walk σ ≈ 3e-6 m/s)
+        let later = s.observe(11.0, &r, &Vector3::zeros()).unwrap();
+        let sigma = ReceiverClock::RUBIDIUM.discrete(1.0).1[(0, 0)].sqrt();
+        assert!((s.clock()[0] - 102.0).abs() < 5.0 * sigma);
+        assert!((s.clock()[1] - 2.0).abs() < 1e-4);
+        assert!(!later.is_empty());
+        let before = s.clock();
+        let err = s.observe(11.0, &r, &Vector3::zeros());
+        assert!(matches!(err, Err(SimulationError::TimeBackwards { .. })));
+        assert_eq!(s.clock(), before);
+    }
+
+    /// The sampled clock walk has the covariance of the closed-form Q_d (seeded, 4000 runs:
+    /// the relative standard error of a variance estimate is √(2/4000) ≈ 2.2 %).
+    #[test]
+    fn the_simulated_clock_walk_has_the_model_covariance() {
+        let clock = ReceiverClock::TCXO;
+        let runs = 4000;
+        let dt = 30.0;
+        let mut sum = nalgebra::Matrix2::<f64>::zeros();
+        let mut s = simulator(clock, 42);
+        for _ in 0..runs {
+            s.clock = Vector2::zeros();
+            s.time = Some(0.0);
+            s.advance_clock(dt).unwrap();
+            sum += s.clock() * s.clock().transpose();
+        }
+        let sample = sum / runs as f64;
+        let q = clock.discrete(dt).1;
+        for (i, j) in [(0, 0), (1, 1), (0, 1)] {
+            let scale = (q[(i, i)] * q[(j, j)]).sqrt();
+            assert!(
+                (sample[(i, j)] - q[(i, j)]).abs() < 0.08 * scale,
+                "{i}{j}: {} vs {}",
+                sample[(i, j)],
+                q[(i, j)]
+            );
+        }
+    }
+}

@@ -8,7 +8,7 @@ use crate::linearize;
 use crate::pseudorange_simulator::{RATE_STEP, exact_range};
 use crate::testing::{Case, cases};
 use estimation_core::jacobian::{central_difference, measurement_jacobian};
-use ins_models::earth::{c_enu_to_ecef, ecef_to_geodetic, earth_rate_enu};
+use ins_models::earth::{c_enu_to_ecef, earth_rate_enu, ecef_to_geodetic};
 
 const N: usize = 17;
 
@@ -144,9 +144,18 @@ fn predicted_measurements_of_a_perturbed_state_equal_the_exact_geometry() {
             };
             let predicted = range.predict(&x)[0];
             assert!((predicted - exact).abs() < 2e-3, "{}", predicted - exact);
-            let ahead = exact_range(&constellation, k, 1000.0 + RATE_STEP, &(r_a + v_a * RATE_STEP));
-            let behind =
-                exact_range(&constellation, k, 1000.0 - RATE_STEP, &(r_a - v_a * RATE_STEP));
+            let ahead = exact_range(
+                &constellation,
+                k,
+                1000.0 + RATE_STEP,
+                &(r_a + v_a * RATE_STEP),
+            );
+            let behind = exact_range(
+                &constellation,
+                k,
+                1000.0 - RATE_STEP,
+                &(r_a - v_a * RATE_STEP),
+            );
             let exact_rate = (ahead.unwrap() - behind.unwrap()) / (2.0 * RATE_STEP) + drift;
             let rate = PseudorangeRate {
                 receiver: rx,
@@ -157,7 +166,11 @@ fn predicted_measurements_of_a_perturbed_state_equal_the_exact_geometry() {
             // neglected: the rate of the travel time, |u·v_s| τ̇ ≈ 800 · 3e-6 m/s, and the
             // second-order terms of the lever-arm velocity in ψ
             let predicted = rate.predict(&x)[0];
-            assert!((predicted - exact_rate).abs() < 5e-3, "{}", predicted - exact_rate);
+            assert!(
+                (predicted - exact_rate).abs() < 5e-3,
+                "{}",
+                predicted - exact_rate
+            );
         }
     }
 }

@@ -13,10 +13,13 @@ fn main() {
         .and_then(|s| s.parse().ok())
         .unwrap_or(10);
     println!(
-        "| grade | clock | sats | runs | tight max (mean / worst) [m] | loose max (mean / worst) [m] | clock bias worst z | clock drift worst z |"
+        "| grade | clock | sats | runs | tight max (mean / worst) [m] | loose max (mean / worst) [m] | clock bias worst z | clock drift worst z | epochs with clock inside 3σ (worst run) |"
     );
-    println!("|---|---|---|---|---|---|---|---|");
-    let grades = [("tactical", ImuGrade::Tactical), ("consumer", ImuGrade::Consumer)];
+    println!("|---|---|---|---|---|---|---|---|---|");
+    let grades = [
+        ("tactical", ImuGrade::Tactical),
+        ("consumer", ImuGrade::Consumer),
+    ];
     let clocks = [("TCXO", ReceiverClock::TCXO), ("OCXO", ReceiverClock::OCXO)];
     for (gname, grade) in grades {
         for (cname, clock) in clocks {
@@ -40,13 +43,18 @@ fn main() {
                     reports.iter().map(f).fold(0.0, f64::max)
                 };
                 println!(
-                    "| {gname} | {cname} | {sats} | {seeds} | {:.2} / {:.2} | {:.2} / {:.2} | {:.2} | {:.2} |",
+                    "| {gname} | {cname} | {sats} | {seeds} | {:.2} / {:.2} | {:.2} / {:.2} | {:.2} | {:.2} | {:.1} % |",
                     mean(&|r| r.tight_max),
                     worst(&|r| r.tight_max),
                     mean(&|r| r.loose_max),
                     worst(&|r| r.loose_max),
                     worst(&|r| r.clock_bias_worst_z),
                     worst(&|r| r.clock_drift_worst_z),
+                    100.0
+                        * reports
+                            .iter()
+                            .map(|r| r.clock_within_3_sigma)
+                            .fold(1.0, f64::min),
                 );
             }
         }

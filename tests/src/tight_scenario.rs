@@ -14,7 +14,9 @@ use aiding_models::{Constellation, ConstellationDesign, ReceiverClock, Visibilit
 use ins_models::earth::c_enu_to_ecef;
 use ins_models::error_model::{ErrorModel, StochasticModel, WhiteNoise};
 use ins_models::imu_errors::{ImuErrorInjector, ImuErrorModel, ImuGrade};
-use ins_models::simulator::{ImuSimulator, InitialState as Start, Segment, Trajectory, TruthSample};
+use ins_models::simulator::{
+    ImuSimulator, InitialState as Start, Segment, Trajectory, TruthSample,
+};
 use nalgebra::{Vector2, Vector3};
 use nav_cli::engine::{
     Engine, EngineSettings, InitialState, InitialUncertainty, PositionFix, TightEngine,
@@ -236,13 +238,19 @@ pub fn run(s: &TightScenario) -> WindowReport {
         k += 1;
         let t = truth.t;
         let imu = injector.corrupt(&ideal);
-        tight.propagate(t, &imu.dtheta, &imu.dv).expect("tight propagate");
-        loose.propagate(t, &imu.dtheta, &imu.dv).expect("loose propagate");
+        tight
+            .propagate(t, &imu.dtheta, &imu.dv)
+            .expect("tight propagate");
+        loose
+            .propagate(t, &imu.dtheta, &imu.dv)
+            .expect("loose propagate");
         let in_window = t >= s.window_start - 1e-9;
-        if k % epoch_every == 0 {
+        if k.is_multiple_of(epoch_every) {
             let (r_a, v_a) = antenna(&truth);
             let obs = gnss.observe(t, &r_a, &v_a).expect("epoch");
-            let outcomes = tight.update_satellites(&constellation, &obs).expect("tight update");
+            let outcomes = tight
+                .update_satellites(&constellation, &obs)
+                .expect("tight update");
             report.rejected += outcomes.iter().filter(|o| !o.accepted).count();
             if in_window {
                 report.satellites.1 = report.satellites.1.max(obs.len());

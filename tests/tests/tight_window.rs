@@ -24,8 +24,18 @@ fn three_satellites_for_sixty_seconds_bound_the_tight_error_while_the_loose_filt
     // tight: bounded at the level of the pseudorange noise; loose: free-inertial drift
     assert!(r.tight_max < 6.0, "tight {}", r.tight_max);
     assert!(r.loose_max > 10.0, "loose {}", r.loose_max);
-    assert!(r.loose_max > 4.0 * r.tight_max, "loose {} tight {}", r.loose_max, r.tight_max);
-    assert!(r.loose_end > 4.0 * r.tight_end, "loose {} tight {}", r.loose_end, r.tight_end);
+    assert!(
+        r.loose_max > 4.0 * r.tight_max,
+        "loose {} tight {}",
+        r.loose_max,
+        r.tight_max
+    );
+    assert!(
+        r.loose_end > 4.0 * r.tight_end,
+        "loose {} tight {}",
+        r.loose_end,
+        r.tight_end
+    );
 }
 
 #[test]
@@ -37,7 +47,12 @@ fn two_satellites_still_hold_the_tight_error_below_the_free_inertial_drift() {
     println!("{r:#?}");
     check_start(&r, 2);
     assert!(r.tight_max < 12.0, "tight {}", r.tight_max);
-    assert!(r.loose_max > 2.5 * r.tight_max, "loose {} tight {}", r.loose_max, r.tight_max);
+    assert!(
+        r.loose_max > 2.5 * r.tight_max,
+        "loose {} tight {}",
+        r.loose_max,
+        r.tight_max
+    );
 }
 
 #[test]

@@ -73,8 +73,18 @@ impl<const N: usize, const A: usize> AugmentedPropagator<N, A> {
         if self.pending.is_empty() || dt <= 0.0 {
             return Ok(());
         }
-        let omega = self.pending.iter().map(|s| s.dtheta).sum::<nalgebra::Vector3<f64>>() / dt;
-        let force = self.pending.iter().map(|s| s.dv).sum::<nalgebra::Vector3<f64>>() / dt;
+        let omega = self
+            .pending
+            .iter()
+            .map(|s| s.dtheta)
+            .sum::<nalgebra::Vector3<f64>>()
+            / dt;
+        let force = self
+            .pending
+            .iter()
+            .map(|s| s.dv)
+            .sum::<nalgebra::Vector3<f64>>()
+            / dt;
         let (lat, _, _) = nav.lat_lon_wander();
         let point = NavPoint::wgs84(lat, nav.h, nav.v_l, nav.c_b_l, force, omega);
         let f = self.model.dynamics_matrix_written_out(&point);
@@ -107,8 +117,10 @@ mod tests {
         let mut q = SMatrix::<f64, 5, 5>::zeros();
         f.fixed_view_mut::<3, 3>(0, 0).copy_from(&f_ins);
         q.fixed_view_mut::<3, 3>(0, 0).copy_from(&q_ins);
-        f.fixed_view_mut::<2, 2>(3, 3).copy_from(&clock.dynamics_matrix());
-        q.fixed_view_mut::<2, 2>(3, 3).copy_from(&clock.noise_density());
+        f.fixed_view_mut::<2, 2>(3, 3)
+            .copy_from(&clock.dynamics_matrix());
+        q.fixed_view_mut::<2, 2>(3, 3)
+            .copy_from(&clock.noise_density());
         let (phi_vl, qd_vl) = discretize_van_loan(&f, &q, dt).unwrap();
         assert!((phi - phi_vl).abs().max() < 1e-12);
         let scale = qd.abs().max();

@@ -314,3 +314,64 @@ impl<const N: usize, const A: usize> TightEngine<N, A> {
         )
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use ins_models::error_model::{StochasticModel, WhiteNoise};
+
+    fn model() -> ErrorModel<15> {
+        let rc = StochasticModel::RandomConstant;
+        ErrorModel::with_biases(WhiteNoise::default(), rc, rc).unwrap()
+    }
+
+    fn start() -> (InitialState, InitialUncertainty, TightSettings) {
+        let init = InitialState {
+            geodetic: Vector3::new(0.8, 0.1, 200.0),
+            velocity_ned: Vector3::zeros(),
+            attitude: Vector3::zeros(),
+            correction: ImuCorrection::default(),
+        };
+        let sigma = InitialUncertainty {
+            position_ned: Vector3::repeat(1.0),
+            velocity_ned: Vector3::repeat(0.1),
+            attitude: Vector3::repeat(1e-3),
+            gyro_bias: Vector3::repeat(1e-5),
+            accel_bias: Vector3::repeat(1e-3),
+            gyro_scale_factor: Vector3::zeros(),
+            accel_scale_factor: Vector3::zeros(),
+        };
+        let settings = TightSettings {
+            engine: EngineSettings::default(),
+            clock: ReceiverClock::TCXO,
+            initial_clock: Vector2::new(10.0, 0.5),
+            initial_clock_sigma: Vector2::new(100.0, 1.0),
+            sigma_pseudorange: 2.0,
+            sigma_pseudorange_rate: 0.05,
+        };
+        (init, sigma, settings)
+    }
+
+    #[test]
+    fn bad_sizes_and_bad_inputs_are_errors_that_leave_the_state_unchanged() {
+        let (init, sigma, settings) = start();
+        let wrong = TightEngine::<15, 18>::new(model(), 0.0, &init, &sigma, settings.clone());
+        assert!(matches!(wrong, Err(EngineError::Setting { .. })));
+        let mut bad = settings.clone();
+        bad.initial_clock_sigma[1] = f64::NAN;
+        let nan = TightEngine::<15, 17>::new(model(), 0.0, &init, &sigma, bad);
+        assert!(matches!(nan, Err(EngineError::Filter { stage: "start", .. })));
+        let mut e = TightEngine::<15, 17>::new(model(), 0.0, &init, &sigma, settings).unwrap();
+        let (clock0, sd0) = e.clock();
+        assert_eq!(clock0, Vector2::new(10.0, 0.5));
+        assert_eq!(sd0, Vector2::new(100.0, 1.0));
+        let dv = Vector3::new(0.0, 0.0, -9.8 * 0.01);
+        e.propagate(0.01, &Vector3::zeros(), &dv).unwrap();
+        // the clock estimate runs with its drift, b̂ ← b̂ + d̂ Δt
+        assert!((e.clock().0[0] - 10.005).abs() < 1e-12);
+        let before = (e.time(), *e.navigation(), e.clock());
+        let back = e.propagate(0.005, &Vector3::zeros(), &dv);
+        assert!(matches!(back, Err(EngineError::TimeBackwards { .. })));
+        assert_eq!((e.time(), *e.navigation(), e.clock()), before);
+    }
+}
