@@ -91,6 +91,12 @@ fn jacobians_match_central_differences_and_the_first_order_closed_form() {
             let u_l = (c_l_e.transpose() * u).transpose();
             let pos = lin_range.h.fixed_view::<1, 3>(0, 0);
             assert!((pos - u_l).abs().max() < 1e-5, "{pos} vs {u_l}");
+            // ∂ρ/∂ψ = uᵀ C_L^E [(Ĉ_B^L l)×] (exp([ψ×]) a ≈ a − [a×] ψ, ∂ρ/∂r_a = −uᵀ)
+            let att = lin_range.h.fixed_view::<1, 3>(0, 6);
+            let expected = (c_l_e.transpose() * u).transpose()
+                * ins_models::attitude::skew(&(c.c_b_l * c.lever_arm_b));
+            // (the Sagnac term adds ≈ ω_ie |r_s| |l| / c ≈ 1.3e-5 for a 2 m lever arm)
+            assert!((att - expected).abs().max() < 3e-5, "{att} vs {expected}");
             let vel = lin_rate.h.fixed_view::<1, 3>(0, 3);
             assert!((vel - u_l).abs().max() < 1e-5, "{vel} vs {u_l}");
             assert_eq!((lin_range.h[15], lin_range.h[16]), (1.0, 0.0));

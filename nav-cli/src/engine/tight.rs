@@ -360,7 +360,10 @@ mod tests {
         let mut bad = settings.clone();
         bad.initial_clock_sigma[1] = f64::NAN;
         let nan = TightEngine::<15, 17>::new(model(), 0.0, &init, &sigma, bad);
-        assert!(matches!(nan, Err(EngineError::Filter { stage: "start", .. })));
+        assert!(matches!(
+            nan,
+            Err(EngineError::Filter { stage: "start", .. })
+        ));
         let mut e = TightEngine::<15, 17>::new(model(), 0.0, &init, &sigma, settings).unwrap();
         let (clock0, sd0) = e.clock();
         assert_eq!(clock0, Vector2::new(10.0, 0.5));
