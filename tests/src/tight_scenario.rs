@@ -103,9 +103,6 @@ pub struct WindowReport {
     pub rejected: usize,
 }
 
-/// The tightly coupled engine sizes used here.
-pub type Tight15 = TightEngine<15, 17>;
-
 fn trajectory() -> Trajectory {
     let start = Start {
         lat_deg: 45.0,
@@ -160,8 +157,34 @@ fn horizontal(e: Vector3<f64>) -> f64 {
     e[0].hypot(e[1])
 }
 
-/// Runs both filters on the same data.
+/// Runs both filters on the same data, with the 15-state INS error model.
 pub fn run(s: &TightScenario) -> WindowReport {
+    run_with::<15, 17>(s, fifteen_state_model(&s.grade.model()))
+}
+
+/// The same with the 21-state model (scale factors as random constants of the preset's σ).
+pub fn run_21(s: &TightScenario) -> WindowReport {
+    let imu = s.grade.model();
+    let base = fifteen_state_model(&imu);
+    let scale = StochasticModel::RandomConstant;
+    let a = base.augmentation();
+    let model = ErrorModel::<21>::new(
+        ins_models::error_model::Augmentation {
+            gyro_scale_factor: Some(scale),
+            accel_scale_factor: Some(scale),
+            ..*a
+        },
+        *base.noise(),
+    )
+    .expect("valid model");
+    run_with::<21, 23>(s, model)
+}
+
+/// Runs both filters on the same data with an `N`-state INS model (`A = N + 2`).
+pub fn run_with<const N: usize, const A: usize>(
+    s: &TightScenario,
+    model: ErrorModel<N>,
+) -> WindowReport {
     let imu_model = s.grade.model();
     let traj = trajectory();
     let mut sim = ImuSimulator::new(traj, 1.0 / s.imu_rate_hz, 2).expect("valid simulator");
@@ -207,14 +230,13 @@ pub fn run(s: &TightScenario) -> WindowReport {
         attitude: Vector3::new(1e-3, 1e-3, 5e-3),
         gyro_bias: grade_sigma(&imu_model.gyro),
         accel_bias: grade_sigma(&imu_model.accel),
-        gyro_scale_factor: Vector3::zeros(),
-        accel_scale_factor: Vector3::zeros(),
+        gyro_scale_factor: Vector3::repeat(imu_model.gyro.scale_factor_sigma),
+        accel_scale_factor: Vector3::repeat(imu_model.accel.scale_factor_sigma),
     };
     let engine = EngineSettings {
         covariance_interval: s.covariance_interval,
         ..EngineSettings::default()
     };
-    let model = fifteen_state_model(&imu_model);
     let mut loose = Engine::new(model.clone(), 0.0, &init, &sigma, engine.clone()).expect("start");
     let settings = TightSettings {
         engine,
@@ -224,7 +246,7 @@ pub fn run(s: &TightScenario) -> WindowReport {
         sigma_pseudorange: s.sigma.0,
         sigma_pseudorange_rate: s.sigma.1,
     };
-    let mut tight = Tight15::new(model, 0.0, &init, &sigma, settings).expect("start");
+    let mut tight = TightEngine::<N, A>::new(model, 0.0, &init, &sigma, settings).expect("start");
     let mut report = WindowReport {
         satellites: (usize::MAX, 0),
         ..WindowReport::default()

@@ -5,7 +5,7 @@
 //! position fix, coasts free-inertially; the receiver clock states track the simulated
 //! truth within 3σ.
 
-use scenario_tests::tight_scenario::{TightScenario, WindowReport, run};
+use scenario_tests::tight_scenario::{TightScenario, WindowReport, run, run_21};
 
 fn check_start(r: &WindowReport, satellites: usize) {
     // full tracking before the window, the chosen few in it
@@ -71,4 +71,19 @@ fn clock_bias_and_drift_converge_to_the_simulated_truth_within_three_sigma() {
     assert!(sb < 30.0 && sd < 1.0, "σ {sb} m, {sd} m/s");
     // and inside 3σ at (nearly) every epoch after the first 10 s
     assert!(r.clock_within_3_sigma > 0.95, "{}", r.clock_within_3_sigma);
+}
+
+#[test]
+fn the_twenty_one_state_tight_filter_holds_three_satellites_too() {
+    let r = run_21(&TightScenario::default());
+    println!("{r:#?}");
+    check_start(&r, 3);
+    assert!(
+        r.loose_max > 3.0 * r.tight_max,
+        "loose {} tight {}",
+        r.loose_max,
+        r.tight_max
+    );
+    let (eb, sb) = r.clock_bias_before;
+    assert!(eb.abs() < 3.0 * sb, "bias error {eb} vs σ {sb}");
 }
