@@ -10,11 +10,10 @@
 //!
 //! The measurement `z` is the GNSS velocity in ENU.
 
+use super::kinematics::body_rate_over_earth;
 use super::{Aid, ErrorStateIndex, block3, diagonal_variance, true_attitude};
 use estimation_core::Scalar;
 use estimation_core::model::Measurement;
-use ins_models::earth::earth_rate_enu;
-use ins_models::error_model::instrument_error;
 use nalgebra::{Matrix3, SMatrix, SVector, Vector3};
 
 /// A GNSS velocity and the INS state it is compared with.
@@ -44,12 +43,7 @@ impl<const N: usize> Measurement<N, 3> for GnssVelocity {
         let i = &self.index;
         let dv = block3(x, i.velocity);
         let c_b_l = true_attitude(&self.c_b_l, &block3(x, i.attitude));
-        let bias = i.gyro_bias.map(|k| block3(x, k));
-        let scale = i.gyro_scale_factor.map(|k| block3(x, k));
-        let omega_hat = c(&self.omega_ib_b);
-        let d_omega = instrument_error(&omega_hat, bias.as_ref(), scale.as_ref(), None);
-        let w_ie_l = c(&earth_rate_enu(self.ins_latitude));
-        let w_eb_b = omega_hat - d_omega - c_b_l.transpose() * w_ie_l;
+        let w_eb_b = body_rate_over_earth(x, i, &self.omega_ib_b, self.ins_latitude, &c_b_l);
         (c(&self.ins_velocity_enu) - dv) + c_b_l * w_eb_b.cross(&c(&self.lever_arm_b))
     }
 
@@ -73,6 +67,7 @@ mod tests {
     use crate::{linearize, true_attitude};
     use estimation_core::jacobian::{central_difference, measurement_jacobian};
     use ins_models::attitude::skew;
+    use ins_models::earth::earth_rate_enu;
 
     fn aid(c: &Case) -> GnssVelocity {
         GnssVelocity {

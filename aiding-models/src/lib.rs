@@ -14,6 +14,9 @@
 //! | [`GnssVelocity`] | `gnss_velocity.rs` | antenna velocity ENU, lever arm with `ω × l` |
 //! | [`NonHolonomic`] | `nhc.rs` | lateral and vertical body velocity ≈ 0 (land vehicle) |
 //! | [`ZeroVelocity`] | `zupt.rs` | velocity ≈ 0 (vehicle at rest) |
+//! | [`DopplerVelocity`] | `doppler.rs` | sensor-frame velocity (radar, DVL), bias, scale factor, boresight |
+//! | [`Barometer`] | `barometer.rs` | barometric height with a Gauss–Markov bias |
+//! | [`Heading`] | `heading.rs` | heading (magnetometer), wrapped residual, optional bias |
 //!
 //! A new aid is one file: a struct holding its linearization context, one
 //! `impl Measurement<N, M>` (the predicted measurement) and one `impl Aid<M>` (its name, its
@@ -25,6 +28,18 @@ mod gnss_velocity;
 mod index;
 mod nhc;
 mod zupt;
+
+// aids with appended error states (session 3, issue 7): one block so merges stay trivial
+mod barometer;
+mod doppler;
+mod dynamics;
+mod heading;
+mod kinematics;
+pub mod simulate;
+pub use barometer::Barometer;
+pub use doppler::{DopplerErrors, DopplerVelocity};
+pub use dynamics::AppendedDynamics;
+pub use heading::{Heading, wrap_angle};
 
 pub use gnss_position::GnssPosition;
 pub use gnss_velocity::GnssVelocity;
@@ -52,6 +67,19 @@ pub trait Aid<const M: usize> {
     /// Error-state blocks this aid appends to the layout (none by default).
     fn appended_states() -> &'static [AppendedBlock] {
         &[]
+    }
+
+    /// Continuous dynamics `ẋ_a = F_a x_a + w_a`, `E[w_a w_aᵀ] = Q_c,a δ(t)` of the appended
+    /// states, in the order of [`appended_states`](Self::appended_states) (empty by
+    /// default). The filter places `F_a`, `Q_c,a` on the diagonal of the full `F`, `Q_c`
+    /// beside the INS blocks: the aid's states are driven by nothing else.
+    fn appended_dynamics(&self) -> AppendedDynamics {
+        AppendedDynamics::default()
+    }
+
+    /// Number of appended states (the sum of the blocks' components).
+    fn appended_dimension() -> usize {
+        Self::appended_states().iter().map(|(_, c)| c.len()).sum()
     }
 
     /// Appends this aid's blocks to `layout` (no-op for aids without states of their own).
