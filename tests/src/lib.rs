@@ -1,1 +1,5 @@
-//! Workspace-level scenario tests live in `tests/`; this library is intentionally empty.
+//! Workspace-level scenario tests live in `tests/`; this library holds what they share: the
+//! error-state filter [`harness`] of the aids.
+#![warn(missing_docs)]
+
+pub mod harness;

@@ -1,0 +1,278 @@
+//! Each new aid on the simulated flight of the harness, with GNSS position and velocity
+//! aiding beside it: its error states converge to the values the sensor simulator injected,
+//! within the filter's reported 3σ, and the observable ones well below their prior.
+
+use aiding_models::simulate::{
+    BarometerSensor, DopplerSensor, GnssPositionSensor, GnssVelocitySensor, HeadingSensor,
+};
+use aiding_models::{Aid, Barometer, DopplerErrors, DopplerVelocity, ErrorStateIndex, Heading};
+use ins_models::error_model::StochasticModel;
+use nalgebra::{Matrix3, SVector, Vector3};
+use scenario_tests::harness::{Plan, Run, flight, gnss_updates, ins_model, ins_sigma};
+
+const DT: f64 = 1.0;
+
+fn receivers(seed: u64) -> (GnssPositionSensor, GnssVelocitySensor) {
+    let lever = Vector3::new(0.5, 0.2, -1.0);
+    (
+        GnssPositionSensor::new(lever, Vector3::new(0.5, 0.5, 1.0), seed),
+        GnssVelocitySensor::new(lever, Vector3::new(0.05, 0.05, 0.1), seed + 1),
+    )
+}
+
+/// Asserts every appended state within 3σ of its true value; returns σ / prior per state.
+fn check<const NI: usize, const N: usize>(
+    run: &Run<'_, NI, N>,
+    prior: &[f64],
+    what: &str,
+) -> Vec<f64> {
+    let e = run.error();
+    (NI..N)
+        .map(|i| {
+            let s = run.sigma(i);
+            assert!(
+                e[i].abs() < 3.0 * s,
+                "{what} state {i}: error {:.3e} vs 3σ {:.3e}",
+                e[i],
+                3.0 * s
+            );
+            s / prior[i - NI]
+        })
+        .collect()
+}
+
+#[test]
+fn doppler_bias_scale_factor_and_boresight_converge() {
+    let errors = DopplerErrors {
+        bias: StochasticModel::RandomConstant,
+        scale_factor: StochasticModel::RandomConstant,
+        boresight: StochasticModel::RandomConstant,
+    };
+    let lever = Vector3::new(1.0, 0.0, 0.5);
+    let injected = [0.05, -0.03, 0.04, 0.01, 0.01, -0.008, 0.012];
+    let prior = [0.1, 0.1, 0.1, 0.02, 0.02, 0.02, 0.02];
+    let mut sensor = DopplerSensor::<1>::new(
+        lever,
+        Matrix3::identity(),
+        Vector3::repeat(0.02),
+        &errors,
+        &injected,
+        3,
+    );
+    let template = DopplerVelocity::<1> {
+        ins_latitude: 0.0,
+        ins_velocity_enu: Vector3::zeros(),
+        c_b_l: Matrix3::identity(),
+        omega_ib_b: Vector3::zeros(),
+        lever_arm_b: lever,
+        c_b_s: Matrix3::identity(),
+        velocity_s: Vector3::zeros(),
+        sigma_s: sensor.sigma_s,
+        index: ErrorStateIndex::NINE,
+        states: 15,
+        errors,
+    };
+    let plan = Plan::<15, 22>::new(
+        &ins_model(),
+        &[template.appended_dynamics()],
+        flight(DT),
+        DT,
+    );
+    let template = DopplerVelocity {
+        index: plan.index,
+        ..template
+    };
+    let sd = SVector::<f64, 22>::from_fn(|i, _| if i < 15 { ins_sigma(i) } else { prior[i - 15] });
+    let mut run = plan.start(&sd, 11);
+    let (mut gp, mut gv) = receivers(20);
+    loop {
+        run.set_true_states(15, &sensor.true_states());
+        gnss_updates(&mut run, &mut gp, &mut gv);
+        let c = run.computed();
+        let aid = DopplerVelocity {
+            ins_latitude: c.geodetic[0],
+            ins_velocity_enu: c.velocity_enu,
+            c_b_l: c.c_b_l,
+            omega_ib_b: c.omega_ib_b,
+            velocity_s: sensor.measure(run.truth()),
+            ..template
+        };
+        run.update(&aid);
+        if !run.has_next() {
+            break;
+        }
+        run.propagate();
+        sensor.advance(DT);
+    }
+    let ratio = check(&run, &prior, "doppler");
+    // bias, the scale factor and the boresight about the lateral and vertical axes are
+    // observable; the boresight about the velocity (body x) axis is seen only through the
+    // lever-arm velocity in turns and climbs: its σ stays near the prior (measured 0.74)
+    for i in [0, 1, 2, 3, 5, 6] {
+        assert!(ratio[i] < 0.2, "doppler state {i}: σ/prior {ratio:?}");
+    }
+    assert!(
+        ratio[4] > 0.9,
+        "boresight about the velocity axis unobservable: {ratio:?}"
+    );
+}
+
+/// Runs the flight with GNSS and one single-state aid built by `aid` (its measurement from
+/// `measure`); returns the run's appended-state σ / prior after the 3σ check.
+fn single_state_aid<A, S>(
+    dynamics: aiding_models::AppendedDynamics,
+    prior: f64,
+    seed: u64,
+    gnss: bool,
+    mut sensor: S,
+    mut aid: impl FnMut(
+        &scenario_tests::harness::Computed,
+        &mut S,
+        &ins_models::simulator::TruthSample,
+        ErrorStateIndex,
+    ) -> A,
+    states: impl Fn(&S) -> nalgebra::DVector<f64>,
+    advance: impl Fn(&mut S),
+) -> (f64, f64, f64)
+where
+    A: estimation_core::model::Measurement<16, 1> + Aid<1>,
+{
+    let plan = Plan::<15, 16>::new(&ins_model(), &[dynamics], flight(DT), DT);
+    let sd = SVector::<f64, 16>::from_fn(|i, _| if i < 15 { ins_sigma(i) } else { prior });
+    let mut run = plan.start(&sd, seed);
+    let (mut gp, mut gv) = receivers(seed + 100);
+    loop {
+        run.set_true_states(15, &states(&sensor));
+        if gnss {
+            gnss_updates(&mut run, &mut gp, &mut gv);
+        }
+        let c = run.computed();
+        let t = *run.truth();
+        let a = aid(&c, &mut sensor, &t, plan.index);
+        run.update(&a);
+        if !run.has_next() {
+            break;
+        }
+        run.propagate();
+        advance(&mut sensor);
+    }
+    let ratio = check(&run, &[prior], "single-state aid");
+    let e = run.error();
+    assert!(
+        e[2].abs() < 3.0 * run.sigma(2),
+        "height error {} vs 3σ {}",
+        e[2],
+        3.0 * run.sigma(2)
+    );
+    (ratio[0], run.sigma(2), run.sigma(5))
+}
+
+fn baro_sensor(bias: StochasticModel) -> BarometerSensor {
+    BarometerSensor::new(Vector3::new(-1.0, 0.0, 0.2), 0.3, bias, 4.0, 7)
+}
+
+fn baro_aid(
+    bias: StochasticModel,
+) -> impl FnMut(
+    &scenario_tests::harness::Computed,
+    &mut BarometerSensor,
+    &ins_models::simulator::TruthSample,
+    ErrorStateIndex,
+) -> Barometer {
+    move |c, s, t, index| Barometer {
+        ins_height: c.geodetic[2],
+        c_b_l: c.c_b_l,
+        lever_arm_b: s.lever_arm_b,
+        height: s.measure(t),
+        sigma: s.sigma,
+        index,
+        state: 15,
+        bias,
+    }
+}
+
+#[test]
+fn barometer_bias_converges_with_gnss() {
+    let bias = StochasticModel::GaussMarkov {
+        sigma: 5.0,
+        correlation_time: 600.0,
+    };
+    let (ratio, _, _) = single_state_aid(
+        aiding_models::AppendedDynamics::diagonal(&[bias]),
+        5.0,
+        31,
+        true,
+        baro_sensor(bias),
+        baro_aid(bias),
+        BarometerSensor::true_states,
+        |s| s.advance(DT),
+    );
+    assert!(ratio < 0.2, "baro bias σ/prior {ratio}");
+}
+
+/// Without GNSS the barometer alone holds the vertical channel: height and vertical
+/// velocity σ stay bounded by the bias prior, where the free INS's grow with time.
+#[test]
+fn barometer_alone_damps_the_vertical_channel() {
+    let bias = StochasticModel::GaussMarkov {
+        sigma: 5.0,
+        correlation_time: 600.0,
+    };
+    let (_, sigma_h, sigma_vu) = single_state_aid(
+        aiding_models::AppendedDynamics::diagonal(&[bias]),
+        5.0,
+        32,
+        false,
+        baro_sensor(bias),
+        baro_aid(bias),
+        BarometerSensor::true_states,
+        |s| s.advance(DT),
+    );
+    // free inertial over the same flight, from the same P0 (covariance only)
+    let plan = Plan::<15, 16>::new(
+        &ins_model(),
+        &[aiding_models::AppendedDynamics::diagonal(&[bias])],
+        flight(DT),
+        DT,
+    );
+    let sd = SVector::<f64, 16>::from_fn(|i, _| if i < 15 { ins_sigma(i) } else { 5.0 });
+    let mut free = plan.start(&sd, 1);
+    while free.has_next() {
+        free.propagate();
+    }
+    assert!(sigma_h < 5.5, "baro-aided height σ {sigma_h}");
+    assert!(sigma_vu < 0.08, "baro-aided vertical velocity σ {sigma_vu}");
+    assert!(
+        free.sigma(2) > 4.0 * sigma_h,
+        "free height σ {} vs {sigma_h}",
+        free.sigma(2)
+    );
+    assert!(
+        free.sigma(5) > 4.0 * sigma_vu,
+        "free vertical velocity σ {} vs {sigma_vu}",
+        free.sigma(5)
+    );
+}
+
+#[test]
+fn heading_bias_converges_with_gnss() {
+    let bias = StochasticModel::RandomConstant;
+    let (ratio, _, _) = single_state_aid(
+        aiding_models::AppendedDynamics::diagonal(&[bias]),
+        0.05,
+        41,
+        true,
+        HeadingSensor::new(0.005, bias, 0.02, 9),
+        move |c, s: &mut HeadingSensor, t, index| Heading::<true> {
+            c_b_l: c.c_b_l,
+            heading: s.measure(t),
+            sigma: s.sigma,
+            index,
+            state: 15,
+            bias,
+        },
+        HeadingSensor::true_states,
+        |s| s.advance(DT),
+    );
+    assert!(ratio < 0.2, "heading bias σ/prior {ratio}");
+}
