@@ -240,12 +240,14 @@ impl<const NI: usize, const N: usize> Run<'_, NI, N> {
     }
 }
 
-/// The two-sided 95 % band of the average of `runs` independent χ²(`dof`) values:
-/// `χ²_{R·dof}(0.025)/R`, `χ²_{R·dof}(0.975)/R` (Bar-Shalom et al. 2001, §5.4.2).
-pub fn chi_square_band(dof: usize, runs: usize) -> (f64, f64) {
+/// The two-sided `probability` band of the average of `runs` independent χ²(`dof`)
+/// values: `χ²_{R·dof}((1−p)/2)/R`, `χ²_{R·dof}((1+p)/2)/R` (Bar-Shalom et al. 2001,
+/// §5.4.2).
+pub fn chi_square_band(dof: usize, runs: usize, probability: f64) -> (f64, f64) {
     let n = dof * runs;
-    let lo = chi_square_quantile(0.025, n).expect("quantile") / runs as f64;
-    let hi = chi_square_quantile(0.975, n).expect("quantile") / runs as f64;
+    let tail = 0.5 * (1.0 - probability);
+    let lo = chi_square_quantile(tail, n).expect("quantile") / runs as f64;
+    let hi = chi_square_quantile(1.0 - tail, n).expect("quantile") / runs as f64;
     (lo, hi)
 }
 

@@ -6,6 +6,8 @@
 //! rotations of the true state), not the aid's error-state function: the tests compare the
 //! two (`h(δx_true) = z − noise`), which is the check that the aid's model is right.
 
+#[cfg(test)]
+mod agreement;
 mod sensors;
 
 pub use sensors::{
