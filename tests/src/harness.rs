@@ -251,6 +251,17 @@ pub fn chi_square_band(dof: usize, runs: usize, probability: f64) -> (f64, f64) 
     (lo, hi)
 }
 
+/// The receiver of the harness's scenarios: lever arm (0.5, 0.2, −1) m, position σ
+/// (0.5, 0.5, 1) m, velocity σ (0.05, 0.05, 0.1) m/s.
+pub fn receiver(seed: u64) -> aiding_models::simulate::GnssReceiver {
+    aiding_models::simulate::GnssReceiver::new(
+        Vector3::new(0.5, 0.2, -1.0),
+        Vector3::new(0.5, 0.5, 1.0),
+        Vector3::new(0.05, 0.05, 0.1),
+        seed,
+    )
+}
+
 /// A simulated flight of about 4 minutes at `dt` epochs: cruise, turns both ways,
 /// speed changes and a climb and descent (every error state the aids bring is excited
 /// except a Doppler boresight about the velocity axis).
@@ -292,12 +303,11 @@ pub fn flight(dt: f64) -> Vec<TruthSample> {
     truth(initial, &segments, dt)
 }
 
-/// GNSS position and velocity updates at the current epoch from the two receivers (aids
-/// built from the computed state as the engine builds them); returns their NIS.
+/// GNSS position and velocity updates at the current epoch from the receiver (aids built
+/// from the computed state as the engine builds them); returns their NIS.
 pub fn gnss_updates<const NI: usize, const N: usize>(
     run: &mut Run<'_, NI, N>,
-    position: &mut aiding_models::simulate::GnssPositionSensor,
-    velocity: &mut aiding_models::simulate::GnssVelocitySensor,
+    receiver: &mut aiding_models::simulate::GnssReceiver,
 ) -> (f64, f64) {
     let c = run.computed();
     let t = *run.truth();
@@ -305,9 +315,9 @@ pub fn gnss_updates<const NI: usize, const N: usize>(
     let p = aiding_models::GnssPosition {
         ins_geodetic: c.geodetic,
         c_b_l: c.c_b_l,
-        lever_arm_b: position.lever_arm_b,
-        fix_geodetic: position.measure(&t),
-        sigma_enu: position.sigma_enu,
+        lever_arm_b: receiver.lever_arm_b,
+        fix_geodetic: receiver.position(&t),
+        sigma_enu: receiver.sigma_position_enu,
         index,
     };
     let v = aiding_models::GnssVelocity {
@@ -315,9 +325,9 @@ pub fn gnss_updates<const NI: usize, const N: usize>(
         ins_velocity_enu: c.velocity_enu,
         c_b_l: c.c_b_l,
         omega_ib_b: c.omega_ib_b,
-        lever_arm_b: velocity.lever_arm_b,
-        velocity_enu: velocity.measure(&t),
-        sigma_enu: velocity.sigma_enu,
+        lever_arm_b: receiver.lever_arm_b,
+        velocity_enu: receiver.velocity(&t),
+        sigma_enu: receiver.sigma_velocity_enu,
         index,
     };
     (run.update(&p), run.update(&v))

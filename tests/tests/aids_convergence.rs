@@ -2,23 +2,13 @@
 //! aiding beside it: its error states converge to the values the sensor simulator injected,
 //! within the filter's reported 3σ, and the observable ones well below their prior.
 
-use aiding_models::simulate::{
-    BarometerSensor, DopplerSensor, GnssPositionSensor, GnssVelocitySensor, HeadingSensor,
-};
+use aiding_models::simulate::{BarometerSensor, DopplerSensor, HeadingSensor, SensorErrors};
 use aiding_models::{Aid, Barometer, DopplerErrors, DopplerVelocity, ErrorStateIndex, Heading};
 use ins_models::error_model::StochasticModel;
 use nalgebra::{Matrix3, SVector, Vector3};
-use scenario_tests::harness::{Plan, Run, flight, gnss_updates, ins_model, ins_sigma};
+use scenario_tests::harness::{Plan, Run, flight, gnss_updates, ins_model, ins_sigma, receiver};
 
 const DT: f64 = 1.0;
-
-fn receivers(seed: u64) -> (GnssPositionSensor, GnssVelocitySensor) {
-    let lever = Vector3::new(0.5, 0.2, -1.0);
-    (
-        GnssPositionSensor::new(lever, Vector3::new(0.5, 0.5, 1.0), seed),
-        GnssVelocitySensor::new(lever, Vector3::new(0.05, 0.05, 0.1), seed + 1),
-    )
-}
 
 /// Asserts every appended state within 3σ of its true value; returns σ / prior per state.
 fn check<const NI: usize, const N: usize>(
@@ -84,10 +74,10 @@ fn doppler_bias_scale_factor_and_boresight_converge() {
     };
     let sd = SVector::<f64, 22>::from_fn(|i, _| if i < 15 { ins_sigma(i) } else { prior[i - 15] });
     let mut run = plan.start(&sd, 11);
-    let (mut gp, mut gv) = receivers(20);
+    let mut gnss = receiver(20);
     loop {
         run.set_true_states(15, &sensor.true_states());
-        gnss_updates(&mut run, &mut gp, &mut gv);
+        gnss_updates(&mut run, &mut gnss);
         let c = run.computed();
         let aid = DopplerVelocity {
             ins_latitude: c.geodetic[0],
@@ -131,20 +121,19 @@ fn single_state_aid<A, S>(
         &ins_models::simulator::TruthSample,
         ErrorStateIndex,
     ) -> A,
-    states: impl Fn(&S) -> nalgebra::DVector<f64>,
-    advance: impl Fn(&mut S),
 ) -> (f64, f64, f64)
 where
     A: estimation_core::model::Measurement<16, 1> + Aid<1>,
+    S: SensorErrors,
 {
     let plan = Plan::<15, 16>::new(&ins_model(), &[dynamics], flight(DT), DT);
     let sd = SVector::<f64, 16>::from_fn(|i, _| if i < 15 { ins_sigma(i) } else { prior });
     let mut run = plan.start(&sd, seed);
-    let (mut gp, mut gv) = receivers(seed + 100);
+    let mut rx = receiver(seed + 100);
     loop {
-        run.set_true_states(15, &states(&sensor));
+        run.set_true_states(15, &sensor.true_states());
         if gnss {
-            gnss_updates(&mut run, &mut gp, &mut gv);
+            gnss_updates(&mut run, &mut rx);
         }
         let c = run.computed();
         let t = *run.truth();
@@ -154,7 +143,7 @@ where
             break;
         }
         run.propagate();
-        advance(&mut sensor);
+        sensor.advance(DT);
     }
     let ratio = check(&run, &[prior], "single-state aid");
     let e = run.error();
@@ -191,22 +180,27 @@ fn baro_aid(
     }
 }
 
+const BARO_BIAS: StochasticModel = StochasticModel::GaussMarkov {
+    sigma: 5.0,
+    correlation_time: 600.0,
+};
+
+/// The barometer (bias prior 5 m, injected 4 m) on the flight, with or without GNSS:
+/// (bias σ / prior, height σ, vertical-velocity σ) at the end.
+fn barometer_run(seed: u64, gnss: bool) -> (f64, f64, f64) {
+    single_state_aid(
+        aiding_models::AppendedDynamics::diagonal(&[BARO_BIAS]),
+        5.0,
+        seed,
+        gnss,
+        baro_sensor(BARO_BIAS),
+        baro_aid(BARO_BIAS),
+    )
+}
+
 #[test]
 fn barometer_bias_converges_with_gnss() {
-    let bias = StochasticModel::GaussMarkov {
-        sigma: 5.0,
-        correlation_time: 600.0,
-    };
-    let (ratio, _, _) = single_state_aid(
-        aiding_models::AppendedDynamics::diagonal(&[bias]),
-        5.0,
-        31,
-        true,
-        baro_sensor(bias),
-        baro_aid(bias),
-        BarometerSensor::true_states,
-        |s| s.advance(DT),
-    );
+    let (ratio, _, _) = barometer_run(31, true);
     assert!(ratio < 0.2, "baro bias σ/prior {ratio}");
 }
 
@@ -214,20 +208,8 @@ fn barometer_bias_converges_with_gnss() {
 /// velocity σ stay bounded by the bias prior, where the free INS's grow with time.
 #[test]
 fn barometer_alone_damps_the_vertical_channel() {
-    let bias = StochasticModel::GaussMarkov {
-        sigma: 5.0,
-        correlation_time: 600.0,
-    };
-    let (_, sigma_h, sigma_vu) = single_state_aid(
-        aiding_models::AppendedDynamics::diagonal(&[bias]),
-        5.0,
-        32,
-        false,
-        baro_sensor(bias),
-        baro_aid(bias),
-        BarometerSensor::true_states,
-        |s| s.advance(DT),
-    );
+    let bias = BARO_BIAS;
+    let (_, sigma_h, sigma_vu) = barometer_run(32, false);
     // free inertial over the same flight, from the same P0 (covariance only)
     let plan = Plan::<15, 16>::new(
         &ins_model(),
@@ -271,8 +253,6 @@ fn heading_bias_converges_with_gnss() {
             state: 15,
             bias,
         },
-        HeadingSensor::true_states,
-        |s| s.advance(DT),
     );
     assert!(ratio < 0.2, "heading bias σ/prior {ratio}");
 }

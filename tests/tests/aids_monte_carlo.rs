@@ -9,13 +9,13 @@
 //!   per cent wide) inside the 99 % band: eight such checks at 95 % would fail together
 //!   one time in three for a consistent filter.
 
-use aiding_models::simulate::{
-    BarometerSensor, GnssPositionSensor, GnssVelocitySensor, HeadingSensor,
-};
+use aiding_models::simulate::{BarometerSensor, HeadingSensor, SensorErrors};
 use aiding_models::{AppendedDynamics, Barometer, Heading};
 use ins_models::error_model::StochasticModel;
 use nalgebra::{SVector, Vector3};
-use scenario_tests::harness::{Plan, chi_square_band, flight, gnss_updates, ins_model, ins_sigma};
+use scenario_tests::harness::{
+    Plan, chi_square_band, flight, gnss_updates, ins_model, ins_sigma, receiver,
+};
 
 const DT: f64 = 1.0;
 const CHECK_EVERY: usize = 10;
@@ -55,9 +55,7 @@ fn monte_carlo<const NI: usize, const N: usize>(runs: usize) -> Statistics {
     for r in 0..runs {
         let seed = 1000 * r as u64;
         let mut rng = estimation_core::problems::SplitMix64::new(seed + 1);
-        let lever = Vector3::new(0.5, 0.2, -1.0);
-        let mut gp = GnssPositionSensor::new(lever, Vector3::new(0.5, 0.5, 1.0), seed + 2);
-        let mut gv = GnssVelocitySensor::new(lever, Vector3::new(0.05, 0.05, 0.1), seed + 3);
+        let mut gnss = receiver(seed + 2);
         let mut baro = BarometerSensor::new(
             Vector3::new(-1.0, 0.0, 0.2),
             0.3,
@@ -71,14 +69,14 @@ fn monte_carlo<const NI: usize, const N: usize>(runs: usize) -> Statistics {
         loop {
             run.set_true_states(baro_at, &baro.true_states());
             run.set_true_states(heading_at, &compass.true_states());
-            if run.epoch() % CHECK_EVERY == 0 {
+            if run.epoch().is_multiple_of(CHECK_EVERY) {
                 if nees.len() <= checkpoint {
                     nees.push(0.0);
                 }
                 nees[checkpoint] += run.nees() / runs as f64;
                 checkpoint += 1;
             }
-            let (p, v) = gnss_updates(&mut run, &mut gp, &mut gv);
+            let (p, v) = gnss_updates(&mut run, &mut gnss);
             let c = run.computed();
             let t = *run.truth();
             let b = Barometer {

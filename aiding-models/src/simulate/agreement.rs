@@ -121,7 +121,7 @@ fn gnss_models_reproduce_the_simulated_fixes() {
         let t = truth(&c);
         let dx = c.error_21();
         let c_hat = rotation_matrix(&(-v3(&dx, 6))) * t.euler.to_dcm_enu();
-        let mut gp = GnssPositionSensor::new(c.lever_arm_b, Vector3::zeros(), 1);
+        let mut gp = GnssReceiver::new(c.lever_arm_b, Vector3::zeros(), Vector3::zeros(), 1);
         let m = ins_models::earth::meridian_radius(t.lat) + t.h;
         let r = ins_models::earth::prime_vertical_radius(t.lat) + t.h;
         let ins = Vector3::new(
@@ -133,7 +133,7 @@ fn gnss_models_reproduce_the_simulated_fixes() {
             ins_geodetic: ins,
             c_b_l: c_hat,
             lever_arm_b: c.lever_arm_b,
-            fix_geodetic: gp.measure(&t),
+            fix_geodetic: gp.position(&t),
             sigma_enu: Vector3::repeat(1.0),
             index: INDEX,
         };

@@ -10,9 +10,7 @@
 mod agreement;
 mod sensors;
 
-pub use sensors::{
-    BarometerSensor, DopplerSensor, GnssPositionSensor, GnssVelocitySensor, HeadingSensor,
-};
+pub use sensors::{BarometerSensor, DopplerSensor, GnssReceiver, HeadingSensor};
 
 use estimation_core::problems::SplitMix64;
 use ins_models::error_model::StochasticModel;
@@ -79,6 +77,26 @@ impl ErrorStates {
         for p in &mut self.processes {
             p.step(dt, rng);
         }
+    }
+}
+
+/// A sensor whose errors are appended states: their true values and their propagation.
+pub trait SensorErrors {
+    /// The error states and the generator that drives them.
+    fn errors(&mut self) -> (&mut ErrorStates, &mut SplitMix64);
+
+    /// The error states.
+    fn error_states(&self) -> &ErrorStates;
+
+    /// The true values, in the order of the aid's appended states.
+    fn true_states(&self) -> DVector<f64> {
+        self.error_states().values()
+    }
+
+    /// Advances the error states over `dt`.
+    fn advance(&mut self, dt: f64) {
+        let (states, rng) = self.errors();
+        states.step(dt, rng);
     }
 }
 

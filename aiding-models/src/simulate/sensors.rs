@@ -1,6 +1,6 @@
 //! The sensor simulators: each reads the truth and adds its errors.
 
-use super::{ErrorStates, normal3};
+use super::{ErrorStates, SensorErrors, normal3};
 use crate::doppler::DopplerErrors;
 use crate::heading::wrap_angle;
 use estimation_core::problems::SplitMix64;
@@ -8,7 +8,7 @@ use ins_models::attitude::rotation_matrix;
 use ins_models::earth::{earth_rate_enu, meridian_radius, prime_vertical_radius};
 use ins_models::error_model::StochasticModel;
 use ins_models::simulator::TruthSample;
-use nalgebra::{DVector, Matrix3, Vector3};
+use nalgebra::{Matrix3, Vector3};
 
 /// `C_B^L` of the truth (ENU).
 fn attitude(t: &TruthSample) -> Matrix3<f64> {
@@ -22,29 +22,38 @@ fn point_velocity(t: &TruthSample, lever_arm_b: &Vector3<f64>) -> Vector3<f64> {
     t.v_enu + c * w_eb.cross(lever_arm_b)
 }
 
-/// GNSS antenna position fixes: truth at the lever arm plus white ENU noise.
+/// A GNSS receiver: antenna position fixes and velocities from the truth at the lever
+/// arm, each with white ENU noise.
 #[derive(Debug, Clone)]
-pub struct GnssPositionSensor {
+pub struct GnssReceiver {
     /// Antenna lever arm, body axes \[m\].
     pub lever_arm_b: Vector3<f64>,
-    /// Noise standard deviations, ENU \[m\].
-    pub sigma_enu: Vector3<f64>,
+    /// Position noise standard deviations, ENU \[m\].
+    pub sigma_position_enu: Vector3<f64>,
+    /// Velocity noise standard deviations, ENU \[m/s\].
+    pub sigma_velocity_enu: Vector3<f64>,
     rng: SplitMix64,
 }
 
-impl GnssPositionSensor {
+impl GnssReceiver {
     /// A receiver with its own seeded noise.
-    pub fn new(lever_arm_b: Vector3<f64>, sigma_enu: Vector3<f64>, seed: u64) -> Self {
+    pub fn new(
+        lever_arm_b: Vector3<f64>,
+        sigma_position_enu: Vector3<f64>,
+        sigma_velocity_enu: Vector3<f64>,
+        seed: u64,
+    ) -> Self {
         Self {
             lever_arm_b,
-            sigma_enu,
+            sigma_position_enu,
+            sigma_velocity_enu,
             rng: SplitMix64::new(seed),
         }
     }
 
-    /// A fix: latitude, longitude \[rad\], height \[m\] of the antenna.
-    pub fn measure(&mut self, t: &TruthSample) -> Vector3<f64> {
-        let d = attitude(t) * self.lever_arm_b + normal3(&mut self.rng, &self.sigma_enu);
+    /// A position fix: latitude, longitude \[rad\], height \[m\] of the antenna.
+    pub fn position(&mut self, t: &TruthSample) -> Vector3<f64> {
+        let d = attitude(t) * self.lever_arm_b + normal3(&mut self.rng, &self.sigma_position_enu);
         let m = meridian_radius(t.lat) + t.h;
         let n = prime_vertical_radius(t.lat) + t.h;
         Vector3::new(
@@ -53,31 +62,10 @@ impl GnssPositionSensor {
             t.h + d[2],
         )
     }
-}
-
-/// GNSS antenna velocities: truth at the lever arm plus white ENU noise.
-#[derive(Debug, Clone)]
-pub struct GnssVelocitySensor {
-    /// Antenna lever arm, body axes \[m\].
-    pub lever_arm_b: Vector3<f64>,
-    /// Noise standard deviations, ENU \[m/s\].
-    pub sigma_enu: Vector3<f64>,
-    rng: SplitMix64,
-}
-
-impl GnssVelocitySensor {
-    /// A receiver with its own seeded noise.
-    pub fn new(lever_arm_b: Vector3<f64>, sigma_enu: Vector3<f64>, seed: u64) -> Self {
-        Self {
-            lever_arm_b,
-            sigma_enu,
-            rng: SplitMix64::new(seed),
-        }
-    }
 
     /// A velocity, ENU \[m/s\].
-    pub fn measure(&mut self, t: &TruthSample) -> Vector3<f64> {
-        point_velocity(t, &self.lever_arm_b) + normal3(&mut self.rng, &self.sigma_enu)
+    pub fn velocity(&mut self, t: &TruthSample) -> Vector3<f64> {
+        point_velocity(t, &self.lever_arm_b) + normal3(&mut self.rng, &self.sigma_velocity_enu)
     }
 }
 
@@ -115,16 +103,6 @@ impl<const K: usize> DopplerSensor<K> {
             errors: ErrorStates::new(&m, initial),
             rng: SplitMix64::new(seed),
         }
-    }
-
-    /// The true error states.
-    pub fn true_states(&self) -> DVector<f64> {
-        self.errors.values()
-    }
-
-    /// Advances the error states over `dt`.
-    pub fn advance(&mut self, dt: f64) {
-        self.errors.step(dt, &mut self.rng);
     }
 
     /// A reading in the sensor axes: the true sensor axes turned by the boresight `μ`
@@ -169,16 +147,6 @@ impl BarometerSensor {
         }
     }
 
-    /// The true bias.
-    pub fn true_states(&self) -> DVector<f64> {
-        self.errors.values()
-    }
-
-    /// Advances the bias over `dt`.
-    pub fn advance(&mut self, dt: f64) {
-        self.errors.step(dt, &mut self.rng);
-    }
-
     /// A height reading \[m\]: the port's height plus bias and noise.
     pub fn measure(&mut self, t: &TruthSample) -> f64 {
         let port = t.h + (attitude(t) * self.lever_arm_b)[2];
@@ -205,18 +173,35 @@ impl HeadingSensor {
         }
     }
 
-    /// The true bias.
-    pub fn true_states(&self) -> DVector<f64> {
-        self.errors.values()
-    }
-
-    /// Advances the bias over `dt`.
-    pub fn advance(&mut self, dt: f64) {
-        self.errors.step(dt, &mut self.rng);
-    }
-
     /// A heading reading in `(−π, π]`: the true yaw plus bias and noise.
     pub fn measure(&mut self, t: &TruthSample) -> f64 {
         wrap_angle(t.euler.yaw + self.errors.get(0) + self.sigma * self.rng.normal())
+    }
+}
+
+impl<const K: usize> SensorErrors for DopplerSensor<K> {
+    fn errors(&mut self) -> (&mut ErrorStates, &mut SplitMix64) {
+        (&mut self.errors, &mut self.rng)
+    }
+    fn error_states(&self) -> &ErrorStates {
+        &self.errors
+    }
+}
+
+impl SensorErrors for BarometerSensor {
+    fn errors(&mut self) -> (&mut ErrorStates, &mut SplitMix64) {
+        (&mut self.errors, &mut self.rng)
+    }
+    fn error_states(&self) -> &ErrorStates {
+        &self.errors
+    }
+}
+
+impl SensorErrors for HeadingSensor {
+    fn errors(&mut self) -> (&mut ErrorStates, &mut SplitMix64) {
+        (&mut self.errors, &mut self.rng)
+    }
+    fn error_states(&self) -> &ErrorStates {
+        &self.errors
     }
 }
