@@ -104,10 +104,7 @@ impl ReceiverClock {
     /// ([`crate::Aid::appended_dynamics`]).
     pub fn appended_dynamics(&self) -> AppendedDynamics {
         let m = |a: Matrix2<f64>| DMatrix::from_row_slice(2, 2, &[a.m11, a.m12, a.m21, a.m22]);
-        AppendedDynamics {
-            f: m(self.dynamics_matrix()),
-            q_c: m(self.noise_density()),
-        }
+        AppendedDynamics::new(m(self.dynamics_matrix()), m(self.noise_density()))
     }
 
     /// The Allan variance of this two-state model at averaging time `tau` \[s\]:
@@ -158,8 +155,8 @@ mod tests {
     fn appended_dynamics_carries_f_and_q() {
         let d = ReceiverClock::OCXO.appended_dynamics();
         assert_eq!(d.f, DMatrix::from_row_slice(2, 2, &[0.0, 1.0, 0.0, 0.0]));
-        assert_eq!(d.q_c[(0, 1)], 0.0);
-        assert!(d.q_c[(0, 0)] > 0.0 && d.q_c[(1, 1)] > 0.0);
+        assert_eq!(d.qc[(0, 1)], 0.0);
+        assert!(d.qc[(0, 0)] > 0.0 && d.qc[(1, 1)] > 0.0);
         let x = ReceiverClock::OCXO.rates(&Vector2::new(5.0, 0.25));
         assert_eq!(x, Vector2::new(0.25, 0.0));
     }

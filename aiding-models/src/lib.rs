@@ -15,6 +15,9 @@
 //! | [`NonHolonomic`] | `nhc.rs` | lateral and vertical body velocity ≈ 0 (land vehicle) |
 //! | [`ZeroVelocity`] | `zupt.rs` | velocity ≈ 0 (vehicle at rest) |
 //! | [`Pseudorange`], [`PseudorangeRate`] | `pseudorange.rs` | one satellite's pseudorange / rate, with the receiver clock ([`ReceiverClock`], `clock.rs`) as appended states, on a simulated [`Constellation`] (`constellation.rs`, `pseudorange_simulator.rs`) |
+//! | [`DopplerVelocity`] | `doppler.rs` | sensor-frame velocity (radar, DVL), bias, scale factor, boresight |
+//! | [`Barometer`] | `barometer.rs` | barometric height with a Gauss–Markov bias |
+//! | [`Heading`] | `heading.rs` | heading (magnetometer), wrapped residual, optional bias |
 //!
 //! A new aid is one file: a struct holding its linearization context, one
 //! `impl Measurement<N, M>` (the predicted measurement) and one `impl Aid<M>` (its name, its
@@ -36,6 +39,18 @@ pub use clock::{CLOCK_BLOCK, ReceiverClock, SPEED_OF_LIGHT};
 pub use constellation::{Constellation, ConstellationDesign, Transmission, Visibility};
 pub use pseudorange::{Pseudorange, PseudorangeRate, Receiver, sagnac_range, sagnac_range_rate};
 
+// aids with appended error states (session 3, issue 7): one block so merges stay trivial
+mod barometer;
+mod doppler;
+mod dynamics;
+mod heading;
+mod kinematics;
+pub mod simulate;
+pub use barometer::Barometer;
+pub use doppler::{DopplerErrors, DopplerVelocity};
+pub use dynamics::AppendedDynamics;
+pub use heading::{Heading, wrap_angle};
+
 pub use gnss_position::GnssPosition;
 pub use gnss_velocity::GnssVelocity;
 pub use index::ErrorStateIndex;
@@ -49,18 +64,6 @@ use nalgebra::{Matrix3, SMatrix, SVector, Vector3};
 
 /// An error-state block an aid appends to the state layout: name and component names.
 pub type AppendedBlock = (&'static str, &'static [&'static str]);
-
-/// Continuous-time dynamics of the states an aid appends, in the order of
-/// [`Aid::appended_states`]: `ẋ_a = F x_a + w`, `E[w(t) w(τ)ᵀ] = Q_c δ(t − τ)` (the same
-/// form as the INS error model, so the engine puts `F` and `Q_c` on the diagonal of the
-/// augmented system and discretizes them with it).
-#[derive(Debug, Clone, PartialEq)]
-pub struct AppendedDynamics {
-    /// `F` of the appended block.
-    pub f: nalgebra::DMatrix<f64>,
-    /// `Q_c` of the appended block.
-    pub q_c: nalgebra::DMatrix<f64>,
-}
 
 /// What an aiding measurement adds to [`Measurement`]: its name, the measured value `z`, and
 /// the error states it brings (appended after the INS blocks).
@@ -76,10 +79,17 @@ pub trait Aid<const M: usize> {
         &[]
     }
 
-    /// The dynamics of the appended blocks (`None`: no appended states, or random
-    /// constants the engine models itself).
-    fn appended_dynamics(&self) -> Option<AppendedDynamics> {
-        None
+    /// Continuous dynamics `ẋ_a = F_a x_a + w_a`, `E[w_a w_aᵀ] = Q_c,a δ(t)` of the appended
+    /// states, in the order of [`appended_states`](Self::appended_states) (empty by
+    /// default). The filter places `F_a`, `Q_c,a` on the diagonal of the full `F`, `Q_c`
+    /// beside the INS blocks: the aid's states are driven by nothing else.
+    fn appended_dynamics(&self) -> AppendedDynamics {
+        AppendedDynamics::default()
+    }
+
+    /// Number of appended states (the sum of the blocks' components).
+    fn appended_dimension() -> usize {
+        Self::appended_states().iter().map(|(_, c)| c.len()).sum()
     }
 
     /// Appends this aid's blocks to `layout` (no-op for aids without states of their own).

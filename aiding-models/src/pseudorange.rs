@@ -157,8 +157,8 @@ impl Aid<1> for Pseudorange {
         &[CLOCK_BLOCK]
     }
 
-    fn appended_dynamics(&self) -> Option<AppendedDynamics> {
-        Some(self.receiver.clock_model.appended_dynamics())
+    fn appended_dynamics(&self) -> AppendedDynamics {
+        self.receiver.clock_model.appended_dynamics()
     }
 }
 
@@ -203,8 +203,8 @@ impl Aid<1> for PseudorangeRate {
         &[CLOCK_BLOCK]
     }
 
-    fn appended_dynamics(&self) -> Option<AppendedDynamics> {
-        Some(self.receiver.clock_model.appended_dynamics())
+    fn appended_dynamics(&self) -> AppendedDynamics {
+        self.receiver.clock_model.appended_dynamics()
     }
 }
 
