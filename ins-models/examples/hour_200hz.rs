@@ -81,6 +81,7 @@ fn main() {
     let azimuth = Azimuth::WanderAzimuth;
 
     let start = Instant::now();
+    let pattern = FSparsity::of_model(&model);
     let mut ins = Strapdown::new(t0.nav_state(0.0), azimuth);
     let mut p = p0();
     for s in &imu {
@@ -88,7 +89,7 @@ fn main() {
         let nav = NavPoint::from_nav_state(&ins.state, azimuth, s.dv / dt, s.dtheta / dt);
         let f = model.dynamics_matrix_written_out(&nav);
         let q_d = model.noise_density(&nav) * dt;
-        propagate_covariance_sparse(&mut p, &f, &q_d, dt);
+        pattern.propagate(&mut p, &f, &q_d, dt);
     }
     let secs = start.elapsed().as_secs_f64();
     println!(
@@ -121,10 +122,11 @@ fn main() {
     let mut pp = p0();
     let start = Instant::now();
     for _ in 0..n {
-        propagate_covariance_sparse(&mut pp, std::hint::black_box(&f), &q_d, dt);
+        pattern.propagate(&mut pp, std::hint::black_box(&f), &q_d, dt);
     }
     println!(
-        "sparse P alone: {:.3} s (F has {nnz} non-zeros of 441)",
+        "sparse P alone (cached pattern of {} entries): {:.3} s (F has {nnz} non-zeros of 441)",
+        pattern.nnz(),
         start.elapsed().as_secs_f64()
     );
     let phi = SMatrix::<f64, 21, 21>::identity() + f * dt;
