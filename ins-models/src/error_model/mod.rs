@@ -18,6 +18,7 @@ mod discretize;
 mod error;
 mod explicit;
 mod instrument;
+mod jacobian_method;
 mod model;
 mod nav_point;
 mod phi;
@@ -28,6 +29,7 @@ mod written_out;
 pub use discretize::{SeriesOrder, discretize_series, discretize_van_loan, propagate_covariance};
 pub use error::ErrorModelError;
 pub use explicit::nine_state_dynamics_matrix;
+pub use jacobian_method::JacobianMethod;
 pub use instrument::{Augmentation, StochasticModel, instrument_error};
 pub use model::{
     ErrorModel, FIFTEEN_STATES, FifteenStateModel, NINE_STATES, NineStateModel,

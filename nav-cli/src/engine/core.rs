@@ -101,7 +101,11 @@ impl<const N: usize> Engine<N> {
         Ok(Self {
             ins: Strapdown::new(nav, Azimuth::Geographic),
             filter,
-            propagator: CovariancePropagator::new(model, settings.covariance_interval),
+            propagator: CovariancePropagator::with_jacobian(
+                model,
+                settings.covariance_interval,
+                settings.jacobian,
+            ),
             correction: init.correction,
             index,
             instruments,

@@ -4,6 +4,7 @@
 use estimation_core::filter::{CovarianceForm, Filter, Gate, Kalman, UpdateReport};
 use estimation_core::ud::Ud;
 use estimation_core::{EstimationError, Result};
+use ins_models::error_model::FSparsity;
 use nalgebra::{Const, SMatrix, SVector};
 use serde::{Deserialize, Serialize};
 
@@ -107,6 +108,38 @@ impl<const N: usize> ErrorFilter<N> {
         match self {
             Self::Kalman(f) => f.propagate(x, phi, qd),
             Self::Ud(f) => f.propagate(x, phi, qd),
+        }
+    }
+
+    /// Time update with `Φ = I + step`, `step` zero outside `pattern`: the sparse
+    /// `P = Φ P Φᵀ + Q_d` of [`FSparsity::propagate`] for the covariance forms (equal to
+    /// [`propagate`](Self::propagate) to round-off), the dense Thornton step for UD. On an
+    /// error nothing changes.
+    pub fn propagate_sparse(
+        &mut self,
+        pattern: &FSparsity<N>,
+        step: &SMatrix<f64, N, N>,
+        qd: &SMatrix<f64, N, N>,
+    ) -> Result<()> {
+        let x = self.state() + step * self.state();
+        match self {
+            Self::Kalman(f) => {
+                if let Some(index) = x.iter().position(|v| !v.is_finite()) {
+                    return Err(EstimationError::NotFinite {
+                        what: "propagated state",
+                        index,
+                        value: x[index],
+                    });
+                }
+                let mut p = *f.covariance_ref();
+                pattern.propagate(&mut p, step, qd, 1.0);
+                f.set_covariance(p)?;
+                f.set_state(x)
+            }
+            Self::Ud(f) => {
+                let phi = SMatrix::<f64, N, N>::identity() + step;
+                f.propagate(x, &phi, qd)
+            }
         }
     }
 

@@ -7,25 +7,25 @@
 //! §14.2.4: the system-propagation rate of the error covariance may be lower than the
 //! mechanization rate because the error dynamics change slowly). The run's figures with
 //! `interval` 1 and 10 are in the book chapter `integration.md`.
+//!
+//! `F` comes from the configured [`JacobianMethod`] (the generated code by default). The
+//! series and `Φ P Φᵀ` are formed by the sparse kernels of [`FSparsity`] (the pattern of
+//! `F` found once per model; the same algebra as the dense `discretize_series` and
+//! `Φ P Φᵀ + Q_d` to 1e-13, tested in ins-models), at a fraction of the dense cost.
 
 use super::filter::ErrorFilter;
-use ins_models::error_model::{ErrorModel, NavPoint, SeriesOrder, discretize_series};
+use ins_models::error_model::{ErrorModel, FSparsity, JacobianMethod, NavPoint};
 use ins_models::mechanization::{ImuIncrement, NavState};
-use nalgebra::{SMatrix, Vector3};
-
-/// `F` of the error model at `nav`: the written-out assembly of ins-models (equal to the
-/// num-dual F to 1e-12, tested there), about 30x cheaper than differentiating at run time.
-fn dynamics_matrix<const N: usize>(
-    model: &ErrorModel<N>,
-    nav: &NavPoint<f64>,
-) -> SMatrix<f64, N, N> {
-    model.dynamics_matrix_written_out(nav)
-}
+use nalgebra::Vector3;
 
 /// Accumulates corrected IMU increments between covariance steps.
 #[derive(Debug, Clone, PartialEq)]
 pub struct CovariancePropagator<const N: usize> {
     model: ErrorModel<N>,
+    jacobian: JacobianMethod,
+    /// Pattern of `F` and of `Φ − I = FT + F²T²/2`.
+    pattern: FSparsity<N>,
+    square: FSparsity<N>,
     interval: usize,
     steps: usize,
     dt: f64,
@@ -34,10 +34,21 @@ pub struct CovariancePropagator<const N: usize> {
 }
 
 impl<const N: usize> CovariancePropagator<N> {
-    /// A propagator of `model` every `interval` IMU samples (at least 1).
+    /// A propagator of `model` every `interval` IMU samples (at least 1), `F` by the
+    /// generated code.
     pub fn new(model: ErrorModel<N>, interval: usize) -> Self {
+        Self::with_jacobian(model, interval, JacobianMethod::default())
+    }
+
+    /// A propagator of `model` every `interval` IMU samples, `F` by `jacobian`.
+    pub fn with_jacobian(model: ErrorModel<N>, interval: usize, jacobian: JacobianMethod) -> Self {
+        let pattern = FSparsity::of_model(&model);
+        let square = pattern.with_square();
         Self {
             model,
+            jacobian,
+            pattern,
+            square,
             interval: interval.max(1),
             steps: 0,
             dt: 0.0,
@@ -82,10 +93,11 @@ impl<const N: usize> CovariancePropagator<N> {
         let (omega, force) = self.mean_rates();
         let (lat, _, _) = nav.lat_lon_wander();
         let point = NavPoint::wgs84(lat, nav.h, nav.v_l, nav.c_b_l, force, omega);
-        let f = dynamics_matrix(&self.model, &point);
+        let f = self.model.dynamics_matrix_by(self.jacobian, &point);
         let q = self.model.noise_density(&point);
-        let (phi, qd) = discretize_series(&f, &q, self.dt, SeriesOrder::Second);
-        filter.propagate(&phi, &qd)?;
+        let step = self.pattern.second_order_step(&f, self.dt);
+        let qd = self.pattern.second_order_noise(&f, &q, self.dt);
+        filter.propagate_sparse(&self.square, &step, &qd)?;
         self.steps = 0;
         self.dt = 0.0;
         self.dtheta = Vector3::zeros();

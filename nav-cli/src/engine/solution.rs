@@ -6,6 +6,7 @@ use aiding_models::ErrorStateIndex;
 use estimation_core::filter::UpdateReport;
 use ins_models::mechanization::NavState;
 use nalgebra::{Const, SVector};
+use crate::io::solution_csv::FloatRow;
 use serde::Serialize;
 
 /// Degrees per hour in rad/s.
@@ -124,6 +125,81 @@ impl Solution {
             accel_scale_y_ppm: c.accel_scale_factor[1] * 1e6,
             accel_scale_z_ppm: c.accel_scale_factor[2] * 1e6,
         }
+    }
+}
+
+/// Number of columns of the solution file.
+pub const SOLUTION_COLUMNS: usize = 31;
+
+impl FloatRow<SOLUTION_COLUMNS> for Solution {
+    const HEADER: [&'static str; SOLUTION_COLUMNS] = [
+        "time",
+        "latitude_deg",
+        "longitude_deg",
+        "height",
+        "velocity_north",
+        "velocity_east",
+        "velocity_down",
+        "roll_deg",
+        "pitch_deg",
+        "yaw_deg",
+        "sd_north",
+        "sd_east",
+        "sd_down",
+        "sd_velocity_north",
+        "sd_velocity_east",
+        "sd_velocity_down",
+        "sd_tilt_north_deg",
+        "sd_tilt_east_deg",
+        "sd_heading_deg",
+        "gyro_bias_x_dph",
+        "gyro_bias_y_dph",
+        "gyro_bias_z_dph",
+        "accel_bias_x",
+        "accel_bias_y",
+        "accel_bias_z",
+        "gyro_scale_x_ppm",
+        "gyro_scale_y_ppm",
+        "gyro_scale_z_ppm",
+        "accel_scale_x_ppm",
+        "accel_scale_y_ppm",
+        "accel_scale_z_ppm",
+    ];
+
+    fn values(&self) -> [f64; SOLUTION_COLUMNS] {
+        [
+            self.time,
+            self.latitude_deg,
+            self.longitude_deg,
+            self.height,
+            self.velocity_north,
+            self.velocity_east,
+            self.velocity_down,
+            self.roll_deg,
+            self.pitch_deg,
+            self.yaw_deg,
+            self.sd_north,
+            self.sd_east,
+            self.sd_down,
+            self.sd_velocity_north,
+            self.sd_velocity_east,
+            self.sd_velocity_down,
+            self.sd_tilt_north_deg,
+            self.sd_tilt_east_deg,
+            self.sd_heading_deg,
+            self.gyro_bias_x_dph,
+            self.gyro_bias_y_dph,
+            self.gyro_bias_z_dph,
+            self.accel_bias_x,
+            self.accel_bias_y,
+            self.accel_bias_z,
+            self.gyro_scale_x_ppm,
+            self.gyro_scale_y_ppm,
+            self.gyro_scale_z_ppm,
+            self.accel_scale_x_ppm,
+            self.accel_scale_y_ppm,
+            self.accel_scale_z_ppm,
+        ]
     }
 }
 

@@ -22,12 +22,14 @@ pub mod antenna;
 pub mod outages;
 pub mod protocol;
 pub mod reference;
+pub mod tap;
 
 pub use outages::Outages;
 pub use protocol::{
     ErrorSummary, Evaluation, EvaluationConfig, OutageResult, OutageSummary, evaluate,
 };
 pub use reference::{Reference, ReferenceEpoch};
+pub use tap::EvaluationTap;
 
 use std::path::PathBuf;
 

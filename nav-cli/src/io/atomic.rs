@@ -36,7 +36,7 @@ impl AtomicFile {
         Ok(Self {
             target,
             temp,
-            writer: Some(BufWriter::new(file)),
+            writer: Some(BufWriter::with_capacity(1 << 16, file)),
         })
     }
 

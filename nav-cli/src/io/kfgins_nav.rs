@@ -153,6 +153,7 @@ pub struct NavResultWriter {
     file: AtomicFile,
     previous: Option<f64>,
     records: u64,
+    line: Vec<u8>,
 }
 
 impl NavResultWriter {
@@ -162,33 +163,43 @@ impl NavResultWriter {
             file: AtomicFile::create(path)?,
             previous: None,
             records: 0,
+            line: Vec::with_capacity(256),
         })
     }
 
     /// Appends one epoch: times must strictly increase and every value be finite.
     pub fn write(&mut self, r: &NavRecord) -> Result<(), IoError> {
-        let path = self.file.target().to_path_buf();
         let record = self.records + 1;
         let v = r.values();
         for (x, name) in v.iter().zip(&NAMES[1..]) {
-            finite(&path, record, name, *x)?;
+            finite(self.file.target(), record, name, *x)?;
         }
         if let Some(p) = self.previous
             && r.time <= p
         {
             return Err(IoError::BadRecord {
-                path,
+                path: self.file.target().to_path_buf(),
                 record,
                 problem: format!("time {} does not follow {}", r.time, p),
             });
         }
+        self.line.clear();
+        let mut week = itoa::Buffer::new();
+        self.line.extend_from_slice(week.format(r.week).as_bytes());
+        let mut text = zmij::Buffer::new();
+        for x in v {
+            self.line.push(b' ');
+            self.line.extend_from_slice(text.format_finite(x).as_bytes());
+        }
+        self.line.push(b'\n');
+        let line = &self.line;
         let w = self.file.writer()?;
-        writeln!(
-            w,
-            "{} {} {} {} {} {} {} {} {} {} {}",
-            r.week, v[0], v[1], v[2], v[3], v[4], v[5], v[6], v[7], v[8], v[9]
-        )
-        .map_err(|source| IoError::Write { path, source })?;
+        if let Err(source) = w.write_all(line) {
+            return Err(IoError::Write {
+                path: self.file.target().to_path_buf(),
+                source,
+            });
+        }
         self.previous = Some(r.time);
         self.records = record;
         Ok(())

@@ -89,6 +89,7 @@ pub fn settings(c: &RunConfig) -> EngineSettings {
     EngineSettings {
         filter: f.kind,
         covariance_interval: f.covariance_interval,
+        jacobian: f.jacobian,
         lever_arm_b: v3(f.lever_arm, 1.0),
         gate_probability: f.gate_probability.filter(|&p| p > 0.0),
         gate_nis: f.gate_nis,

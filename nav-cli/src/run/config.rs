@@ -160,6 +160,9 @@ pub struct FilterConfig {
     /// IMU samples per covariance propagation.
     #[serde(default = "default_interval")]
     pub covariance_interval: usize,
+    /// How `F` is computed: `generated` (default), `written-out` or `num-dual`.
+    #[serde(default)]
+    pub jacobian: ins_models::error_model::JacobianMethod,
     /// χ² gate probability of the GNSS updates (0 disables the gate).
     #[serde(default = "default_gate")]
     pub gate_probability: Option<f64>,
@@ -185,6 +188,7 @@ impl Default for FilterConfig {
             kind: FilterChoice::default(),
             states: StateModel::default(),
             covariance_interval: default_interval(),
+            jacobian: Default::default(),
             gate_probability: default_gate(),
             gate_nis: None,
             gate_reopen_after: default_reopen(),

@@ -15,7 +15,6 @@ use crate::evaluate::{
 use crate::io::IoError;
 use crate::io::kfgins_gnss::KfGinsGnssReader;
 use crate::io::kfgins_imu::KfGinsImuReader;
-use crate::io::kfgins_nav::NavResultReader;
 use config::{ConfigError, RunConfig};
 use nalgebra::Vector3;
 use output::RunOutput;
@@ -155,37 +154,48 @@ where
             })?;
         }
     }
+    // the reference is small: read it first, so that the evaluation's solution epochs are
+    // kept during the run instead of reading the written file back
+    let reference = match &c.evaluation {
+        None => None,
+        Some(e) => {
+            if o.navresult.is_none() {
+                return Err(RunError::EvaluationNeedsNavresult);
+            }
+            Some(Reference::from_file(&e.reference)?)
+        }
+    };
     let mut out = RunOutput::create(
         o.week,
         o.navresult.as_deref(),
         o.solution_csv.as_deref(),
         o.innovations_csv.as_deref(),
     )?;
+    if let Some(r) = &reference {
+        out = out.with_evaluation_tap(r.epochs.iter().map(|e| e.time).collect());
+    }
     let make = |t0| AnyEngine::new(&spec, t0, &init, &sigma, settings);
-    let (summary, files) = match plots {
+    let (summary, files, tap) = match plots {
         None => {
             let (_, summary) = integrate(make, imu, gnss, &plan, &mut out)?;
-            (summary, out.finish()?)
+            let tap = out.take_tap();
+            (summary, out.finish()?, tap)
         }
         Some(dir) => {
-            let (reference, lever_arm) = crate::plot::run_sink::plot_reference(c)?;
-            let mut sink = crate::plot::run_sink::PlotSink::new(out, &reference.epochs, lever_arm);
+            let (plot_reference, lever_arm) = crate::plot::run_sink::plot_reference(c)?;
+            let mut sink =
+                crate::plot::run_sink::PlotSink::new(out, &plot_reference.epochs, lever_arm);
             let (_, summary) = integrate(make, imu, gnss, &plan, &mut sink)?;
-            let (out, figures) =
+            let (mut out, figures) =
                 sink.finish(dir, &crate::plot::run_sink::run_label(c), &plan.outages)?;
+            let tap = out.take_tap();
             let mut files = out.finish()?;
             files.extend(figures);
-            (summary, files)
+            (summary, files, tap)
         }
     };
-    let evaluation = match &c.evaluation {
-        None => None,
-        Some(e) => {
-            let nav = o
-                .navresult
-                .as_ref()
-                .ok_or(RunError::EvaluationNeedsNavresult)?;
-            let reference = Reference::from_file(&e.reference)?;
+    let evaluation = match (&c.evaluation, reference, tap) {
+        (Some(e), Some(reference), Some(tap)) => {
             let outages = e
                 .outages
                 .as_ref()
@@ -196,13 +206,17 @@ where
                 lever_arm: Vector3::new(f[0], f[1], f[2]),
                 skip: e.skip,
             };
-            Some(evaluate(
-                NavResultReader::open(nav)?,
+            let epochs = tap.count();
+            let mut evaluation = evaluate(
+                tap.into_records().into_iter().map(Ok),
                 &reference,
                 outages.as_ref(),
                 &config,
-            )?)
+            )?;
+            evaluation.n_nav_epochs = epochs;
+            Some(evaluation)
         }
+        _ => None,
     };
     Ok(RunResult {
         summary,

@@ -2,17 +2,19 @@
 //! whole run succeeded.
 
 use crate::engine::{AidOutcome, EngineError, Sink, Solution};
+use crate::evaluate::EvaluationTap;
 use crate::io::IoError;
 use crate::io::kfgins_nav::{NavRecord, NavResultWriter};
-use crate::io::solution_csv::SolutionCsvWriter;
+use crate::io::solution_csv::{FloatCsvWriter, SolutionCsvWriter};
 use std::path::{Path, PathBuf};
 
 /// The writers of one run (each optional).
 pub struct RunOutput {
     week: u32,
     navresult: Option<NavResultWriter>,
-    solution: Option<SolutionCsvWriter>,
+    solution: Option<FloatCsvWriter>,
     innovations: Option<SolutionCsvWriter>,
+    tap: Option<EvaluationTap>,
 }
 
 impl RunOutput {
@@ -26,9 +28,21 @@ impl RunOutput {
         Ok(Self {
             week,
             navresult: navresult.map(NavResultWriter::create).transpose()?,
-            solution: solution.map(SolutionCsvWriter::create).transpose()?,
+            solution: solution.map(FloatCsvWriter::create).transpose()?,
             innovations: innovations.map(SolutionCsvWriter::create).transpose()?,
+            tap: None,
         })
+    }
+
+    /// Keeps the solution epochs an evaluation at `reference_times` needs (builder).
+    pub fn with_evaluation_tap(mut self, reference_times: Vec<f64>) -> Self {
+        self.tap = Some(EvaluationTap::new(reference_times));
+        self
+    }
+
+    /// Takes the evaluation tap out (before [`finish`](Self::finish)).
+    pub fn take_tap(&mut self) -> Option<EvaluationTap> {
+        self.tap.take()
     }
 
     /// Moves every file to its final name; returns the names.
@@ -49,8 +63,8 @@ impl RunOutput {
 
 impl Sink for RunOutput {
     fn epoch(&mut self, s: &Solution) -> Result<(), EngineError> {
-        if let Some(w) = &mut self.navresult {
-            w.write(&NavRecord {
+        if self.navresult.is_some() || self.tap.is_some() {
+            let record = NavRecord {
                 week: self.week,
                 time: s.time,
                 latitude_deg: s.latitude_deg,
@@ -62,7 +76,13 @@ impl Sink for RunOutput {
                 roll_deg: s.roll_deg,
                 pitch_deg: s.pitch_deg,
                 yaw_deg: s.yaw_deg,
-            })?;
+            };
+            if let Some(w) = &mut self.navresult {
+                w.write(&record)?;
+            }
+            if let Some(t) = &mut self.tap {
+                t.record(&record);
+            }
         }
         if let Some(w) = &mut self.solution {
             w.write(s)?;
