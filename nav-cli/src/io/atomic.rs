@@ -9,7 +9,7 @@ use super::IoError;
 /// An output file that appears under its final name only when [`AtomicFile::commit`]
 /// succeeds.
 ///
-/// Data go to `<name>.partial` beside the target; `commit` flushes, syncs and renames it over
+/// Data go to `<name>.partial` beside the target; `commit` flushes and renames it over
 /// the target. Dropping an uncommitted file removes the temporary, so a failed run leaves the
 /// previous target (if any) untouched and no half-written file behind.
 #[derive(Debug)]
@@ -47,9 +47,8 @@ impl AtomicFile {
 
     /// The buffered writer of the temporary file.
     pub fn writer(&mut self) -> Result<&mut BufWriter<File>, IoError> {
-        let target = self.target.clone();
         self.writer.as_mut().ok_or_else(|| IoError::Write {
-            path: target,
+            path: self.target.clone(),
             source: std::io::Error::other("file already committed"),
         })
     }
@@ -62,8 +61,11 @@ impl AtomicFile {
             source,
         };
         if let Some(writer) = self.writer.take() {
-            let file = writer.into_inner().map_err(|e| wrap(e.into_error()))?;
-            file.sync_all().map_err(wrap)?;
+            // no fsync: the guarantee is against failed or interrupted runs (the rename
+            // happens only after every byte was written), not against a power loss right
+            // after the run; an fsync of the three IMU-rate files of a drive_0708 run cost
+            // 56 ms, more than a third of the whole run
+            writer.into_inner().map_err(|e| wrap(e.into_error()))?;
         }
         if let Err(source) = std::fs::rename(&self.temp, &self.target) {
             let _ = std::fs::remove_file(&self.temp);

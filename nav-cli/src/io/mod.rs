@@ -18,6 +18,7 @@
 //! | raw IMU CSV (g, deg/s, ms counter) | [`raw_imu`] |
 //! | raw IMU + tag → GPS-timed samples | [`raw_convert`] |
 //! | CSV solutions (serde records) | [`solution_csv`] |
+//! | any reader, in a second thread | [`read_ahead`] |
 
 mod atomic;
 mod error;
@@ -26,6 +27,7 @@ pub mod kfgins_imu;
 pub mod kfgins_nav;
 pub mod raw_convert;
 pub mod raw_imu;
+pub mod read_ahead;
 pub mod rtklib_pos;
 pub mod rtklib_tag;
 pub mod solution_csv;

@@ -102,7 +102,7 @@ pub fn run_config_with(
     c: &RunConfig,
     plots: Option<&std::path::Path>,
 ) -> Result<RunResult, RunError> {
-    let imu = KfGinsImuReader::open(&c.inputs.imu)?;
+    let imu = crate::io::read_ahead::ReadAhead::new(KfGinsImuReader::open(&c.inputs.imu)?);
     let gnss = KfGinsGnssReader::open(&c.inputs.gnss)?;
     run_streams(c, imu, gnss, plots)
 }
@@ -178,18 +178,17 @@ where
     let (summary, files, tap) = match plots {
         None => {
             let (_, summary) = integrate(make, imu, gnss, &plan, &mut out)?;
-            let tap = out.take_tap();
-            (summary, out.finish()?, tap)
+            let (files, tap) = out.finish()?;
+            (summary, files, tap)
         }
         Some(dir) => {
             let (plot_reference, lever_arm) = crate::plot::run_sink::plot_reference(c)?;
             let mut sink =
                 crate::plot::run_sink::PlotSink::new(out, &plot_reference.epochs, lever_arm);
             let (_, summary) = integrate(make, imu, gnss, &plan, &mut sink)?;
-            let (mut out, figures) =
+            let (out, figures) =
                 sink.finish(dir, &crate::plot::run_sink::run_label(c), &plan.outages)?;
-            let tap = out.take_tap();
-            let mut files = out.finish()?;
+            let (mut files, tap) = out.finish()?;
             files.extend(figures);
             (summary, files, tap)
         }

@@ -1,5 +1,10 @@
 //! The files a run writes, all atomically: nothing appears under a final name unless the
 //! whole run succeeded.
+//!
+//! The writing (float formatting and file output, about half of a drive_0708 run's work)
+//! happens in a second thread: [`RunOutput`] hands the epochs and aiding outcomes over in
+//! batches, in order, to [`RunWriters`] running there, so the engine's thread only
+//! integrates. Memory stays bounded (a few batches in flight).
 
 use crate::engine::{AidOutcome, EngineError, Sink, Solution};
 use crate::evaluate::EvaluationTap;
@@ -7,9 +12,11 @@ use crate::io::IoError;
 use crate::io::kfgins_nav::{NavRecord, NavResultWriter};
 use crate::io::solution_csv::{FloatCsvWriter, SolutionCsvWriter};
 use std::path::{Path, PathBuf};
+use std::sync::mpsc::{SyncSender, sync_channel};
+use std::thread::JoinHandle;
 
-/// The writers of one run (each optional).
-pub struct RunOutput {
+/// The writers of one run (each optional), written synchronously.
+pub struct RunWriters {
     week: u32,
     navresult: Option<NavResultWriter>,
     solution: Option<FloatCsvWriter>,
@@ -17,7 +24,7 @@ pub struct RunOutput {
     tap: Option<EvaluationTap>,
 }
 
-impl RunOutput {
+impl RunWriters {
     /// Opens the writers of the files named.
     pub fn create(
         week: u32,
@@ -45,6 +52,12 @@ impl RunOutput {
         self.tap.take()
     }
 
+    /// Moves every file to its final name; returns the names and the evaluation tap.
+    pub fn finish_with_tap(mut self) -> Result<(Vec<PathBuf>, Option<EvaluationTap>), IoError> {
+        let tap = self.take_tap();
+        Ok((self.finish()?, tap))
+    }
+
     /// Moves every file to its final name; returns the names.
     pub fn finish(self) -> Result<Vec<PathBuf>, IoError> {
         let mut out = Vec::new();
@@ -61,7 +74,7 @@ impl RunOutput {
     }
 }
 
-impl Sink for RunOutput {
+impl Sink for RunWriters {
     fn epoch(&mut self, s: &Solution) -> Result<(), EngineError> {
         if self.navresult.is_some() || self.tap.is_some() {
             let record = NavRecord {
@@ -95,5 +108,126 @@ impl Sink for RunOutput {
             w.write(o)?;
         }
         Ok(())
+    }
+}
+
+/// One thing to write, in run order.
+enum Item {
+    Epoch(Box<Solution>),
+    Aid(AidOutcome),
+}
+
+const BATCH: usize = 1024;
+
+/// The writers of one run in a second thread (see the module documentation).
+pub struct RunOutput {
+    batch: Vec<Item>,
+    sender: Option<SyncSender<Vec<Item>>>,
+    worker: Option<JoinHandle<Result<RunWriters, EngineError>>>,
+}
+
+fn thread_failed() -> EngineError {
+    EngineError::Input(IoError::Write {
+        path: PathBuf::from("<output thread>"),
+        source: std::io::Error::other("the output thread stopped unexpectedly"),
+    })
+}
+
+impl RunOutput {
+    /// Opens the writers of the files named (see [`RunWriters::create`]) and starts the
+    /// output thread.
+    pub fn create(
+        week: u32,
+        navresult: Option<&Path>,
+        solution: Option<&Path>,
+        innovations: Option<&Path>,
+    ) -> Result<Self, IoError> {
+        Ok(Self::start(RunWriters::create(
+            week,
+            navresult,
+            solution,
+            innovations,
+        )?))
+    }
+
+    /// Keeps the solution epochs an evaluation at `reference_times` needs (builder; before
+    /// the first epoch).
+    pub fn with_evaluation_tap(self, reference_times: Vec<f64>) -> Self {
+        match self.into_writers() {
+            Ok(w) => Self::start(w.with_evaluation_tap(reference_times)),
+            Err(_) => Self {
+                batch: Vec::new(),
+                sender: None,
+                worker: None,
+            },
+        }
+    }
+
+    fn start(mut writers: RunWriters) -> Self {
+        let (sender, receiver) = sync_channel::<Vec<Item>>(4);
+        let worker = std::thread::spawn(move || {
+            for batch in receiver {
+                for item in batch {
+                    match item {
+                        Item::Epoch(s) => writers.epoch(&s)?,
+                        Item::Aid(o) => writers.aid(&o)?,
+                    }
+                }
+            }
+            Ok(writers)
+        });
+        Self {
+            batch: Vec::with_capacity(BATCH),
+            sender: Some(sender),
+            worker: Some(worker),
+        }
+    }
+
+    fn push(&mut self, item: Item) -> Result<(), EngineError> {
+        self.batch.push(item);
+        if self.batch.len() >= BATCH {
+            let batch = std::mem::replace(&mut self.batch, Vec::with_capacity(BATCH));
+            let sent = self.sender.as_ref().is_some_and(|s| s.send(batch).is_ok());
+            if !sent {
+                // the thread stopped on an error: report it
+                return Err(self.join().err().unwrap_or_else(thread_failed));
+            }
+        }
+        Ok(())
+    }
+
+    fn join(&mut self) -> Result<RunWriters, EngineError> {
+        self.sender = None;
+        match self.worker.take().map(|w| w.join()) {
+            Some(Ok(result)) => result,
+            _ => Err(thread_failed()),
+        }
+    }
+
+    fn into_writers(mut self) -> Result<RunWriters, EngineError> {
+        let batch = std::mem::take(&mut self.batch);
+        if !batch.is_empty() {
+            let sent = self.sender.as_ref().is_some_and(|s| s.send(batch).is_ok());
+            if !sent {
+                return Err(self.join().err().unwrap_or_else(thread_failed));
+            }
+        }
+        self.join()
+    }
+
+    /// Waits for the output thread, moves every file to its final name; returns the names
+    /// and the evaluation tap, if one was set.
+    pub fn finish(self) -> Result<(Vec<PathBuf>, Option<EvaluationTap>), EngineError> {
+        Ok(self.into_writers()?.finish_with_tap()?)
+    }
+}
+
+impl Sink for RunOutput {
+    fn epoch(&mut self, s: &Solution) -> Result<(), EngineError> {
+        self.push(Item::Epoch(Box::new(*s)))
+    }
+
+    fn aid(&mut self, o: &AidOutcome) -> Result<(), EngineError> {
+        self.push(Item::Aid(*o))
     }
 }
