@@ -5,11 +5,11 @@
 use std::path::{Path, PathBuf};
 
 use ins_models::error_model::JacobianMethod;
+use nalgebra::Vector3;
 use nav_cli::evaluate::{EvaluationConfig, Outages, Reference, evaluate};
 use nav_cli::io::kfgins_nav::NavResultReader;
 use nav_cli::run::config::RunConfig;
 use nav_cli::run::run_config;
-use nalgebra::Vector3;
 
 const ROOT: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/..");
 
@@ -72,7 +72,10 @@ fn the_evaluation_of_the_kept_epochs_equals_that_of_the_written_file() {
     let during = result.evaluation.expect("evaluation configured");
     let e = c.evaluation.as_ref().unwrap();
     let reference = Reference::from_file(&e.reference).unwrap();
-    let outages = e.outages.as_ref().map(|o| Outages::from_json_file(o).unwrap());
+    let outages = e
+        .outages
+        .as_ref()
+        .map(|o| Outages::from_json_file(o).unwrap());
     let f = c.filter.lever_arm;
     let config = EvaluationConfig {
         lever_arm: Vector3::new(f[0], f[1], f[2]),

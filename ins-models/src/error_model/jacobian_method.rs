@@ -95,7 +95,11 @@ impl<const N: usize> ErrorModel<N> {
 
     /// `F` at `nav` by `method` ([`JacobianMethod::Generated`] falls back to the
     /// written-out `F` where it does not cover the model).
-    pub fn dynamics_matrix_by(&self, method: JacobianMethod, nav: &NavPoint<f64>) -> SMatrix<f64, N, N> {
+    pub fn dynamics_matrix_by(
+        &self,
+        method: JacobianMethod,
+        nav: &NavPoint<f64>,
+    ) -> SMatrix<f64, N, N> {
         match method {
             JacobianMethod::Generated => self
                 .dynamics_matrix_generated(nav)

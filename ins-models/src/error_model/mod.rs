@@ -29,8 +29,8 @@ mod written_out;
 pub use discretize::{SeriesOrder, discretize_series, discretize_van_loan, propagate_covariance};
 pub use error::ErrorModelError;
 pub use explicit::nine_state_dynamics_matrix;
-pub use jacobian_method::JacobianMethod;
 pub use instrument::{Augmentation, StochasticModel, instrument_error};
+pub use jacobian_method::JacobianMethod;
 pub use model::{
     ErrorModel, FIFTEEN_STATES, FifteenStateModel, NINE_STATES, NineStateModel,
     THIRTY_THREE_STATES, TWENTY_ONE_STATES, ThirtyThreeStateModel, TwentyOneStateModel, WhiteNoise,

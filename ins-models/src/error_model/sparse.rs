@@ -100,7 +100,8 @@ impl<const N: usize> FSparsity<N> {
         {
             for scale in [1.0, -0.7] {
                 let x = scale * (1.0 + 0.1 * k as f64);
-                let c: Matrix3<f64> = *Rotation3::from_euler_angles(0.3 * x, -0.2 * x, 1.1 * x).matrix();
+                let c: Matrix3<f64> =
+                    *Rotation3::from_euler_angles(0.3 * x, -0.2 * x, 1.1 * x).matrix();
                 let mut nav = NavPoint::wgs84(
                     0.6 * x,
                     120.0 * x,

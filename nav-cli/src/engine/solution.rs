@@ -2,11 +2,11 @@
 //! estimated instrument errors at every IMU epoch, and the outcome of every aiding update.
 
 use super::correction::ImuCorrection;
+use crate::io::solution_csv::FloatRow;
 use aiding_models::ErrorStateIndex;
 use estimation_core::filter::UpdateReport;
 use ins_models::mechanization::NavState;
 use nalgebra::{Const, SVector};
-use crate::io::solution_csv::FloatRow;
 use serde::Serialize;
 
 /// Degrees per hour in rad/s.

@@ -31,7 +31,11 @@ impl EvaluationTap {
 
     fn skip_reached(&mut self, time: f64) -> bool {
         let start = self.next;
-        while self.reference_times.get(self.next).is_some_and(|&t| t <= time) {
+        while self
+            .reference_times
+            .get(self.next)
+            .is_some_and(|&t| t <= time)
+        {
             self.next += 1;
         }
         self.next > start

@@ -189,7 +189,8 @@ impl NavResultWriter {
         let mut text = zmij::Buffer::new();
         for x in v {
             self.line.push(b' ');
-            self.line.extend_from_slice(text.format_finite(x).as_bytes());
+            self.line
+                .extend_from_slice(text.format_finite(x).as_bytes());
         }
         self.line.push(b'\n');
         let line = &self.line;
