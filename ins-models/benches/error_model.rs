@@ -93,6 +93,27 @@ fn benches(c: &mut Criterion) {
     c.bench_function("P sparse, Phi = I + F dt (21)", |b| {
         b.iter(|| propagate_covariance_sparse(&mut p21s, black_box(&f21), &qd21, dt))
     });
+    // the IMU-rate step of issue 4 with the pattern of F cached once per model
+    let pattern15 = FSparsity::of_model(&m15);
+    let qd15_1 = q15 * dt;
+    let mut p15c = p0::<15>();
+    c.bench_function("P sparse, cached pattern (15)", |b| {
+        b.iter(|| pattern15.propagate(&mut p15c, black_box(&f15), &qd15_1, dt))
+    });
+    let pattern21 = FSparsity::of_model(&m21);
+    let qd21_1 = q21 * dt;
+    let mut p21c = p0::<21>();
+    c.bench_function("P sparse, cached pattern (21)", |b| {
+        b.iter(|| pattern21.propagate(&mut p21c, black_box(&f21), &qd21_1, dt))
+    });
+    let mut p = p0::<21>();
+    c.bench_function("21-state step: generated F + Q + cached-pattern P", |b| {
+        b.iter(|| {
+            let f = m21.dynamics_matrix_by(JacobianMethod::Generated, black_box(&nav));
+            let q = m21.noise_density(&nav) * dt;
+            pattern21.propagate(&mut p, &f, &q, dt);
+        })
+    });
     let mut p = p0::<21>();
     c.bench_function("21-state step: written-out F + Q + sparse P", |b| {
         b.iter(|| {
