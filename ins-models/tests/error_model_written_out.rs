@@ -1,5 +1,7 @@
 //! The written-out augmented `F` against the num-dual `F` for every augmentation and frame
-//! variant, and the sparse covariance propagation against the dense `Φ P Φᵀ + Q_d`.
+//! variant, and the sparse covariance propagation against the dense `Φ P Φᵀ + Q_d`: the
+//! per-call pattern, the cached model pattern of [`FSparsity`] (it covers `F` at any nav
+//! point of any azimuth mode) and the second-order `Φ`, `Q_d` of `discretize_series`.
 
 use ins_models::error_model::*;
 use ins_models::transport_rate::Azimuth;
@@ -145,4 +147,122 @@ fn sparse_propagation_single_entry() {
     assert_eq!(p[(3, 3)], 1.0);
     assert_eq!(p[(1, 1)], 1.0);
     assert_eq!(p.iter().filter(|x| **x != 0.0).count(), 9 + 2);
+}
+
+// ---- the cached pattern of F (FSparsity)
+
+fn pattern_model() -> TwentyOneStateModel {
+    let gm = StochasticModel::GaussMarkov {
+        sigma: 1e-4,
+        correlation_time: 100.0,
+    };
+    TwentyOneStateModel::with_biases_and_scale_factors(
+        WhiteNoise {
+            accel_vrw: 1e-3,
+            gyro_arw: 1e-5,
+        },
+        gm,
+        StochasticModel::RandomConstant,
+        gm,
+    )
+    .unwrap()
+}
+
+/// A symmetric positive-definite P with spread-out scales from 32 numbers.
+fn covariance(seed: &[f64; 32]) -> SMatrix<f64, 21, 21> {
+    let l = SMatrix::<f64, 21, 21>::from_fn(|i, j| {
+        if j <= i {
+            seed[(i * 7 + j * 3) % 32] * 10f64.powi((i % 5) as i32 - 2)
+        } else {
+            0.0
+        }
+    });
+    l * l.transpose() + SMatrix::<f64, 21, 21>::identity()
+}
+
+fn max_abs_diff<const N: usize>(a: &SMatrix<f64, N, N>, b: &SMatrix<f64, N, N>) -> f64 {
+    (a - b).amax()
+}
+
+proptest! {
+    #![proptest_config(config(300))]
+
+    /// The model's pattern holds every non-zero of F, written out and num-dual, anywhere.
+    #[test]
+    fn model_pattern_covers_f(nav in nav_point()) {
+        let m = pattern_model();
+        let pattern = FSparsity::of_model(&m);
+        prop_assert!(pattern.covers(&m.dynamics_matrix_written_out(&nav)));
+        prop_assert!(pattern.covers(&m.dynamics_matrix(&nav)));
+        prop_assert!(pattern.nnz() < 21 * 21 / 4, "nnz {}", pattern.nnz());
+    }
+
+    /// First order with the cached pattern: equal to the dense `(I + FΔt) P (I + FΔt)ᵀ + Q_d`.
+    #[test]
+    fn cached_pattern_propagation_equals_dense(
+        nav in nav_point(), seed in prop::array::uniform32(-1.0f64..1.0), dt in 1e-3f64..1.0,
+    ) {
+        let m = pattern_model();
+        let pattern = FSparsity::of_model(&m);
+        let f = m.dynamics_matrix_written_out(&nav);
+        let q = m.noise_density(&nav) * dt;
+        let p0 = covariance(&seed);
+        let phi = SMatrix::<f64, 21, 21>::identity() + f * dt;
+        let dense = propagate_covariance(&p0, &phi, &q);
+        let mut sparse = p0;
+        pattern.propagate(&mut sparse, &f, &q, dt);
+        let scale = dense.amax();
+        prop_assert!(max_abs_diff(&sparse, &dense) <= 1e-13 * scale,
+            "{:e} of {scale:e}", max_abs_diff(&sparse, &dense));
+        prop_assert_eq!(sparse, sparse.transpose());
+    }
+
+    /// Second order: `Φ − I` and `Q_d` equal `discretize_series(…, Second)`, and the
+    /// propagation with the pattern of `A + A²` equals the dense one.
+    #[test]
+    fn second_order_equals_dense_series(
+        nav in nav_point(), seed in prop::array::uniform32(-1.0f64..1.0), dt in 1e-3f64..0.5,
+    ) {
+        let m = pattern_model();
+        let pattern = FSparsity::of_model(&m);
+        let square = pattern.with_square();
+        let f = m.dynamics_matrix_written_out(&nav);
+        let q = m.noise_density(&nav);
+        let (phi, qd) = discretize_series(&f, &q, dt, SeriesOrder::Second);
+        let step = pattern.second_order_step(&f, dt);
+        let eye = SMatrix::<f64, 21, 21>::identity();
+        prop_assert!(max_abs_diff(&(eye + step), &phi) <= 1e-13 * phi.amax());
+        prop_assert!(square.covers(&step));
+        let qd_sparse = pattern.second_order_noise(&f, &q, dt);
+        prop_assert!(max_abs_diff(&qd_sparse, &qd) <= 1e-13 * qd.amax(),
+            "{:e} of {:e}", max_abs_diff(&qd_sparse, &qd), qd.amax());
+        prop_assert_eq!(qd_sparse, qd_sparse.transpose());
+        let p0 = covariance(&seed);
+        let dense = propagate_covariance(&p0, &phi, &qd);
+        let mut sparse = p0;
+        square.propagate(&mut sparse, &step, &qd_sparse, 1.0);
+        prop_assert!(max_abs_diff(&sparse, &dense) <= 1e-13 * dense.amax(),
+            "{:e} of {:e}", max_abs_diff(&sparse, &dense), dense.amax());
+    }
+}
+
+/// A pattern sees only its own entries: an `F` entry outside it is ignored, and `covers`
+/// says so.
+#[test]
+fn entries_outside_the_pattern_are_ignored() {
+    let mut f = SMatrix::<f64, 4, 4>::zeros();
+    f[(0, 2)] = 1.0;
+    let pattern = FSparsity::of(&f);
+    assert_eq!(pattern.nnz(), 1);
+    assert!(pattern.contains(0, 2) && !pattern.contains(2, 0));
+    f[(1, 3)] = 5.0;
+    assert!(!pattern.covers(&f));
+    let mut p = SMatrix::<f64, 4, 4>::identity();
+    pattern.propagate(&mut p, &f, &SMatrix::zeros(), 1.0);
+    // Φ = I + e₀e₂ᵀ only: P₀₀ = 2, P₀₂ = P₂₀ = 1, P₁₃ untouched (0)
+    assert_eq!(p[(0, 0)], 2.0);
+    assert_eq!(p[(0, 2)], 1.0);
+    assert_eq!(p[(2, 0)], 1.0);
+    assert_eq!(p[(1, 3)], 0.0);
+    assert_eq!(p[(1, 1)], 1.0);
 }
