@@ -18,6 +18,7 @@ mod discretize;
 mod error;
 mod explicit;
 mod instrument;
+mod jacobian_method;
 mod model;
 mod nav_point;
 mod phi;
@@ -29,6 +30,7 @@ pub use discretize::{SeriesOrder, discretize_series, discretize_van_loan, propag
 pub use error::ErrorModelError;
 pub use explicit::nine_state_dynamics_matrix;
 pub use instrument::{Augmentation, StochasticModel, instrument_error};
+pub use jacobian_method::JacobianMethod;
 pub use model::{
     ErrorModel, FIFTEEN_STATES, FifteenStateModel, NINE_STATES, NineStateModel,
     THIRTY_THREE_STATES, TWENTY_ONE_STATES, ThirtyThreeStateModel, TwentyOneStateModel, WhiteNoise,
@@ -36,4 +38,4 @@ pub use model::{
 pub use nav_point::{EarthShape, NavPoint};
 pub use phi::{phi_rates, phi_to_psi, psi_to_phi, transport_rate_error};
 pub use psi::{InstrumentErrors, gravity_gradient, psi_rates};
-pub use sparse::propagate_covariance_sparse;
+pub use sparse::{FSparsity, propagate_covariance_sparse};
