@@ -9,7 +9,7 @@ use criterion::{Criterion, criterion_group, criterion_main};
 use estimation_core::StateLayout;
 use estimation_core::observability::{
     Analyzer, Epoch, StackedObservability, StateScaling, SvdRank, Tolerance, numerical_rank,
-    observability_matrix, stacked_observability_matrix,
+    observability_matrix, singular_values, stacked_observability_matrix, triangular_factor,
 };
 use nalgebra::DMatrix;
 use std::hint::black_box;
@@ -103,6 +103,17 @@ fn bench(c: &mut Criterion) {
         });
         c.bench_function(&format!("obsv_svd_rank/{tag}"), |b| {
             b.iter(|| numerical_rank(black_box(&o), Tolerance::Default).unwrap().0)
+        });
+        // the two parts of the rank route: the Householder factor R, then the SVD of R
+        c.bench_function(&format!("obsv_qr_factor/{tag}"), |b| {
+            b.iter(|| triangular_factor(black_box(&o)))
+        });
+        let r_factor = triangular_factor(&o);
+        c.bench_function(&format!("obsv_r_singular_values/{tag}"), |b| {
+            b.iter(|| singular_values(black_box(&r_factor)).unwrap())
+        });
+        c.bench_function(&format!("obsv_r_singular_values_nalgebra/{tag}"), |b| {
+            b.iter(|| black_box(&r_factor).singular_values_unordered())
         });
         // the previous route, for comparison: faer's SVD of the tall matrix itself
         c.bench_function(&format!("obsv_svd_rank_faer_direct/{tag}"), |b| {

@@ -317,6 +317,32 @@ pub fn gemv_prefix<T: Real>(out: &mut [T], a: &[T], n: usize, w: &[T]) {
     }
 }
 
+/// `Σ a_i b_i` over the common length, with eight independent partial sums (summed as a
+/// tree at the end): no single chain of dependent additions, so the loop vectorizes.
+#[inline(always)]
+pub fn dot<T: Real>(a: &[T], b: &[T]) -> T {
+    let mut acc = [T::zero(); 8];
+    let (ca, cb) = (a.chunks_exact(8), b.chunks_exact(8));
+    let (ra, rb) = (ca.remainder(), cb.remainder());
+    for (x, y) in ca.zip(cb) {
+        for l in 0..8 {
+            acc[l] = mul_add(x[l], y[l], acc[l]);
+        }
+    }
+    for (l, (&x, &y)) in ra.iter().zip(rb).enumerate() {
+        acc[l] = mul_add(x, y, acc[l]);
+    }
+    ((acc[0] + acc[4]) + (acc[1] + acc[5])) + ((acc[2] + acc[6]) + (acc[3] + acc[7]))
+}
+
+/// `y += s · x` over the common length.
+#[inline(always)]
+pub fn axpy<T: Real>(y: &mut [T], s: T, x: &[T]) {
+    for (o, &v) in y.iter_mut().zip(x) {
+        *o = mul_add(v, s, *o);
+    }
+}
+
 /// Copies the strict lower triangle of the `n × n` matrix `a` onto its upper triangle.
 #[inline(always)]
 pub fn mirror_lower<T: Real>(a: &mut [T], n: usize) {

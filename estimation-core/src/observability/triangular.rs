@@ -13,11 +13,12 @@
 //! matrices this plain loop is several times faster than a blocked factorization, whose
 //! blocking pays only for hundreds of columns. `Q` is never formed.
 
+use crate::linalg::kernels::dot;
 use nalgebra::DMatrix;
 
 /// `√Σx²` without overflow or harmful underflow (scaled when the entries are extreme).
 fn norm2(x: &[f64]) -> f64 {
-    let sum: f64 = x.iter().map(|v| v * v).sum();
+    let sum = dot(x, x);
     if sum.is_finite() && sum > f64::MIN_POSITIVE / f64::EPSILON {
         return sum.sqrt();
     }
@@ -52,13 +53,7 @@ pub(crate) fn householder_in_place(a: &mut [f64], m: usize, n: usize) {
         let tau = (alpha - x0) / alpha;
         for j in 0..n - k - 1 {
             let c = &mut right[j * m + k..(j + 1) * m];
-            let dot: f64 = c[0]
-                + v[1..]
-                    .iter()
-                    .zip(c[1..].iter())
-                    .map(|(x, y)| x * y)
-                    .sum::<f64>();
-            let w = tau * dot;
+            let w = tau * (c[0] + dot(&v[1..], &c[1..]));
             c[0] -= w;
             for (y, x) in c[1..].iter_mut().zip(v[1..].iter()) {
                 *y -= w * x;

@@ -49,7 +49,7 @@ where
     let (u_s, h_s) = (u.as_mut_slice(), h.as_slice());
     for (j, fj) in f.iter_mut().enumerate() {
         let column = &u_s[j * n..j * n + j];
-        *fj = h_s[j] + dot(column, &h_s[..j]);
+        *fj = h_s[j] + kernels::dot(column, &h_s[..j]);
     }
     let mut b = f.clone();
     let (b_s, d_s) = (b.as_mut_slice(), d.as_mut_slice());
@@ -76,24 +76,6 @@ where
         *xi = kernels::mul_add(bi, scale, *xi);
     }
     Ok(alpha)
-}
-
-/// `Σ a_i b_i` with four independent partial sums (so that it vectorizes).
-#[inline(always)]
-fn dot<T: Real>(a: &[T], b: &[T]) -> T {
-    let mut acc = [T::zero(); 4];
-    let (ca, cb) = (a.chunks_exact(4), b.chunks_exact(4));
-    let (ra, rb) = (ca.remainder(), cb.remainder());
-    for (x, y) in ca.zip(cb) {
-        for l in 0..4 {
-            acc[l] = kernels::mul_add(x[l], y[l], acc[l]);
-        }
-    }
-    let mut s = (acc[0] + acc[1]) + (acc[2] + acc[3]);
-    for (&x, &y) in ra.iter().zip(rb) {
-        s = kernels::mul_add(x, y, s);
-    }
-    s
 }
 
 #[cfg(test)]

@@ -1,5 +1,6 @@
 //! The UD filter: Bierman measurement update, Thornton time update, one `Filter` trait.
 
+use super::thornton::thornton_update_square;
 use super::{UdFactors, agee_turner_update, bierman_update, factor::reconstruct, thornton_update};
 use crate::filter::validate::{is_diagonal, validate_correct_inputs, validate_covariance};
 use crate::filter::{Filter, Gate, Gaussian, UpdateReport};
@@ -28,7 +29,7 @@ use nalgebra::{DefaultAllocator, Dim, OMatrix, OVector, U1, allocator::Allocator
 /// Bierman (1977), *Factorization Methods for Discrete Sequential Estimation*; Thornton
 /// (1976), *Triangular covariance factorizations for Kalman filtering*; Grewal & Andrews,
 /// *Kalman Filtering: Theory and Practice*, ch. 6; the seed's Day 3, Segment 1.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone)]
 pub struct Ud<T: Real, N: Dim>
 where
     DefaultAllocator: Allocator<N, N> + Allocator<N>,
@@ -36,6 +37,21 @@ where
     x: OVector<T, N>,
     u: OMatrix<T, N, N>,
     d: OVector<T, N>,
+    /// The last full `Q` given to [`Filter::propagate`] and its UD factors: a constant `Q`
+    /// (the usual case) is validated and factored once, not at every step. Not part of the
+    /// belief (ignored by `==`).
+    q_cache: Option<(OMatrix<T, N, N>, UdFactors<T, N>)>,
+}
+
+/// Two UD filters are equal when their beliefs (estimate and factors) are; the cached factor
+/// of the process noise is not compared.
+impl<T: Real, N: Dim> PartialEq for Ud<T, N>
+where
+    DefaultAllocator: Allocator<N, N> + Allocator<N>,
+{
+    fn eq(&self, other: &Self) -> bool {
+        self.x == other.x && self.u == other.u && self.d == other.d
+    }
 }
 
 impl<T: Real, N: Dim> Ud<T, N>
@@ -53,6 +69,7 @@ where
             x: x0,
             u: f.u,
             d: f.d,
+            q_cache: None,
         })
     }
 
@@ -65,6 +82,7 @@ where
             x: x0,
             u: f.u,
             d: f.d,
+            q_cache: None,
         })
     }
 
@@ -269,9 +287,16 @@ where
         q: &OMatrix<T, N, N>,
     ) -> Result<()> {
         self.check_prediction(&x_pred, phi)?;
-        validate_covariance("process noise Q", q, self.x.nrows())?;
-        let qf = UdFactors::factor(q, "process noise Q")?;
-        let (u, d) = thornton_update(phi, &self.u, &self.d, &qf.u, &qf.d);
+        // a Q equal to the cached one (which passed validation) reuses its factors
+        let (q_kept, qf) = match self.q_cache.take() {
+            Some((q_old, qf)) if q_old == *q => (q_old, qf),
+            _ => {
+                validate_covariance("process noise Q", q, self.x.nrows())?;
+                (q.clone(), UdFactors::factor(q, "process noise Q")?)
+            }
+        };
+        let (u, d) = thornton_update_square(phi, &self.u, &self.d, &qf.u, &qf.d);
+        self.q_cache = Some((q_kept, qf));
         self.commit(x_pred, u, d)
     }
 

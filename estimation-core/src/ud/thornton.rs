@@ -27,12 +27,12 @@ use nalgebra::{DefaultAllocator, Dim, OMatrix, OVector, allocator::Allocator};
 /// `g` is `G U_q` when the process noise is given in UD form, `G` when it is diagonal; `q`
 /// is the diagonal `D_q` (non-negative, checked by the caller).
 ///
-/// The loops are column-oriented on nalgebra's column-major storage: for row `j` of `W`,
-/// the inner products `w_i D̃ w_jᵀ` of all rows `i < j` at once are a sum of columns of `W`
-/// (`c = Σ_k W[0..j, k] (D̃ w_j)_k`), and the Gram–Schmidt step `w_i ← w_i − Ū_ij w_j`
-/// for all `i < j` is one contiguous column update per column of `W`. Columns whose
-/// entry in row `j` is zero are skipped (an upper triangular `G U_q` stays upper triangular
-/// under the sweep, so with `G = I` half of that block is never touched).
+/// The rows `w_i` of `W` are stored as contiguous columns (of `(Φ U)ᵀ` and `Gᵀ`), so every
+/// weighted inner product `w_i D̃ w_jᵀ` is a dot product over contiguous memory and every
+/// Gram–Schmidt step `w_i ← w_i − Ū_ij w_j` a contiguous axpy, both over the whole row
+/// (`n` and `p` entries): long loops that vectorize, instead of the short, variable-length
+/// column pieces of the textbook loop. The leading zeros of the rows of an upper triangular
+/// `G U_q` (which the sweep preserves) are skipped.
 #[must_use]
 pub fn thornton_update<T: Real, N: Dim, P: Dim>(
     phi: &OMatrix<T, N, N>,
@@ -44,22 +44,88 @@ pub fn thornton_update<T: Real, N: Dim, P: Dim>(
 where
     DefaultAllocator: Allocator<N, N> + Allocator<N> + Allocator<N, P> + Allocator<P>,
 {
+    let (n, p) = (phi.nrows(), g.ncols());
+    // rows of G as contiguous columns of Gᵀ (p × n)
+    let mut g_rows = vec![T::zero(); p * n];
+    transpose_into(&mut g_rows, g.as_slice(), n, p);
+    let mut wb = q.clone();
+    thornton_rows(phi, u, d, &mut g_rows, q.as_slice(), wb.as_mut_slice())
+}
+
+/// [`thornton_update`] for a square noise input (`p = n`, e.g. `G = U_q` of a full `Q`),
+/// with no heap allocation.
+pub(crate) fn thornton_update_square<T: Real, N: Dim>(
+    phi: &OMatrix<T, N, N>,
+    u: &OMatrix<T, N, N>,
+    d: &OVector<T, N>,
+    g: &OMatrix<T, N, N>,
+    q: &OVector<T, N>,
+) -> (OMatrix<T, N, N>, OVector<T, N>)
+where
+    DefaultAllocator: Allocator<N, N> + Allocator<N>,
+{
+    let n = phi.nrows();
+    let mut g_rows = g.clone();
+    transpose_into(g_rows.as_mut_slice(), g.as_slice(), n, n);
+    let mut wb = q.clone();
+    thornton_rows(
+        phi,
+        u,
+        d,
+        g_rows.as_mut_slice(),
+        q.as_slice(),
+        wb.as_mut_slice(),
+    )
+}
+
+/// `out` (`c × r`) `= aᵀ` for the column-major `r × c` matrix `a`.
+#[inline(always)]
+fn transpose_into<T: Real>(out: &mut [T], a: &[T], r: usize, c: usize) {
+    for (j, column) in a.chunks_exact(r.max(1)).enumerate().take(c) {
+        for (i, &v) in column.iter().enumerate() {
+            out[j + i * c] = v;
+        }
+    }
+}
+
+/// The MWGS sweep on `W = [Φ U  G]` with its rows as columns: `g_rows` holds `Gᵀ` (`p × n`,
+/// overwritten), `q` the weights `D_q`, `wb` scratch of `q`'s length.
+#[inline(always)]
+fn thornton_rows<T: Real, N: Dim>(
+    phi: &OMatrix<T, N, N>,
+    u: &OMatrix<T, N, N>,
+    d: &OVector<T, N>,
+    g_rows: &mut [T],
+    q: &[T],
+    wb_s: &mut [T],
+) -> (OMatrix<T, N, N>, OVector<T, N>)
+where
+    DefaultAllocator: Allocator<N, N> + Allocator<N>,
+{
     let (nn, _) = phi.shape_generic();
     let n = phi.nrows();
-    // rows of W: a = Φ U (n × n) next to b = G U_q (n × p)
-    let mut a = OMatrix::<T, N, N>::zeros_generic(nn, nn);
-    kernels::gemm_upper_right(a.as_mut_slice(), phi.as_slice(), u.as_slice(), n);
-    let mut b = g.clone();
+    let p = q.len();
+    // rows of Φ U as contiguous columns of (Φ U)ᵀ
+    let mut phi_u = OMatrix::<T, N, N>::zeros_generic(nn, nn);
+    kernels::gemm_upper_right(phi_u.as_mut_slice(), phi.as_slice(), u.as_slice(), n);
+    let mut a_rows = OMatrix::<T, N, N>::zeros_generic(nn, nn);
+    transpose_into(a_rows.as_mut_slice(), phi_u.as_slice(), n, n);
     let mut u_new = OMatrix::<T, N, N>::identity_generic(nn, nn);
     let mut d_new = OVector::<T, N>::zeros_generic(nn, nalgebra::Const::<1>);
-    let mut wa = d.clone(); // D̃-weighted row j, first block
-    let mut wb = q.clone(); // second block
-    let (a_s, b_s) = (a.as_mut_slice(), b.as_mut_slice());
-    let (wa_s, wb_s) = (wa.as_mut_slice(), wb.as_mut_slice());
-    let (d_s, q_s) = (d.as_slice(), q.as_slice());
+    // D̃-weighted row j (first block in `wa`, second in `wb`) and the coefficients Ū[0..j, j]
+    let mut wa = d.clone();
+    let mut coef = d.clone();
+    let (a_s, d_s) = (a_rows.as_mut_slice(), d.as_slice());
+    let (wa_s, c_s) = (wa.as_mut_slice(), coef.as_mut_slice());
     let u_s = u_new.as_mut_slice();
     for j in (0..n).rev() {
-        let sigma = weighted_row(a_s, d_s, wa_s, n, j) + weighted_row(b_s, q_s, wb_s, n, j);
+        let (a_head, a_tail) = a_s.split_at_mut(j * n);
+        let a_j = &a_tail[..n];
+        let (g_head, g_tail) = g_rows.split_at_mut(j * p);
+        let g_j = &g_tail[..p];
+        // row j of G from its first non-zero entry on (G U_q upper triangular: from j)
+        let s0 = g_j.iter().position(|&v| v != T::zero()).unwrap_or(p);
+        let sigma = weigh(a_j, d_s, wa_s) + weigh(&g_j[s0..], &q[s0..], &mut wb_s[s0..]);
         // (a non-finite σ from overflow passes on to D̄ and is caught by the caller)
         if sigma.is_finite() && sigma <= T::zero() {
             // zero weighted norm: D̄_j = 0, column j of Ū stays e_j
@@ -67,57 +133,30 @@ where
             continue;
         }
         d_new[j] = sigma;
-        if j == 0 {
-            continue;
+        // Ū_ij = w_i D̃ w_jᵀ / σ for every i < j (all inner products first, then the
+        // updates: independent chains; the same arithmetic as interleaving them)
+        for (i, c) in c_s[..j].iter_mut().enumerate() {
+            let dot_a = kernels::dot(&a_head[i * n..(i + 1) * n], wa_s);
+            let dot_g = kernels::dot(&g_head[i * p + s0..(i + 1) * p], &wb_s[s0..]);
+            *c = (dot_a + dot_g) / sigma;
         }
-        // column j of Ū, rows 0..j: c = Σ_k W[0..j, k] (D̃ w_j)_k, then / σ
-        let col = &mut u_s[j * n..j * n + j];
-        accumulate_columns(col, a_s, wa_s, n);
-        accumulate_columns(col, b_s, wb_s, n);
-        for c in col.iter_mut() {
-            *c /= sigma;
+        // modified Gram–Schmidt: w_i ← w_i − Ū_ij w_j
+        for (i, &c) in c_s[..j].iter().enumerate() {
+            kernels::axpy(&mut a_head[i * n..(i + 1) * n], -c, a_j);
+            kernels::axpy(&mut g_head[i * p + s0..(i + 1) * p], -c, &g_j[s0..]);
         }
-        // modified Gram–Schmidt: w_i ← w_i − Ū_ij w_j for every i < j, column by column
-        let col = &u_s[j * n..j * n + j];
-        subtract_multiples(a_s, col, n, j);
-        subtract_multiples(b_s, col, n, j);
+        u_s[j * n..j * n + j].copy_from_slice(&c_s[..j]);
     }
     (u_new, d_new)
 }
 
-/// `w[k] = x[j, k] · weight[k]` for every column `k` of the column-major `x` (`n` rows);
-/// returns `Σ_k x[j, k] w[k]`.
+/// `w[k] = x[k] · weight[k]`; returns `Σ_k x[k] w[k]`.
 #[inline(always)]
-fn weighted_row<T: Real>(x: &[T], weight: &[T], w: &mut [T], n: usize, j: usize) -> T {
-    let mut sigma = T::zero();
-    for ((wk, &dk), column) in w.iter_mut().zip(weight).zip(x.chunks_exact(n)) {
-        let v = column[j];
+fn weigh<T: Real>(x: &[T], weight: &[T], w: &mut [T]) -> T {
+    for ((wk, &dk), &v) in w.iter_mut().zip(weight).zip(x) {
         *wk = v * dk;
-        sigma += v * *wk;
     }
-    sigma
-}
-
-/// `out[0..j] += Σ_k x[0..j, k] w[k]`, over the columns from the first non-zero weight on
-/// (an upper triangular `G U_q` has zero weights before column `j`).
-#[inline(always)]
-fn accumulate_columns<T: Real>(out: &mut [T], x: &[T], w: &[T], n: usize) {
-    let first = w.iter().position(|&v| v != T::zero()).unwrap_or(w.len());
-    kernels::gemv_prefix(out, &x[first * n..], n, &w[first..]);
-}
-
-/// `x[0..j, k] −= coef[0..j] · x[j, k]` for every column `k` with a non-zero `x[j, k]`.
-#[inline(always)]
-fn subtract_multiples<T: Real>(x: &mut [T], coef: &[T], n: usize, j: usize) {
-    for column in x.chunks_exact_mut(n) {
-        let v = -column[j];
-        if v == T::zero() {
-            continue;
-        }
-        for (o, &c) in column[..j].iter_mut().zip(coef) {
-            *o = kernels::mul_add(c, v, *o);
-        }
-    }
+    kernels::dot(x, w)
 }
 
 #[cfg(test)]
