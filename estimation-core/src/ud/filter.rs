@@ -1,8 +1,9 @@
 //! The UD filter: Bierman measurement update, Thornton time update, one `Filter` trait.
 
-use super::thornton::thornton_update_square;
 use super::{UdFactors, agee_turner_update, bierman_update, factor::reconstruct, thornton_update};
-use crate::filter::validate::{is_diagonal, validate_correct_inputs, validate_covariance};
+use crate::filter::validate::{
+    ensure_finite_fast, is_diagonal, validate_correct_inputs, validate_covariance,
+};
 use crate::filter::{Filter, Gate, Gaussian, UpdateReport};
 use crate::linalg::{Cholesky, ensure_finite, ensure_shape, kernels};
 use crate::{EstimationError, Real, Result};
@@ -113,13 +114,13 @@ where
         let n = self.x.nrows();
         ensure_shape("predicted state", x_pred, n, 1)?;
         ensure_shape("transition matrix Φ", phi, n, n)?;
-        ensure_finite("predicted state", x_pred)?;
-        ensure_finite("transition matrix Φ", phi)
+        ensure_finite_fast("predicted state", x_pred)?;
+        ensure_finite_fast("transition matrix Φ", phi)
     }
 
     fn commit(&mut self, x: OVector<T, N>, u: OMatrix<T, N, N>, d: OVector<T, N>) -> Result<()> {
-        ensure_finite("predicted factor U", &u)?;
-        ensure_finite("predicted factor D", &d)?;
+        ensure_finite_fast("predicted factor U", &u)?;
+        ensure_finite_fast("predicted factor D", &d)?;
         self.x = x;
         self.u = u;
         self.d = d;
@@ -207,6 +208,18 @@ where
     }
 }
 
+/// `a == b` element by element, scanned without an early exit (so that it vectorizes).
+fn same_matrix<T: Real, N: Dim>(a: &OMatrix<T, N, N>, b: &OMatrix<T, N, N>) -> bool
+where
+    DefaultAllocator: Allocator<N, N>,
+{
+    a.shape() == b.shape()
+        && a.as_slice()
+            .iter()
+            .zip(b.as_slice())
+            .fold(true, |same, (x, y)| same & (x == y))
+}
+
 /// `S = H U D Uᵀ Hᵀ + R` (for the report): `F = Uᵀ Hᵀ` by the triangular kernel, then
 /// `R + Fᵀ D F`.
 fn innovation_covariance<T: Real, N: Dim, M: Dim>(
@@ -289,13 +302,13 @@ where
         self.check_prediction(&x_pred, phi)?;
         // a Q equal to the cached one (which passed validation) reuses its factors
         let (q_kept, qf) = match self.q_cache.take() {
-            Some((q_old, qf)) if q_old == *q => (q_old, qf),
+            Some((q_old, qf)) if same_matrix(&q_old, q) => (q_old, qf),
             _ => {
                 validate_covariance("process noise Q", q, self.x.nrows())?;
                 (q.clone(), UdFactors::factor(q, "process noise Q")?)
             }
         };
-        let (u, d) = thornton_update_square(phi, &self.u, &self.d, &qf.u, &qf.d);
+        let (u, d) = thornton_update(phi, &self.u, &self.d, &qf.u, &qf.d);
         self.q_cache = Some((q_kept, qf));
         self.commit(x_pred, u, d)
     }
@@ -356,9 +369,9 @@ where
         let report = UpdateReport::decide(innovation, s, nis, threshold);
         if report.accepted {
             let x = &self.x + dx;
-            ensure_finite("updated state", &x)?;
-            ensure_finite("updated factor U", &u)?;
-            ensure_finite("updated factor D", &d)?;
+            ensure_finite_fast("updated state", &x)?;
+            ensure_finite_fast("updated factor U", &u)?;
+            ensure_finite_fast("updated factor D", &d)?;
             self.x = x;
             self.u = u;
             self.d = d;

@@ -27,12 +27,11 @@ use nalgebra::{DefaultAllocator, Dim, OMatrix, OVector, allocator::Allocator};
 /// `g` is `G U_q` when the process noise is given in UD form, `G` when it is diagonal; `q`
 /// is the diagonal `D_q` (non-negative, checked by the caller).
 ///
-/// The rows `w_i` of `W` are stored as contiguous columns (of `(Φ U)ᵀ` and `Gᵀ`), so every
-/// weighted inner product `w_i D̃ w_jᵀ` is a dot product over contiguous memory and every
-/// Gram–Schmidt step `w_i ← w_i − Ū_ij w_j` a contiguous axpy, both over the whole row
-/// (`n` and `p` entries): long loops that vectorize, instead of the short, variable-length
-/// column pieces of the textbook loop. The leading zeros of the rows of an upper triangular
-/// `G U_q` (which the sweep preserves) are skipped.
+/// The rows `w_i = [ (Φ U)_i  G_i ]` of `W` are copied into contiguous, zero-padded
+/// columns of a workspace (stride a multiple of 8), so every weighted inner product
+/// `w_i D̃ w_jᵀ` is one dot product and every Gram–Schmidt step `w_i ← w_i − Ū_ij w_j` one
+/// axpy over whole, equally long rows ([`mwgs_sweep`]): loops that vectorize, instead of the
+/// short, variable-length column pieces of the textbook loop.
 #[must_use]
 pub fn thornton_update<T: Real, N: Dim, P: Dim>(
     phi: &OMatrix<T, N, N>,
@@ -44,119 +43,98 @@ pub fn thornton_update<T: Real, N: Dim, P: Dim>(
 where
     DefaultAllocator: Allocator<N, N> + Allocator<N> + Allocator<N, P> + Allocator<P>,
 {
-    let (n, p) = (phi.nrows(), g.ncols());
-    // rows of G as contiguous columns of Gᵀ (p × n)
-    let mut g_rows = vec![T::zero(); p * n];
-    transpose_into(&mut g_rows, g.as_slice(), n, p);
-    let mut wb = q.clone();
-    thornton_rows(phi, u, d, &mut g_rows, q.as_slice(), wb.as_mut_slice())
-}
-
-/// [`thornton_update`] for a square noise input (`p = n`, e.g. `G = U_q` of a full `Q`),
-/// with no heap allocation.
-pub(crate) fn thornton_update_square<T: Real, N: Dim>(
-    phi: &OMatrix<T, N, N>,
-    u: &OMatrix<T, N, N>,
-    d: &OVector<T, N>,
-    g: &OMatrix<T, N, N>,
-    q: &OVector<T, N>,
-) -> (OMatrix<T, N, N>, OVector<T, N>)
-where
-    DefaultAllocator: Allocator<N, N> + Allocator<N>,
-{
-    let n = phi.nrows();
-    let mut g_rows = g.clone();
-    transpose_into(g_rows.as_mut_slice(), g.as_slice(), n, n);
-    let mut wb = q.clone();
-    thornton_rows(
-        phi,
-        u,
-        d,
-        g_rows.as_mut_slice(),
-        q.as_slice(),
-        wb.as_mut_slice(),
-    )
-}
-
-/// `out` (`c × r`) `= aᵀ` for the column-major `r × c` matrix `a`.
-#[inline(always)]
-fn transpose_into<T: Real>(out: &mut [T], a: &[T], r: usize, c: usize) {
-    for (j, column) in a.chunks_exact(r.max(1)).enumerate().take(c) {
-        for (i, &v) in column.iter().enumerate() {
-            out[j + i * c] = v;
-        }
-    }
-}
-
-/// The MWGS sweep on `W = [Φ U  G]` with its rows as columns: `g_rows` holds `Gᵀ` (`p × n`,
-/// overwritten), `q` the weights `D_q`, `wb` scratch of `q`'s length.
-#[inline(always)]
-fn thornton_rows<T: Real, N: Dim>(
-    phi: &OMatrix<T, N, N>,
-    u: &OMatrix<T, N, N>,
-    d: &OVector<T, N>,
-    g_rows: &mut [T],
-    q: &[T],
-    wb_s: &mut [T],
-) -> (OMatrix<T, N, N>, OVector<T, N>)
-where
-    DefaultAllocator: Allocator<N, N> + Allocator<N>,
-{
     let (nn, _) = phi.shape_generic();
-    let n = phi.nrows();
-    let p = q.len();
-    // rows of Φ U as contiguous columns of (Φ U)ᵀ
+    let (n, p) = (phi.nrows(), g.ncols());
     let mut phi_u = OMatrix::<T, N, N>::zeros_generic(nn, nn);
     kernels::gemm_upper_right(phi_u.as_mut_slice(), phi.as_slice(), u.as_slice(), n);
-    let mut a_rows = OMatrix::<T, N, N>::zeros_generic(nn, nn);
-    transpose_into(a_rows.as_mut_slice(), phi_u.as_slice(), n, n);
+    // row i of W stored as [G_i, (Φ U)_i, 0…] (G first: an upper triangular G keeps its
+    // leading zeros, so the sweep can start each row at the first non-zero block of 8);
+    // the stride is p + n rounded up to a multiple of 8
+    let ld = (n + p).div_ceil(8) * 8;
+    let mut rows = vec![T::zero(); n * ld];
+    let mut weights = vec![T::zero(); 2 * ld];
+    let (weights, wd) = weights.split_at_mut(ld);
+    weights[..p].copy_from_slice(q.as_slice());
+    weights[p..p + n].copy_from_slice(d.as_slice());
+    scatter_rows(&mut rows, ld, 0, g.as_slice(), n);
+    scatter_rows(&mut rows, ld, p, phi_u.as_slice(), n);
     let mut u_new = OMatrix::<T, N, N>::identity_generic(nn, nn);
     let mut d_new = OVector::<T, N>::zeros_generic(nn, nalgebra::Const::<1>);
-    // D̃-weighted row j (first block in `wa`, second in `wb`) and the coefficients Ū[0..j, j]
-    let mut wa = d.clone();
     let mut coef = d.clone();
-    let (a_s, d_s) = (a_rows.as_mut_slice(), d.as_slice());
-    let (wa_s, c_s) = (wa.as_mut_slice(), coef.as_mut_slice());
-    let u_s = u_new.as_mut_slice();
-    for j in (0..n).rev() {
-        let (a_head, a_tail) = a_s.split_at_mut(j * n);
-        let a_j = &a_tail[..n];
-        let (g_head, g_tail) = g_rows.split_at_mut(j * p);
-        let g_j = &g_tail[..p];
-        // row j of G from its first non-zero entry on (G U_q upper triangular: from j)
-        let s0 = g_j.iter().position(|&v| v != T::zero()).unwrap_or(p);
-        let sigma = weigh(a_j, d_s, wa_s) + weigh(&g_j[s0..], &q[s0..], &mut wb_s[s0..]);
-        // (a non-finite σ from overflow passes on to D̄ and is caught by the caller)
-        if sigma.is_finite() && sigma <= T::zero() {
-            // zero weighted norm: D̄_j = 0, column j of Ū stays e_j
-            d_new[j] = T::zero();
-            continue;
-        }
-        d_new[j] = sigma;
-        // Ū_ij = w_i D̃ w_jᵀ / σ for every i < j (all inner products first, then the
-        // updates: independent chains; the same arithmetic as interleaving them)
-        for (i, c) in c_s[..j].iter_mut().enumerate() {
-            let dot_a = kernels::dot(&a_head[i * n..(i + 1) * n], wa_s);
-            let dot_g = kernels::dot(&g_head[i * p + s0..(i + 1) * p], &wb_s[s0..]);
-            *c = (dot_a + dot_g) / sigma;
-        }
-        // modified Gram–Schmidt: w_i ← w_i − Ū_ij w_j
-        for (i, &c) in c_s[..j].iter().enumerate() {
-            kernels::axpy(&mut a_head[i * n..(i + 1) * n], -c, a_j);
-            kernels::axpy(&mut g_head[i * p + s0..(i + 1) * p], -c, &g_j[s0..]);
-        }
-        u_s[j * n..j * n + j].copy_from_slice(&c_s[..j]);
-    }
+    mwgs_sweep(
+        &mut rows,
+        ld,
+        weights,
+        wd,
+        u_new.as_mut_slice(),
+        d_new.as_mut_slice(),
+        coef.as_mut_slice(),
+    );
     (u_new, d_new)
 }
 
-/// `w[k] = x[k] · weight[k]`; returns `Σ_k x[k] w[k]`.
+/// Copies the column-major `a` (`n` rows) into `rows` as rows: `a[i, k]` goes to
+/// `rows[i · ld + offset + k]`.
 #[inline(always)]
-fn weigh<T: Real>(x: &[T], weight: &[T], w: &mut [T]) -> T {
-    for ((wk, &dk), &v) in w.iter_mut().zip(weight).zip(x) {
-        *wk = v * dk;
+fn scatter_rows<T: Real>(rows: &mut [T], ld: usize, offset: usize, a: &[T], n: usize) {
+    if n == 0 {
+        return;
     }
-    kernels::dot(x, w)
+    for (k, column) in a.chunks_exact(n).enumerate() {
+        for (row, &v) in rows.chunks_exact_mut(ld).zip(column) {
+            row[offset + k] = v;
+        }
+    }
+}
+
+/// The modified weighted Gram–Schmidt sweep, from the last row to the first, on the `n`
+/// rows stored as the columns (stride `ld`, a multiple of 8) of `rows` (overwritten), with
+/// the weights `D̃` in `weights` (`ld`, zero-padded); `wd` (`ld`) and `coef` (`n`) are
+/// scratch. Writes `D̄` into `d_out` and the strict upper triangle of `Ū` into `u_out`
+/// (`n × n`, column-major; its diagonal and lower part are left as they are).
+///
+/// Not inlined on purpose: with the sizes unknown here, the dot products and axpys compile to
+/// vector loops (inlined into a `Const<N>` caller, the fully unrolled scalar code is slower).
+#[inline(never)]
+fn mwgs_sweep<T: Real>(
+    rows: &mut [T],
+    ld: usize,
+    weights: &[T],
+    wd: &mut [T],
+    u_out: &mut [T],
+    d_out: &mut [T],
+    coef: &mut [T],
+) {
+    let n = d_out.len();
+    debug_assert!(rows.len() == n * ld && weights.len() == ld && wd.len() == ld);
+    for j in (0..n).rev() {
+        let (head, tail) = rows.split_at_mut(j * ld);
+        // row j from its first block of 8 with a non-zero entry (the leading zeros of an
+        // upper triangular G): the products over the skipped entries are all zero
+        let lo = tail[..ld].iter().position(|&v| v != T::zero()).unwrap_or(0) / 8 * 8;
+        let w_j = &tail[lo..ld];
+        let wd = &mut wd[lo..];
+        for ((o, &v), &dk) in wd.iter_mut().zip(w_j).zip(&weights[lo..]) {
+            *o = v * dk;
+        }
+        let sigma = kernels::dot(w_j, wd);
+        // (a non-finite σ from overflow passes on to D̄ and is caught by the caller)
+        if sigma.is_finite() && sigma <= T::zero() {
+            // zero weighted norm: D̄_j = 0, column j of Ū stays e_j
+            d_out[j] = T::zero();
+            continue;
+        }
+        d_out[j] = sigma;
+        // Ū_ij = w_i D̃ w_jᵀ / σ for every i < j (all inner products first: independent)
+        for (c, w_i) in coef[..j].iter_mut().zip(head.chunks_exact(ld)) {
+            *c = kernels::dot(&w_i[lo..], wd) / sigma;
+        }
+        // modified Gram–Schmidt: w_i ← w_i − Ū_ij w_j
+        for (&c, w_i) in coef[..j].iter().zip(head.chunks_exact_mut(ld)) {
+            kernels::axpy(&mut w_i[lo..], -c, w_j);
+        }
+        u_out[j * n..j * n + j].copy_from_slice(&coef[..j]);
+    }
 }
 
 #[cfg(test)]
