@@ -66,7 +66,9 @@ fn block<T: Real, const W: usize, const JB: usize>(
     }
 }
 
-/// One row block of height `W` across output columns `0 .. cols`.
+/// One row block of height `W` across output columns `0 .. cols`: blocks of 4 columns, the
+/// last one widened to take the 1–3 remaining columns (4–7 columns in one block), so that
+/// no block runs fewer than four independent multiply-add chains per row vector.
 #[inline(always)]
 fn row_block<T: Real, const W: usize>(
     out: &mut [T],
@@ -78,12 +80,15 @@ fn row_block<T: Real, const W: usize>(
     coef: &mut impl FnMut(usize, usize) -> T,
 ) {
     let mut j0 = 0;
-    while j0 + COL_BLOCK <= cols {
+    while j0 + 2 * COL_BLOCK <= cols {
         block::<T, W, COL_BLOCK>(out, a, rows, inner, i0, j0, coef);
         j0 += COL_BLOCK;
     }
-    // the last 1–3 columns in one block, so that they too run independent chains
     match cols - j0 {
+        7 => block::<T, W, 7>(out, a, rows, inner, i0, j0, coef),
+        6 => block::<T, W, 6>(out, a, rows, inner, i0, j0, coef),
+        5 => block::<T, W, 5>(out, a, rows, inner, i0, j0, coef),
+        4 => block::<T, W, 4>(out, a, rows, inner, i0, j0, coef),
         3 => block::<T, W, 3>(out, a, rows, inner, i0, j0, coef),
         2 => block::<T, W, 2>(out, a, rows, inner, i0, j0, coef),
         1 => block::<T, W, 1>(out, a, rows, inner, i0, j0, coef),
@@ -116,16 +121,22 @@ fn axpy_product<T: Real>(
         row_block::<T, ROW_BLOCK>(out, a, rows, inner, width(i0, ROW_BLOCK), i0, &mut coef);
         i0 += ROW_BLOCK;
     }
-    if i0 + 4 <= rows {
-        row_block::<T, 4>(out, a, rows, inner, width(i0, 4), i0, &mut coef);
-        i0 += 4;
+    // the 1–7 remaining rows in one block (one vector plus a part, not 4 + 2 + 1 blocks
+    // that each run the whole `k` loop)
+    macro_rules! tail {
+        ($w:literal) => {
+            row_block::<T, $w>(out, a, rows, inner, width(i0, $w), i0, &mut coef)
+        };
     }
-    if i0 + 2 <= rows {
-        row_block::<T, 2>(out, a, rows, inner, width(i0, 2), i0, &mut coef);
-        i0 += 2;
-    }
-    if i0 < rows {
-        row_block::<T, 1>(out, a, rows, inner, width(i0, 1), i0, &mut coef);
+    match rows - i0 {
+        7 => tail!(7),
+        6 => tail!(6),
+        5 => tail!(5),
+        4 => tail!(4),
+        3 => tail!(3),
+        2 => tail!(2),
+        1 => tail!(1),
+        _ => {}
     }
 }
 
