@@ -41,8 +41,11 @@ where
     /// The last full `Q` given to [`Filter::propagate`] and its UD factors: a constant `Q`
     /// (the usual case) is validated and factored once, not at every step. Not part of the
     /// belief (ignored by `==`).
-    q_cache: Option<(OMatrix<T, N, N>, UdFactors<T, N>)>,
+    q_cache: Option<CachedNoise<T, N>>,
 }
+
+/// A process noise matrix `Q` and its UD factors.
+type CachedNoise<T, N> = (OMatrix<T, N, N>, UdFactors<T, N>);
 
 /// Two UD filters are equal when their beliefs (estimate and factors) are; the cached factor
 /// of the process noise is not compared.
