@@ -16,7 +16,8 @@ use nalgebra::{DefaultAllocator, Dim, OMatrix, OVector, U1, allocator::Allocator
 ///   measurement with correlated `R = L Lᵀ` is first decorrelated (`L⁻¹ z`, `L⁻¹ H`, unit
 ///   noise) by triangular solves with [`Cholesky`]. No matrix is inverted.
 /// - Time update: [`thornton_update`] (MWGS) of `Φ U D Uᵀ Φᵀ + G Q Gᵀ`; through the
-///   [`Filter`] trait a full `Q` is UD-factored first, [`Ud::propagate_diagonal`] takes
+///   [`Filter`] trait a full `Q` is UD-factored first (once
+///   for a constant `Q`: the factors of the last `Q` are kept), [`Ud::propagate_diagonal`] takes
 ///   `G` and a diagonal `Q` directly.
 ///
 /// `D ≥ 0` holds by construction in every step, whatever the round-off; `P` is only formed

@@ -30,7 +30,7 @@ use nalgebra::{DefaultAllocator, Dim, OMatrix, OVector, allocator::Allocator};
 /// The rows `w_i = [ (Φ U)_i  G_i ]` of `W` are copied into contiguous, zero-padded
 /// columns of a workspace (stride a multiple of 8), so every weighted inner product
 /// `w_i D̃ w_jᵀ` is one dot product and every Gram–Schmidt step `w_i ← w_i − Ū_ij w_j` one
-/// axpy over whole, equally long rows ([`mwgs_sweep`]): loops that vectorize, instead of the
+/// axpy over whole, equally long rows (the private `mwgs_sweep`): loops that vectorize, instead of the
 /// short, variable-length column pieces of the textbook loop.
 #[must_use]
 pub fn thornton_update<T: Real, N: Dim, P: Dim>(
