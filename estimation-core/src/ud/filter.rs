@@ -1,7 +1,9 @@
 //! The UD filter: Bierman measurement update, Thornton time update, one `Filter` trait.
 
 use super::{UdFactors, agee_turner_update, bierman_update, factor::reconstruct, thornton_update};
-use crate::filter::validate::{is_diagonal, validate_correct_inputs, validate_covariance};
+use crate::filter::validate::{
+    ensure_finite_fast, is_diagonal, validate_correct_inputs, validate_covariance,
+};
 use crate::filter::{Filter, Gate, Gaussian, UpdateReport};
 use crate::linalg::{Cholesky, ensure_finite, ensure_shape, kernels};
 use crate::{EstimationError, Real, Result};
@@ -14,7 +16,8 @@ use nalgebra::{DefaultAllocator, Dim, OMatrix, OVector, U1, allocator::Allocator
 ///   measurement with correlated `R = L Lᵀ` is first decorrelated (`L⁻¹ z`, `L⁻¹ H`, unit
 ///   noise) by triangular solves with [`Cholesky`]. No matrix is inverted.
 /// - Time update: [`thornton_update`] (MWGS) of `Φ U D Uᵀ Φᵀ + G Q Gᵀ`; through the
-///   [`Filter`] trait a full `Q` is UD-factored first, [`Ud::propagate_diagonal`] takes
+///   [`Filter`] trait a full `Q` is UD-factored first (once
+///   for a constant `Q`: the factors of the last `Q` are kept), [`Ud::propagate_diagonal`] takes
 ///   `G` and a diagonal `Q` directly.
 ///
 /// `D ≥ 0` holds by construction in every step, whatever the round-off; `P` is only formed
@@ -28,7 +31,7 @@ use nalgebra::{DefaultAllocator, Dim, OMatrix, OVector, U1, allocator::Allocator
 /// Bierman (1977), *Factorization Methods for Discrete Sequential Estimation*; Thornton
 /// (1976), *Triangular covariance factorizations for Kalman filtering*; Grewal & Andrews,
 /// *Kalman Filtering: Theory and Practice*, ch. 6; the seed's Day 3, Segment 1.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone)]
 pub struct Ud<T: Real, N: Dim>
 where
     DefaultAllocator: Allocator<N, N> + Allocator<N>,
@@ -36,6 +39,24 @@ where
     x: OVector<T, N>,
     u: OMatrix<T, N, N>,
     d: OVector<T, N>,
+    /// The last full `Q` given to [`Filter::propagate`] and its UD factors: a constant `Q`
+    /// (the usual case) is validated and factored once, not at every step. Not part of the
+    /// belief (ignored by `==`).
+    q_cache: Option<CachedNoise<T, N>>,
+}
+
+/// A process noise matrix `Q` and its UD factors.
+type CachedNoise<T, N> = (OMatrix<T, N, N>, UdFactors<T, N>);
+
+/// Two UD filters are equal when their beliefs (estimate and factors) are; the cached factor
+/// of the process noise is not compared.
+impl<T: Real, N: Dim> PartialEq for Ud<T, N>
+where
+    DefaultAllocator: Allocator<N, N> + Allocator<N>,
+{
+    fn eq(&self, other: &Self) -> bool {
+        self.x == other.x && self.u == other.u && self.d == other.d
+    }
 }
 
 impl<T: Real, N: Dim> Ud<T, N>
@@ -53,6 +74,7 @@ where
             x: x0,
             u: f.u,
             d: f.d,
+            q_cache: None,
         })
     }
 
@@ -65,6 +87,7 @@ where
             x: x0,
             u: f.u,
             d: f.d,
+            q_cache: None,
         })
     }
 
@@ -95,13 +118,13 @@ where
         let n = self.x.nrows();
         ensure_shape("predicted state", x_pred, n, 1)?;
         ensure_shape("transition matrix Φ", phi, n, n)?;
-        ensure_finite("predicted state", x_pred)?;
-        ensure_finite("transition matrix Φ", phi)
+        ensure_finite_fast("predicted state", x_pred)?;
+        ensure_finite_fast("transition matrix Φ", phi)
     }
 
     fn commit(&mut self, x: OVector<T, N>, u: OMatrix<T, N, N>, d: OVector<T, N>) -> Result<()> {
-        ensure_finite("predicted factor U", &u)?;
-        ensure_finite("predicted factor D", &d)?;
+        ensure_finite_fast("predicted factor U", &u)?;
+        ensure_finite_fast("predicted factor D", &d)?;
         self.x = x;
         self.u = u;
         self.d = d;
@@ -189,6 +212,18 @@ where
     }
 }
 
+/// `a == b` element by element, scanned without an early exit (so that it vectorizes).
+fn same_matrix<T: Real, N: Dim>(a: &OMatrix<T, N, N>, b: &OMatrix<T, N, N>) -> bool
+where
+    DefaultAllocator: Allocator<N, N>,
+{
+    a.shape() == b.shape()
+        && a.as_slice()
+            .iter()
+            .zip(b.as_slice())
+            .fold(true, |same, (x, y)| same & (x == y))
+}
+
 /// `S = H U D Uᵀ Hᵀ + R` (for the report): `F = Uᵀ Hᵀ` by the triangular kernel, then
 /// `R + Fᵀ D F`.
 fn innovation_covariance<T: Real, N: Dim, M: Dim>(
@@ -269,9 +304,16 @@ where
         q: &OMatrix<T, N, N>,
     ) -> Result<()> {
         self.check_prediction(&x_pred, phi)?;
-        validate_covariance("process noise Q", q, self.x.nrows())?;
-        let qf = UdFactors::factor(q, "process noise Q")?;
+        // a Q equal to the cached one (which passed validation) reuses its factors
+        let (q_kept, qf) = match self.q_cache.take() {
+            Some((q_old, qf)) if same_matrix(&q_old, q) => (q_old, qf),
+            _ => {
+                validate_covariance("process noise Q", q, self.x.nrows())?;
+                (q.clone(), UdFactors::factor(q, "process noise Q")?)
+            }
+        };
         let (u, d) = thornton_update(phi, &self.u, &self.d, &qf.u, &qf.d);
+        self.q_cache = Some((q_kept, qf));
         self.commit(x_pred, u, d)
     }
 
@@ -331,9 +373,9 @@ where
         let report = UpdateReport::decide(innovation, s, nis, threshold);
         if report.accepted {
             let x = &self.x + dx;
-            ensure_finite("updated state", &x)?;
-            ensure_finite("updated factor U", &u)?;
-            ensure_finite("updated factor D", &d)?;
+            ensure_finite_fast("updated state", &x)?;
+            ensure_finite_fast("updated factor U", &u)?;
+            ensure_finite_fast("updated factor D", &d)?;
             self.x = x;
             self.u = u;
             self.d = d;

@@ -27,12 +27,11 @@ use nalgebra::{DefaultAllocator, Dim, OMatrix, OVector, allocator::Allocator};
 /// `g` is `G U_q` when the process noise is given in UD form, `G` when it is diagonal; `q`
 /// is the diagonal `D_q` (non-negative, checked by the caller).
 ///
-/// The loops are column-oriented on nalgebra's column-major storage: for row `j` of `W`,
-/// the inner products `w_i D̃ w_jᵀ` of all rows `i < j` at once are a sum of columns of `W`
-/// (`c = Σ_k W[0..j, k] (D̃ w_j)_k`), and the Gram–Schmidt step `w_i ← w_i − Ū_ij w_j`
-/// for all `i < j` is one contiguous column update per column of `W`. Columns whose
-/// entry in row `j` is zero are skipped (an upper triangular `G U_q` stays upper triangular
-/// under the sweep, so with `G = I` half of that block is never touched).
+/// The rows `w_i = [ (Φ U)_i  G_i ]` of `W` are copied into contiguous, zero-padded
+/// columns of a workspace (stride a multiple of 8), so every weighted inner product
+/// `w_i D̃ w_jᵀ` is one dot product and every Gram–Schmidt step `w_i ← w_i − Ū_ij w_j` one
+/// axpy over whole, equally long rows (the private `mwgs_sweep`): loops that vectorize, instead of the
+/// short, variable-length column pieces of the textbook loop.
 #[must_use]
 pub fn thornton_update<T: Real, N: Dim, P: Dim>(
     phi: &OMatrix<T, N, N>,
@@ -45,78 +44,96 @@ where
     DefaultAllocator: Allocator<N, N> + Allocator<N> + Allocator<N, P> + Allocator<P>,
 {
     let (nn, _) = phi.shape_generic();
-    let n = phi.nrows();
-    // rows of W: a = Φ U (n × n) next to b = G U_q (n × p)
-    let mut a = OMatrix::<T, N, N>::zeros_generic(nn, nn);
-    kernels::gemm_upper_right(a.as_mut_slice(), phi.as_slice(), u.as_slice(), n);
-    let mut b = g.clone();
+    let (n, p) = (phi.nrows(), g.ncols());
+    let mut phi_u = OMatrix::<T, N, N>::zeros_generic(nn, nn);
+    kernels::gemm_upper_right(phi_u.as_mut_slice(), phi.as_slice(), u.as_slice(), n);
+    // row i of W stored as [G_i, (Φ U)_i, 0…] (G first: an upper triangular G keeps its
+    // leading zeros, so the sweep can start each row at the first non-zero block of 8);
+    // the stride is p + n rounded up to a multiple of 8
+    let ld = (n + p).div_ceil(8) * 8;
+    let mut rows = vec![T::zero(); n * ld];
+    let mut weights = vec![T::zero(); 2 * ld];
+    let (weights, wd) = weights.split_at_mut(ld);
+    weights[..p].copy_from_slice(q.as_slice());
+    weights[p..p + n].copy_from_slice(d.as_slice());
+    scatter_rows(&mut rows, ld, 0, g.as_slice(), n);
+    scatter_rows(&mut rows, ld, p, phi_u.as_slice(), n);
     let mut u_new = OMatrix::<T, N, N>::identity_generic(nn, nn);
     let mut d_new = OVector::<T, N>::zeros_generic(nn, nalgebra::Const::<1>);
-    let mut wa = d.clone(); // D̃-weighted row j, first block
-    let mut wb = q.clone(); // second block
-    let (a_s, b_s) = (a.as_mut_slice(), b.as_mut_slice());
-    let (wa_s, wb_s) = (wa.as_mut_slice(), wb.as_mut_slice());
-    let (d_s, q_s) = (d.as_slice(), q.as_slice());
-    let u_s = u_new.as_mut_slice();
-    for j in (0..n).rev() {
-        let sigma = weighted_row(a_s, d_s, wa_s, n, j) + weighted_row(b_s, q_s, wb_s, n, j);
-        // (a non-finite σ from overflow passes on to D̄ and is caught by the caller)
-        if sigma.is_finite() && sigma <= T::zero() {
-            // zero weighted norm: D̄_j = 0, column j of Ū stays e_j
-            d_new[j] = T::zero();
-            continue;
-        }
-        d_new[j] = sigma;
-        if j == 0 {
-            continue;
-        }
-        // column j of Ū, rows 0..j: c = Σ_k W[0..j, k] (D̃ w_j)_k, then / σ
-        let col = &mut u_s[j * n..j * n + j];
-        accumulate_columns(col, a_s, wa_s, n);
-        accumulate_columns(col, b_s, wb_s, n);
-        for c in col.iter_mut() {
-            *c /= sigma;
-        }
-        // modified Gram–Schmidt: w_i ← w_i − Ū_ij w_j for every i < j, column by column
-        let col = &u_s[j * n..j * n + j];
-        subtract_multiples(a_s, col, n, j);
-        subtract_multiples(b_s, col, n, j);
-    }
+    let mut coef = d.clone();
+    mwgs_sweep(
+        &mut rows,
+        ld,
+        weights,
+        wd,
+        u_new.as_mut_slice(),
+        d_new.as_mut_slice(),
+        coef.as_mut_slice(),
+    );
     (u_new, d_new)
 }
 
-/// `w[k] = x[j, k] · weight[k]` for every column `k` of the column-major `x` (`n` rows);
-/// returns `Σ_k x[j, k] w[k]`.
+/// Copies the column-major `a` (`n` rows) into `rows` as rows: `a[i, k]` goes to
+/// `rows[i · ld + offset + k]`.
 #[inline(always)]
-fn weighted_row<T: Real>(x: &[T], weight: &[T], w: &mut [T], n: usize, j: usize) -> T {
-    let mut sigma = T::zero();
-    for ((wk, &dk), column) in w.iter_mut().zip(weight).zip(x.chunks_exact(n)) {
-        let v = column[j];
-        *wk = v * dk;
-        sigma += v * *wk;
+fn scatter_rows<T: Real>(rows: &mut [T], ld: usize, offset: usize, a: &[T], n: usize) {
+    if n == 0 {
+        return;
     }
-    sigma
+    for (k, column) in a.chunks_exact(n).enumerate() {
+        for (row, &v) in rows.chunks_exact_mut(ld).zip(column) {
+            row[offset + k] = v;
+        }
+    }
 }
 
-/// `out[0..j] += Σ_k x[0..j, k] w[k]`, over the columns from the first non-zero weight on
-/// (an upper triangular `G U_q` has zero weights before column `j`).
-#[inline(always)]
-fn accumulate_columns<T: Real>(out: &mut [T], x: &[T], w: &[T], n: usize) {
-    let first = w.iter().position(|&v| v != T::zero()).unwrap_or(w.len());
-    kernels::gemv_prefix(out, &x[first * n..], n, &w[first..]);
-}
-
-/// `x[0..j, k] −= coef[0..j] · x[j, k]` for every column `k` with a non-zero `x[j, k]`.
-#[inline(always)]
-fn subtract_multiples<T: Real>(x: &mut [T], coef: &[T], n: usize, j: usize) {
-    for column in x.chunks_exact_mut(n) {
-        let v = -column[j];
-        if v == T::zero() {
+/// The modified weighted Gram–Schmidt sweep, from the last row to the first, on the `n`
+/// rows stored as the columns (stride `ld`, a multiple of 8) of `rows` (overwritten), with
+/// the weights `D̃` in `weights` (`ld`, zero-padded); `wd` (`ld`) and `coef` (`n`) are
+/// scratch. Writes `D̄` into `d_out` and the strict upper triangle of `Ū` into `u_out`
+/// (`n × n`, column-major; its diagonal and lower part are left as they are).
+///
+/// Not inlined on purpose: with the sizes unknown here, the dot products and axpys compile to
+/// vector loops (inlined into a `Const<N>` caller, the fully unrolled scalar code is slower).
+#[inline(never)]
+fn mwgs_sweep<T: Real>(
+    rows: &mut [T],
+    ld: usize,
+    weights: &[T],
+    wd: &mut [T],
+    u_out: &mut [T],
+    d_out: &mut [T],
+    coef: &mut [T],
+) {
+    let n = d_out.len();
+    debug_assert!(rows.len() == n * ld && weights.len() == ld && wd.len() == ld);
+    for j in (0..n).rev() {
+        let (head, tail) = rows.split_at_mut(j * ld);
+        // row j from its first block of 8 with a non-zero entry (the leading zeros of an
+        // upper triangular G): the products over the skipped entries are all zero
+        let lo = tail[..ld].iter().position(|&v| v != T::zero()).unwrap_or(0) / 8 * 8;
+        let w_j = &tail[lo..ld];
+        let wd = &mut wd[lo..];
+        for ((o, &v), &dk) in wd.iter_mut().zip(w_j).zip(&weights[lo..]) {
+            *o = v * dk;
+        }
+        let sigma = kernels::dot(w_j, wd);
+        // (a non-finite σ from overflow passes on to D̄ and is caught by the caller)
+        if sigma.is_finite() && sigma <= T::zero() {
+            // zero weighted norm: D̄_j = 0, column j of Ū stays e_j
+            d_out[j] = T::zero();
             continue;
         }
-        for (o, &c) in column[..j].iter_mut().zip(coef) {
-            *o = kernels::mul_add(c, v, *o);
+        d_out[j] = sigma;
+        // Ū_ij = w_i D̃ w_jᵀ / σ for every i < j (all inner products first: independent)
+        for (c, w_i) in coef[..j].iter_mut().zip(head.chunks_exact(ld)) {
+            *c = kernels::dot(&w_i[lo..], wd) / sigma;
         }
+        // modified Gram–Schmidt: w_i ← w_i − Ū_ij w_j
+        for (&c, w_i) in coef[..j].iter().zip(head.chunks_exact_mut(ld)) {
+            kernels::axpy(&mut w_i[lo..], -c, w_j);
+        }
+        u_out[j * n..j * n + j].copy_from_slice(&coef[..j]);
     }
 }
 
