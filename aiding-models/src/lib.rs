@@ -26,6 +26,8 @@ mod index;
 mod nhc;
 mod zupt;
 
+pub mod generated;
+
 pub use gnss_position::GnssPosition;
 pub use gnss_velocity::GnssVelocity;
 pub use index::ErrorStateIndex;

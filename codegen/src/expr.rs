@@ -131,6 +131,9 @@ pub struct Arena {
     pub(crate) input_ids: Vec<Id>,
     /// Non-constant nodes whose value was read by model code (a branch fixed at tracing).
     pub(crate) branches: usize,
+    /// Context values bound to symbols: `Scalar::from_f64` of a bound value (bit-exact)
+    /// returns its symbol instead of a constant ([`Sym::bind`](crate::Sym::bind)).
+    pub(crate) bindings: HashMap<u64, Id>,
 }
 
 thread_local! {
@@ -140,6 +143,11 @@ thread_local! {
 /// Runs `f` on the current arena.
 pub(crate) fn with<R>(f: impl FnOnce(&mut Arena) -> R) -> R {
     ARENA.with(|a| f(&mut a.borrow_mut()))
+}
+
+/// How input symbol `k` of the current scope is named and read (`None` past the last).
+pub fn input_info(k: u32) -> Option<InputInfo> {
+    with(|a| a.inputs.get(k as usize).cloned())
 }
 
 /// A fresh arena for one derivation; the previous arena comes back when the scope drops.

@@ -31,6 +31,8 @@
 //! `book/src/codegen.md`.
 #![warn(missing_docs)]
 
+mod aid;
+mod aids;
 mod derivation;
 mod diff;
 mod expr;
@@ -42,14 +44,16 @@ mod rust;
 mod sym;
 mod text;
 
+pub use aid::{AidContext, AidNames, measurement_jacobian_at_zero};
+pub use aids::{ENU_VELOCITY, NominalContext, aid_entries, nominal_context};
 pub use derivation::{Derivation, Label, LinearizeAt, Named};
 pub use diff::{evaluate, jacobian, substitute};
-pub use expr::{Func, Id, InputInfo, Node, Scope};
+pub use expr::{Func, Id, InputInfo, Node, Scope, input_info};
 pub use latex::{latex, latex_of_text};
 pub use models::{entries, nominal_nav};
 pub use nav::nav_point_symbols;
 pub use rust::rust;
-pub use sym::Sym;
+pub use sym::{BindError, Sym};
 pub use text::text;
 
 use std::path::{Path, PathBuf};
@@ -60,6 +64,12 @@ pub enum CodegenError {
     /// A model could not be built.
     #[error("model: {0}")]
     Model(#[from] ins_models::error_model::ErrorModelError),
+    /// A context value could not be bound to its symbol.
+    #[error("context: {0}")]
+    Bind(#[from] BindError),
+    /// A state layout lacks a block the model reads.
+    #[error("layout: {0}")]
+    Layout(#[from] estimation_core::EstimationError),
     /// A file could not be read or written.
     #[error("{path}: {source}")]
     Io {
@@ -74,7 +84,8 @@ pub enum CodegenError {
 /// the generated file, and the function that traces the model.
 #[derive(Clone, Copy, Debug)]
 pub struct Entry {
-    /// Directory of the owning crate, relative to the workspace root (`ins-models`).
+    /// Directory of the owning crate, relative to the workspace root (`ins-models`,
+    /// `aiding-models`).
     pub crate_dir: &'static str,
     /// Module (file stem) of the generated code, e.g. `psi21`.
     pub module: &'static str,

@@ -24,6 +24,9 @@ pub fn entries() -> Vec<Entry> {
         Entry::new("ins-models", "psi15", psi15),
         Entry::new("ins-models", "psi21", psi21),
     ]
+    .into_iter()
+    .chain(crate::aids::aid_entries())
+    .collect()
 }
 
 /// The point at which the models are traced (it only matters for branches, and the error

@@ -59,7 +59,9 @@ fn body(a: &Arena, d: &Derivation) -> Vec<String> {
             Node::Input(k) => {
                 let r = &a.input(k).rust;
                 names.0.insert(id, ident(r));
-                lines.push(format!("let {} = {r};", ident(r)));
+                if ident(r) != *r {
+                    lines.push(format!("let {} = {r};", ident(r)));
+                }
                 continue;
             }
             Node::Add(x, y) => format!("{} + {}", g(x), g(y)),
@@ -79,9 +81,13 @@ fn body(a: &Arena, d: &Derivation) -> Vec<String> {
     lines.push(format!("let mut m = SMatrix::<f64, {m}, {n}>::zeros();"));
     for (i, row) in d.entries.iter().enumerate() {
         for (j, e) in row.iter().enumerate() {
-            if a.constant(e.0) != Some(0.0) {
-                lines.push(format!("m[({i}, {j})] = {};", names.get(a, e.0)));
-            }
+            // a constant entry is assigned bare (`-1.0`, no parentheses)
+            let value = match a.constant(e.0) {
+                Some(0.0) => continue,
+                Some(x) => format!("{x:?}"),
+                None => names.get(a, e.0),
+            };
+            lines.push(format!("m[({i}, {j})] = {value};"));
         }
     }
     lines.push("m".into());

@@ -31,6 +31,31 @@ impl Sym {
         Sym(expr::with(|a| a.new_input(info)))
     }
 
+    /// Binds a context value to this symbol: from now on (in the current scope)
+    /// `Scalar::from_f64(value)` returns `self` instead of the constant `value`.
+    ///
+    /// This is how model code that holds its linearization context as `f64` (an aid's INS
+    /// attitude, lever arm, …) and lifts it with `S::from_f64` is traced with that context
+    /// symbolic, unchanged: the generator builds the model with distinctive nominal values
+    /// and binds each one to an input symbol. A context quantity the model derives in `f64`
+    /// before lifting it (the earth rate of the INS latitude) is bound to the symbolic
+    /// expression of the same derivation. Values the model also uses as literal constants
+    /// would be captured too, so small integers and halves are refused, as are non-finite
+    /// values and values already bound to another symbol.
+    pub fn bind(self, value: f64) -> Result<(), BindError> {
+        let trivial = value.is_finite() && (value * 2.0).fract() == 0.0 && value.abs() <= 8.0;
+        if !value.is_finite() || trivial {
+            return Err(BindError::Trivial(value));
+        }
+        expr::with(|a| match a.bindings.get(&value.to_bits()) {
+            Some(&id) if id != self.0 => Err(BindError::Taken(value)),
+            _ => {
+                a.bindings.insert(value.to_bits(), self.0);
+                Ok(())
+            }
+        })
+    }
+
     /// The node handle.
     pub fn id(self) -> Id {
         self.0
@@ -49,6 +74,19 @@ impl Sym {
     fn call(self, f: Func) -> Self {
         Sym(expr::with(|a| a.call(f, self.0)))
     }
+}
+
+/// Why a context value cannot be bound ([`Sym::bind`]).
+#[derive(Clone, Copy, Debug, PartialEq, thiserror::Error)]
+pub enum BindError {
+    /// Non-finite, or a value model code uses as a literal (a small integer or half).
+    #[error("context value {0} cannot be told from a model constant: pick another nominal value")]
+    Trivial(f64),
+    /// The value is already bound to another symbol.
+    #[error(
+        "context value {0} is already bound to another symbol: nominal values must be distinct"
+    )]
+    Taken(f64),
 }
 
 macro_rules! binary {
@@ -94,8 +132,12 @@ impl One for Sym {
 }
 
 impl Scalar for Sym {
+    /// The constant `value`, or the symbol bound to it ([`Sym::bind`]).
     fn from_f64(value: f64) -> Self {
-        Sym(expr::with(|a| a.constant_node(value)))
+        Sym(expr::with(|a| match a.bindings.get(&value.to_bits()) {
+            Some(&id) => id,
+            None => a.constant_node(value),
+        }))
     }
     /// The value at the nominal inputs. Reading the value of a non-constant node fixes a
     /// branch of the model at tracing time; the scope counts these

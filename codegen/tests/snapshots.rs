@@ -1,5 +1,5 @@
-//! Snapshots of the derivations (readable text and LaTeX) of the 9-, 15- and 21-state `F`:
-//! a change to a model shows up as a reviewable diff here.
+//! Snapshots of the derivations (readable text and LaTeX) of the 9-, 15- and 21-state `F`
+//! and of every aid's `H`: a change to a model shows up as a reviewable diff here.
 
 fn render(module: &str) -> codegen::Rendered {
     let entry = codegen::entries()
@@ -37,6 +37,16 @@ fn psi21_text() {
 #[test]
 fn psi21_latex() {
     insta::assert_snapshot!(render("psi21").latex);
+}
+
+/// The text and LaTeX of each aid's `H` (`aiding-models/src/generated/`).
+#[test]
+fn aid_derivations() {
+    for e in codegen::aid_entries() {
+        let r = codegen::render(&e).unwrap();
+        insta::assert_snapshot!(format!("{}_text", e.module), r.text);
+        insta::assert_snapshot!(format!("{}_latex", e.module), r.latex);
+    }
 }
 
 /// Rendering twice gives the same output (the arena is fresh per scope, so node numbering

@@ -1,16 +1,27 @@
 //! `nav select-sensors PROBLEM.json --count K`: choose `K` of the measurement rows of a
 //! `nav lkf` problem (D-, A- or E-optimal, Joshi & Boyd 2009), with the certified gap.
+//! `nav select-sensors --model ins15 --trajectory turns --budget K`: choose `K` aid
+//! measurements (GNSS position, GNSS velocity, NHC, ZUPT at candidate epochs) for an INS
+//! error model along a simulated trajectory, and check the observability they give
+//! ([`ins`], [`schedule`]).
 //!
 //! The candidates are the rows of `H`; rows whose noise is correlated (a nonzero
 //! off-diagonal element of `R` links them) form one candidate block. The prior is `P0`.
 //! The output is one JSON object (format in `book/src/convex-tools.md`).
 
+pub mod ins;
+pub mod schedule;
+#[cfg(test)]
+mod tests;
+
 use crate::error::CliError;
 use crate::lkf::Problem;
+use crate::observability::{InsModel, TrajectoryKind};
 use clap::ValueEnum;
 use estimation_core::convex::selection::{
     Candidate, Criterion, RelaxationMethod, SelectionProblem, select,
 };
+use estimation_core::observability::Tolerance;
 use nalgebra::DMatrix;
 use serde_json::{Value, json};
 use std::io::Write;
@@ -20,11 +31,30 @@ use std::path::{Path, PathBuf};
 /// posterior information; JSON output.
 #[derive(Debug, clap::Args)]
 pub struct Args {
-    /// The problem file (`nav lkf` JSON; uses `H`, `R` and `P0`).
-    pub problem: PathBuf,
-    /// How many candidates to choose.
+    /// The problem file (`nav lkf` JSON; uses `H`, `R` and `P0`); not with `--model`.
+    #[arg(required_unless_present = "model", conflicts_with = "model")]
+    pub problem: Option<PathBuf>,
+    /// How many candidates to choose (`--budget` for the INS schedules).
+    #[arg(long, visible_alias = "budget")]
+    pub count: Option<usize>,
+    /// INS error model whose aid schedule to choose, instead of a problem file.
+    #[arg(long, value_enum)]
+    pub model: Option<InsModel>,
+    /// Trajectory of the INS case.
+    #[arg(long, value_enum, default_value_t = TrajectoryKind::Turns, requires = "model")]
+    pub trajectory: TrajectoryKind,
+    /// Transition interval of the INS case \[s\].
+    #[arg(long, default_value_t = 10.0, requires = "model")]
+    pub interval: f64,
+    /// Spacing of the candidate epochs \[s\] (a multiple of `--interval`).
+    #[arg(long, default_value_t = 30.0, requires = "model")]
+    pub every: f64,
+    /// Relative rank tolerance of the observability check (default max(rows, cols)·ε).
     #[arg(long)]
-    pub count: usize,
+    pub tolerance: Option<f64>,
+    /// Print the INS result as JSON (a problem file always gives JSON).
+    #[arg(long)]
+    pub json: bool,
     /// The score: D (log det of the information), A (minus the trace of the covariance),
     /// E (smallest eigenvalue of the information).
     #[arg(long, value_enum, default_value = "d")]
@@ -118,6 +148,9 @@ pub fn write_json(value: &Value, output: Option<&Path>) -> Result<(), CliError> 
     }
 }
 
+/// Default INS budget: one aid measurement per state.
+const INS_BUDGET: usize = 15;
+
 /// Runs `nav select-sensors`.
 pub fn run(args: Args) -> Result<(), CliError> {
     let method = match args.method {
@@ -132,14 +165,59 @@ pub fn run(args: Args) -> Result<(), CliError> {
             });
         }
     };
-    let problem = Problem::read(&args.problem)?;
+    let (criterion, name) = match args.criterion {
+        CriterionChoice::D => (Criterion::DOptimal, "D-optimal: ln det F"),
+        CriterionChoice::A => (Criterion::AOptimal, "A-optimal: -tr F^-1"),
+        CriterionChoice::E => (Criterion::EOptimal, "E-optimal: lambda_min(F)"),
+    };
+    match (&args.problem, args.model) {
+        (_, Some(model)) => {
+            let tolerance = args
+                .tolerance
+                .map_or(Tolerance::Default, Tolerance::Relative);
+            let result = schedule::select_schedule(schedule::ScheduleRequest {
+                model,
+                trajectory: args.trajectory,
+                interval: args.interval,
+                every: args.every,
+                budget: args.count.unwrap_or(INS_BUDGET),
+                criterion,
+                method,
+                tolerance,
+            })?;
+            if args.json || args.output.is_some() {
+                write_json(&result.to_json(), args.output.as_deref())
+            } else {
+                print!("{result}");
+                Ok(())
+            }
+        }
+        (Some(path), None) => run_problem(path, args.count, criterion, name, method, &args),
+        (None, None) => Err(CliError::Option {
+            option: "--model",
+            reason: "give a problem file or --model".into(),
+        }),
+    }
+}
+
+/// `nav select-sensors PROBLEM.json --count K`.
+fn run_problem(
+    path: &Path,
+    count: Option<usize>,
+    criterion: Criterion,
+    name: &str,
+    method: RelaxationMethod,
+    args: &Args,
+) -> Result<(), CliError> {
+    let problem = Problem::read(path)?;
     let blocks = row_blocks(&problem.r);
-    if args.count == 0 || args.count > blocks.len() {
+    let count = count.unwrap_or(0);
+    if count == 0 || count > blocks.len() {
         return Err(CliError::Option {
             option: "--count",
             reason: format!(
                 "{}: must be between 1 and the {} candidates",
-                args.count,
+                count,
                 blocks.len()
             ),
         });
@@ -151,17 +229,12 @@ pub fn run(args: Args) -> Result<(), CliError> {
             r: problem.r.select_rows(rows).select_columns(rows),
         })
         .collect();
-    let (criterion, name) = match args.criterion {
-        CriterionChoice::D => (Criterion::DOptimal, "D-optimal: ln det F"),
-        CriterionChoice::A => (Criterion::AOptimal, "A-optimal: -tr F^-1"),
-        CriterionChoice::E => (Criterion::EOptimal, "E-optimal: lambda_min(F)"),
-    };
     let convex = |source| CliError::Convex {
         command: "select-sensors",
         source,
     };
     let selection_problem =
-        SelectionProblem::new(&problem.p0, &candidates, args.count).map_err(convex)?;
+        SelectionProblem::new(&problem.p0, &candidates, count).map_err(convex)?;
     let selection = select(&selection_problem, criterion, method).map_err(convex)?;
     let chosen_rows: Vec<usize> = selection
         .chosen
@@ -178,7 +251,7 @@ pub fn run(args: Args) -> Result<(), CliError> {
         .unwrap_or_else(|| DMatrix::from_element(problem.p0.nrows(), problem.p0.nrows(), f64::NAN));
     let value = json!({
         "criterion": name,
-        "count": args.count,
+        "count": count,
         "candidates": blocks,
         "chosen": selection.chosen,
         "chosen_rows": chosen_rows,

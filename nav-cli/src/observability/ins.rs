@@ -154,8 +154,9 @@ fn transition<const N: usize>(
     Ok(dynamic(&phi))
 }
 
-/// The nav points of the truth at `t = i · step`, `i = 0 … count`.
-fn nav_points(
+/// The nav points of the truth at `t = i · step`, `i = 0 … count` (also used by
+/// `nav select-sensors`).
+pub fn nav_points(
     legs: &[Leg],
     step: f64,
     count: usize,

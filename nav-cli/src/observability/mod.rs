@@ -21,7 +21,7 @@ use ins_models::InsError;
 use ins_models::error_model::ErrorModelError;
 use std::path::PathBuf;
 
-pub use ins::{Aid, InsModel, TrajectoryKind};
+pub use ins::{Aid, InsCase, InsModel, TrajectoryKind, leg_name, nav_points};
 
 /// Options of `nav observability`.
 #[derive(Debug, Clone, clap::Args)]
