@@ -10,7 +10,10 @@
 //! `H_i Φ(t_k, 0)` with `Φ(t_k, 0) = Φ_{k−1} ⋯ Φ_0` (no process noise: deterministic
 //! observability, as in `nav observability`). A selection `S` then has the information
 //! `P₀⁻¹ + Σ_{i∈S} Φᵀ H_iᵀ R_i⁻¹ H_i Φ` about `δx(0)`, and it makes the model observable
-//! exactly when the stacked rows `H_i Φ(t_k, 0)`, `i ∈ S`, have full rank.
+//! exactly when the stacked rows `H_i Φ(t_k, 0)`, `i ∈ S`, have full rank. Everything is
+//! in prior units (`δx = S y`, `S = diag(√P0_ii)`): the information matrices then span
+//! ten orders of magnitude less (gyro biases of 1 °/h against positions of 10 m), which the
+//! barrier method needs, and the D-optimal choice does not depend on the scaling.
 
 use crate::observability::{InsCase, InsModel, ObservabilityCliError, TrajectoryKind, nav_points};
 use aiding_models::generated::{
@@ -75,7 +78,7 @@ pub struct AidCandidate {
     pub aid: AidKind,
     /// The epoch time \[s\].
     pub time: f64,
-    /// `H Φ(t, 0)` and `R`.
+    /// `H Φ(t, 0) S` (prior units, see [`Schedule::candidates`]) and `R`.
     pub candidate: Candidate,
 }
 
@@ -84,7 +87,8 @@ pub struct AidCandidate {
 pub struct Schedule {
     /// The case (model, trajectory, transitions, prior).
     pub case: InsCase,
-    /// The candidates, epoch by epoch, aids in [`AidKind::ALL`] order.
+    /// The candidates, epoch by epoch, aids in [`AidKind::ALL`] order, in prior units
+    /// (`H Φ(t, 0) S`, `S = diag(√P0_ii)`: the prior of the scaled state is `I`).
     pub candidates: Vec<AidCandidate>,
 }
 
@@ -142,6 +146,8 @@ impl Schedule {
         let stride = stride as usize;
         let n = case.layout.dim();
         let points = nav_points(&case.legs, interval, case.epochs.len())?;
+        // prior units: δx = S y with S = diag(√P0_ii), so that y has the prior I
+        let scale = DMatrix::from_diagonal(&case.p0.diagonal().map(f64::sqrt));
         let mut phi = DMatrix::<f64>::identity(n, n);
         let mut candidates = vec![];
         for (k, epoch) in case.epochs.iter().enumerate() {
@@ -161,7 +167,7 @@ impl Schedule {
                         time: case.times[k],
                         candidate: Candidate {
                             r: DMatrix::identity(h.nrows(), h.nrows()) * s2,
-                            h: h * &phi,
+                            h: h * &phi * &scale,
                         },
                     });
                 }
@@ -179,7 +185,13 @@ impl Schedule {
             .collect()
     }
 
-    /// The observability of the candidates `chosen` (their stacked rows `H Φ(t, 0)`), in
+    /// The prior covariance of the scaled state: `I`.
+    pub fn scaled_prior(&self) -> DMatrix<f64> {
+        let n = self.case.layout.dim();
+        DMatrix::identity(n, n)
+    }
+
+    /// The observability of the candidates `chosen` (their stacked rows `H Φ(t, 0) S`), in
     /// the units of the prior standard deviations.
     pub fn observability(
         &self,
@@ -200,7 +212,7 @@ impl Schedule {
             r += h.nrows();
         }
         let analyzer = Analyzer::new(layout.clone())
-            .with_scaling(StateScaling::from_prior_covariance(&self.case.p0)?)?
+            .with_scaling(StateScaling::none())?
             .with_tolerance(tolerance)?;
         Ok(analyzer.analyze_matrix(&o)?)
     }

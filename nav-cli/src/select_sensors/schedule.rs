@@ -69,7 +69,7 @@ pub fn select_schedule(request: ScheduleRequest) -> Result<ScheduleSelection, Cl
         source,
     };
     let problem = SelectionProblem::new(
-        &schedule.case.p0,
+        &schedule.scaled_prior(),
         &schedule.selection_candidates(),
         r.budget,
     )

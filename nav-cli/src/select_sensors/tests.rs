@@ -47,10 +47,11 @@ fn candidates_are_every_aid_at_every_candidate_epoch_and_zupt_only_at_rest() {
             ("nhc", 200.0),
         ]
     );
-    // at t = 0 the candidate is the aid's H itself (Φ(0, 0) = I): ZUPT sees −δv
+    // at t = 0 the candidate is the aid's H itself (Φ(0, 0) = I) in prior units: ZUPT
+    // sees −δv = −0.1 m/s · y_v
     let zupt = &s.candidates[3].candidate.h;
-    assert_eq!(zupt[(0, 3)], -1.0);
-    assert_eq!(zupt.abs().sum(), 3.0);
+    assert!((zupt[(0, 3)] + 0.1).abs() < 1e-15);
+    assert!((zupt.abs().sum() - 0.3).abs() < 1e-15);
     assert!(Schedule::new(InsModel::Ins15, TrajectoryKind::Turns, 10.0, 25.0).is_err());
 }
 
@@ -58,7 +59,8 @@ fn candidates_are_every_aid_at_every_candidate_epoch_and_zupt_only_at_rest() {
 fn on_a_tiny_schedule_the_selection_is_the_exhaustive_optimum() {
     let s = Schedule::new(InsModel::Ins15, TrajectoryKind::Turns, 10.0, 100.0).unwrap();
     for budget in [2, 3, 4] {
-        let problem = SelectionProblem::new(&s.case.p0, &s.selection_candidates(), budget).unwrap();
+        let problem =
+            SelectionProblem::new(&s.scaled_prior(), &s.selection_candidates(), budget).unwrap();
         let chosen = select(&problem, Criterion::DOptimal, RelaxationMethod::Barrier).unwrap();
         let (best, best_score) = exhaustive(&problem, Criterion::DOptimal, 1e6).unwrap();
         assert!(

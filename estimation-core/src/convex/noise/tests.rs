@@ -166,3 +166,90 @@ fn full_structure_on_a_scalar_measurement_is_reported_unidentifiable() {
         other => panic!("expected NotIdentifiable, got {other:?}"),
     }
 }
+
+/// Two states, both measured (`H = I`), with correlated process and measurement noise: the
+/// six entries of a full symmetric `Q` and `R` are identifiable here (the lag-1
+/// autocovariance gives `Π`, hence `Q = Π − F̄ΠF̄ᵀ − …` and `R = C₀ − HΠHᵀ`; ORR 2006 §3).
+#[cfg(feature = "sdp")]
+fn coupled_model() -> NoiseModel {
+    NoiseModel {
+        f: DMatrix::from_row_slice(2, 2, &[0.9, 0.2, -0.1, 0.7]),
+        g: DMatrix::identity(2, 2),
+        h: DMatrix::identity(2, 2),
+    }
+}
+
+#[cfg(feature = "sdp")]
+fn coupled_noise() -> (DMatrix<f64>, DMatrix<f64>) {
+    (
+        DMatrix::from_row_slice(2, 2, &[0.5, 0.15, 0.15, 0.2]),
+        DMatrix::from_row_slice(2, 2, &[1.0, -0.3, -0.3, 0.5]),
+    )
+}
+
+/// Simulates `steps` measurements with full (correlated) `q`, `r` through their Cholesky
+/// factors, seeded.
+#[cfg(feature = "sdp")]
+fn simulate_correlated(
+    model: &NoiseModel,
+    q: &DMatrix<f64>,
+    r: &DMatrix<f64>,
+    steps: usize,
+    seed: u64,
+) -> Vec<DVector<f64>> {
+    let mut rng = StdRng::seed_from_u64(seed);
+    let mut normal = |d: usize| DVector::from_fn(d, |_, _| StandardNormal.sample(&mut rng));
+    let lq = q.clone().cholesky().unwrap().l();
+    let lr = r.clone().cholesky().unwrap().l();
+    let mut x = DVector::zeros(2);
+    (0..steps)
+        .map(|_| {
+            x = &model.f * &x + &model.g * (&lq * normal(2));
+            &model.h * &x + &lr * normal(2)
+        })
+        .collect()
+}
+
+/// The full-structure PSD fit recovers a known correlated `Q` and `R` on a system where
+/// they are identifiable: the relative (Frobenius) error, averaged over six seeded data
+/// sets, shrinks as the data grow, the estimates are positive semidefinite and symmetric,
+/// and the off-diagonal terms come out with the right sign and size.
+#[cfg(feature = "sdp")]
+#[test]
+fn full_structure_recovers_correlated_q_and_r_as_data_grow() {
+    let model = coupled_model();
+    let (q, r) = coupled_noise();
+    let gain = steady_state_gain(
+        &model,
+        &(DMatrix::identity(2, 2) * 0.05),
+        &(DMatrix::identity(2, 2) * 4.0),
+    )
+    .unwrap();
+    let truth = (q.norm_squared() + r.norm_squared()).sqrt();
+    let mut previous = f64::INFINITY;
+    let mut last = (DMatrix::zeros(2, 2), DMatrix::zeros(2, 2));
+    for steps in [1_000, 4_000, 16_000] {
+        let mut total = 0.0;
+        for seed in 0..6 {
+            let z = simulate_correlated(&model, &q, &r, steps + 100, 300 + seed);
+            let e = innovations(&model, &gain, &DVector::zeros(2), &z, None).unwrap();
+            let est = identify_noise(&model, &gain, &e[100..], 10, NoiseStructure::Full).unwrap();
+            assert_eq!(est.parameters, 6);
+            for m in [&est.q, &est.r] {
+                assert!((m - m.transpose()).norm() < 1e-12);
+                assert!(m.clone().symmetric_eigenvalues().min() >= -1e-7, "{m}");
+            }
+            let error = ((&est.q - &q).norm_squared() + (&est.r - &r).norm_squared()).sqrt();
+            total += error / truth;
+            last = (est.q, est.r);
+        }
+        let mean = total / 6.0;
+        println!("T = {steps}: mean relative error {mean:.4}");
+        assert!(mean < previous, "T = {steps}: {mean} not below {previous}");
+        previous = mean;
+    }
+    assert!(previous < 0.1, "{previous}");
+    // the correlations themselves are found (truth 0.15 and −0.3)
+    assert!((last.0[(0, 1)] - 0.15).abs() < 0.08, "{}", last.0);
+    assert!((last.1[(0, 1)] + 0.3).abs() < 0.08, "{}", last.1);
+}

@@ -147,18 +147,27 @@ pub(super) fn solve(
     let mut z = DVector::from_element(m, problem.count() as f64 / m as f64);
     let inequalities = 2.0 * m as f64;
     let mut t = 1.0;
+    let mut last: Option<Relaxation> = None;
     loop {
-        let decrement = center(problem, criterion, t, &mut z)?;
+        let decrement = match (center(problem, criterion, t, &mut z), last.take()) {
+            (Ok(d), _) => d,
+            // round-off stalls the centering at a large t on ill-conditioned problems: the
+            // last completed centering still certifies its (looser) bound
+            (Err(ConvexError::NotConverged { .. }), Some(previous)) => return Ok(previous),
+            (Err(e), _) => return Err(e),
+        };
         let score =
             SelectionProblem::score_information(criterion, &problem.weighted_information(&z));
         let slack = (inequalities + decrement) / t;
+        let relaxation = Relaxation {
+            weights: z.clone(),
+            score,
+            bound: score + slack,
+        };
         if slack <= 1e-8 * (1.0 + score.abs()) {
-            return Ok(Relaxation {
-                weights: z,
-                score,
-                bound: score + slack,
-            });
+            return Ok(relaxation);
         }
+        last = Some(relaxation);
         t *= 10.0;
     }
 }
