@@ -76,17 +76,28 @@ fn benches(c: &mut Criterion) {
         sigma: 0.01,
         index: I15,
     };
-    let bb = black_box;
     three::<_, 15, 3>(c, "gnss_position 15", &position, || {
-        gnss_position_h15(bb(&c_b_l), bb(&l))
+        gnss_position_h15(black_box(&c_b_l), black_box(&l))
     });
     three::<_, 15, 3>(c, "gnss_velocity 15", &velocity(I15), || {
-        gnss_velocity_h15(bb(lat), bb(&c_b_l), bb(&w), bb(&l))
+        gnss_velocity_h15(
+            black_box(lat),
+            black_box(&c_b_l),
+            black_box(&w),
+            black_box(&l),
+        )
     });
     three::<_, 21, 3>(c, "gnss_velocity 21", &velocity(I21), || {
-        gnss_velocity_h21(bb(lat), bb(&c_b_l), bb(&w), bb(&l))
+        gnss_velocity_h21(
+            black_box(lat),
+            black_box(&c_b_l),
+            black_box(&w),
+            black_box(&l),
+        )
     });
-    three::<_, 15, 2>(c, "nhc 15", &nhc, || nhc_h15(bb(&v), bb(&c_b_l)));
+    three::<_, 15, 2>(c, "nhc 15", &nhc, || {
+        nhc_h15(black_box(&v), black_box(&c_b_l))
+    });
     three::<_, 15, 3>(c, "zupt 15", &zupt, zupt_h15);
 }
 

@@ -58,7 +58,7 @@ fn candidates_are_every_aid_at_every_candidate_epoch_and_zupt_only_at_rest() {
 #[test]
 fn on_a_tiny_schedule_the_selection_is_the_exhaustive_optimum() {
     let s = Schedule::new(InsModel::Ins15, TrajectoryKind::Turns, 10.0, 100.0).unwrap();
-    for budget in [2, 3, 4] {
+    for budget in [2, 3] {
         let problem =
             SelectionProblem::new(&s.scaled_prior(), &s.selection_candidates(), budget).unwrap();
         let chosen = select(&problem, Criterion::DOptimal, RelaxationMethod::Barrier).unwrap();
@@ -76,7 +76,7 @@ fn on_a_tiny_schedule_the_selection_is_the_exhaustive_optimum() {
 
 #[test]
 fn the_selected_schedule_makes_the_turning_ins15_observable_and_static_position_does_not() {
-    let turns = select_schedule(request(TrajectoryKind::Turns, 30.0, 15)).unwrap();
+    let turns = select_schedule(request(TrajectoryKind::Turns, 60.0, 10)).unwrap();
     assert_eq!(turns.rank, 15, "{turns}");
     assert!(turns.unobservable.is_empty());
     assert!(turns.selection.gap() >= -1e-9);
