@@ -161,23 +161,9 @@ where
         .doc("for the error-state layout below (the aid's `index` must match it).")
         .doc("")
         .doc(&format!("States: {}.", layout.state_names().join(", ")));
-    d.cols = layout
-        .state_names()
-        .into_iter()
-        .map(|t| Label {
-            text: t.to_string(),
-            latex: latex_of_text(t),
-        })
-        .collect();
+    d.cols = Label::all(&layout.state_names());
     d.col_blocks = layout.blocks().iter().map(|b| b.offset).collect();
-    d.rows = names
-        .rows
-        .iter()
-        .map(|t| Label {
-            text: t.to_string(),
-            latex: latex_of_text(t),
-        })
-        .collect();
+    d.rows = Label::all(&names.rows);
     let mut d = d.jacobian(&h, &x, LinearizeAt::Zero);
     // the context the entries read: only those arguments are taken
     let used: BTreeSet<expr::Id> = expr::with(|a| {

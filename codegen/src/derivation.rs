@@ -17,6 +17,19 @@ pub struct Label {
     pub latex: String,
 }
 
+impl Label {
+    /// Labels of names written with Unicode (LaTeX by [`latex_of_text`]).
+    pub fn all(names: &[&str]) -> Vec<Label> {
+        names
+            .iter()
+            .map(|t| Label {
+                text: t.to_string(),
+                latex: latex_of_text(t),
+            })
+            .collect()
+    }
+}
+
 /// A named intermediate quantity, printed by name in the text and LaTeX forms (the book's
 /// `ρ`, `α`, `k`, …) and defined once in their "where" lists.
 #[derive(Clone, Debug, PartialEq)]
@@ -122,14 +135,7 @@ impl Derivation {
 
     /// Labels and blocks from a layout (rows and columns of a square `F`).
     pub fn square_labels(mut self, layout: &StateLayout) -> Self {
-        let labels: Vec<Label> = layout
-            .state_names()
-            .into_iter()
-            .map(|t| Label {
-                text: t.to_string(),
-                latex: latex_of_text(t),
-            })
-            .collect();
+        let labels = Label::all(&layout.state_names());
         let blocks: Vec<usize> = layout.blocks().iter().map(|b| b.offset).collect();
         self.rows = labels.iter().map(dot_label).collect();
         self.cols = labels;

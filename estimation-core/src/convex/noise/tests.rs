@@ -19,7 +19,8 @@ fn true_noise() -> (DMatrix<f64>, DMatrix<f64>) {
     )
 }
 
-/// Simulates `steps` measurements of `model` with noise `q`, `r` (diagonal), seeded.
+/// Simulates `steps` measurements of `model` with noise `q`, `r` (full or diagonal, through
+/// their Cholesky factors), seeded.
 fn simulate(
     model: &NoiseModel,
     q: &DMatrix<f64>,
@@ -29,13 +30,13 @@ fn simulate(
 ) -> Vec<DVector<f64>> {
     let mut rng = StdRng::seed_from_u64(seed);
     let mut normal = |d: usize| DVector::from_fn(d, |_, _| StandardNormal.sample(&mut rng));
-    let sq = q.map(f64::sqrt);
-    let sr = r.map(f64::sqrt);
-    let mut x = DVector::zeros(2);
+    let lq = q.clone().cholesky().unwrap().l();
+    let lr = r.clone().cholesky().unwrap().l();
+    let mut x = DVector::zeros(model.f.nrows());
     (0..steps)
         .map(|_| {
-            x = &model.f * &x + &model.g * (&sq * normal(2));
-            &model.h * &x + &sr * normal(1)
+            x = &model.f * &x + &model.g * (&lq * normal(q.nrows()));
+            &model.h * &x + &lr * normal(r.nrows())
         })
         .collect()
 }
@@ -187,29 +188,6 @@ fn coupled_noise() -> (DMatrix<f64>, DMatrix<f64>) {
     )
 }
 
-/// Simulates `steps` measurements with full (correlated) `q`, `r` through their Cholesky
-/// factors, seeded.
-#[cfg(feature = "sdp")]
-fn simulate_correlated(
-    model: &NoiseModel,
-    q: &DMatrix<f64>,
-    r: &DMatrix<f64>,
-    steps: usize,
-    seed: u64,
-) -> Vec<DVector<f64>> {
-    let mut rng = StdRng::seed_from_u64(seed);
-    let mut normal = |d: usize| DVector::from_fn(d, |_, _| StandardNormal.sample(&mut rng));
-    let lq = q.clone().cholesky().unwrap().l();
-    let lr = r.clone().cholesky().unwrap().l();
-    let mut x = DVector::zeros(2);
-    (0..steps)
-        .map(|_| {
-            x = &model.f * &x + &model.g * (&lq * normal(2));
-            &model.h * &x + &lr * normal(2)
-        })
-        .collect()
-}
-
 /// The full-structure PSD fit recovers a known correlated `Q` and `R` on a system where
 /// they are identifiable: the relative (Frobenius) error, averaged over six seeded data
 /// sets, shrinks as the data grow, the estimates are positive semidefinite and symmetric,
@@ -231,7 +209,7 @@ fn full_structure_recovers_correlated_q_and_r_as_data_grow() {
     for steps in [1_000, 4_000, 16_000] {
         let mut total = 0.0;
         for seed in 0..6 {
-            let z = simulate_correlated(&model, &q, &r, steps + 100, 300 + seed);
+            let z = simulate(&model, &q, &r, steps + 100, 300 + seed);
             let e = innovations(&model, &gain, &DVector::zeros(2), &z, None).unwrap();
             let est = identify_noise(&model, &gain, &e[100..], 10, NoiseStructure::Full).unwrap();
             assert_eq!(est.parameters, 6);
