@@ -92,3 +92,44 @@ fn the_selected_schedule_makes_the_turning_ins15_observable_and_static_position_
     );
     assert_eq!(turns.position_only_rank, 15.min(turns.position_only_rank));
 }
+
+/// The `static` case (issue 9's stalled run) at test size: ZUPT, GNSS velocity and NHC at
+/// every epoch of 300 s at rest are nearly the same rank-deficient rows. The selection must
+/// finish with a certificate that holds for the exhaustive optimum, a finite score (the prior
+/// `I` regularizes `ln det`), and report the directions that stay unobservable at rest.
+#[test]
+fn the_static_schedule_finishes_with_a_valid_bound_and_names_the_unobservable_directions() {
+    let budget = 5;
+    let still = select_schedule(request(TrajectoryKind::Static, 60.0, budget)).unwrap();
+    let s = &still.selection;
+    assert_eq!(still.schedule.candidates.len(), 20);
+    // ln det(I + Σ A_i) ≥ 0 whatever the rank of the A_i
+    assert!(s.score.is_finite() && s.score >= 0.0, "{still}");
+    assert!(s.relaxation.bound >= s.score, "{still}");
+    let problem = SelectionProblem::new(
+        &still.schedule.scaled_prior(),
+        &still.schedule.selection_candidates(),
+        budget,
+    )
+    .unwrap();
+    let (_, best) = exhaustive(&problem, Criterion::DOptimal, 1e5).unwrap();
+    let tol = 1e-9 * best.abs();
+    assert!(
+        s.relaxation.bound >= best - tol,
+        "{} < {best}",
+        s.relaxation.bound
+    );
+    assert!(s.score <= best + tol);
+    // at rest nothing separates heading, and the tilts from the horizontal accelerometer
+    // biases: rank 12 of 15 with every candidate, and no more with the chosen five
+    assert_eq!(still.all_rank, 12);
+    assert!(still.rank <= still.all_rank, "{still}");
+    assert_eq!(still.unobservable.len(), 15 - still.rank);
+    let named: Vec<String> = still.unobservable.iter().map(|d| d.to_string()).collect();
+    for state in ["ψ_U", "ψ_N", "ψ_E", "ΔB_ax", "ΔB_ay"] {
+        assert!(
+            named.iter().any(|d| d.contains(state)),
+            "{state} in {named:?}"
+        );
+    }
+}

@@ -230,3 +230,44 @@ fn full_selection_study() {
         );
     }
 }
+
+/// Many nearly equal rank-deficient candidates (the shape of ZUPTs at every epoch at rest):
+/// three directions of a 6-state model, each offered ten times with perturbations of 1e-7
+/// and σ = 0.01, so that the information `I + Σ z_i A_i` stays singular-but-for-the-prior in
+/// three directions and the Newton system of the barrier is nearly singular. The method
+/// must end (the test would hang otherwise) with a certificate valid for the exhaustive
+/// optimum, and close it to the tolerance.
+#[test]
+fn nearly_identical_rank_deficient_candidates_end_with_a_valid_bound() {
+    let mut rng = StdRng::seed_from_u64(9);
+    let candidates: Vec<Candidate> = (0..30)
+        .map(|i| {
+            let mut h = DMatrix::zeros(1, 6);
+            h[(0, i % 3)] = 1.0;
+            for j in 0..6 {
+                let e: f64 = StandardNormal.sample(&mut rng);
+                h[(0, j)] += 1e-7 * e;
+            }
+            Candidate {
+                h,
+                r: DMatrix::from_element(1, 1, 1e-4),
+            }
+        })
+        .collect();
+    for criterion in [Criterion::DOptimal, Criterion::AOptimal] {
+        let problem = SelectionProblem::new(&DMatrix::identity(6, 6), &candidates, 4).unwrap();
+        let selection = select(&problem, criterion, RelaxationMethod::Barrier).unwrap();
+        let (_, best) = exhaustive(&problem, criterion, 1e5).unwrap();
+        let tol = 1e-9 * (1.0 + best.abs());
+        let r = &selection.relaxation;
+        assert!(r.bound >= best - tol, "{criterion:?}: {} < {best}", r.bound);
+        assert!(selection.score <= best + tol && selection.score >= best - tol);
+        assert!(r.weights.iter().all(|&w| w > 0.0 && w < 1.0));
+        assert!((r.weights.sum() - 4.0).abs() < 1e-9);
+        assert!(
+            r.bound - r.score <= 1e-6 * (1.0 + r.score.abs()),
+            "{criterion:?}: gap {}",
+            r.bound - r.score
+        );
+    }
+}
