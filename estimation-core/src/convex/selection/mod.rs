@@ -244,10 +244,14 @@ pub fn select(
     criterion: Criterion,
     method: RelaxationMethod,
 ) -> Result<Selection, ConvexError> {
-    let relaxation = relax(problem, criterion, method)?;
+    let mut relaxation = relax(problem, criterion, method)?;
     let rounded = round(&relaxation.weights, problem.count);
     let rounded_score = problem.score(criterion, &rounded);
     let (chosen, score, swaps) = local_swaps(problem, criterion, rounded);
+    // the relaxed optimum is at least the score of every selection: raising the bound to the
+    // selection's score keeps it an upper bound and removes round-off (≈1e-12 relative) below
+    // a tight certificate
+    relaxation.bound = relaxation.bound.max(score);
     Ok(Selection {
         chosen,
         score,
