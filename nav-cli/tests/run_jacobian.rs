@@ -1,5 +1,6 @@
-//! The three ways of computing `F` in the engine (generated, written out, num-dual) give
-//! the same solution on a short drive_0708 run, and the evaluation from the epochs kept
+//! The three ways of computing `F` and the aids' `H` in the engine (generated, written out,
+//! num-dual; `H` is generated for the first, num-dual for the other two) give the same
+//! solution (GNSS position and NHC updates) on a short drive_0708 run, and the evaluation from the epochs kept
 //! during the run equals the evaluation of the written file.
 
 use std::path::{Path, PathBuf};
