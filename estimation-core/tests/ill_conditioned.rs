@@ -14,7 +14,7 @@
 //! `P11 = P22 = ½ + g(2 + 2e + e² + r)/2`, `P12 = −½ + g(2 + 2e + e² + r)/2`,
 //! `P13 = P23 = −g(2 + e)`, `P33 = g(4 + r)`.
 //!
-//! Run `cargo test -p estimation-core --test ill_conditioned -- --nocapture` for the table.
+//! Run `cargo test -p estimation-core --test integration ill_conditioned:: -- --nocapture` for the table.
 
 use estimation_core::Real;
 use estimation_core::filter::{

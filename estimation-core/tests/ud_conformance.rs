@@ -1,7 +1,7 @@
 //! Conformance: the UD filter against `Kalman<_, _, Joseph>` on well-conditioned, seeded
 //! problems (f64: 1e-9 relative), Const and Dyn dimensions, gating, NIS, failures.
 
-mod ud_common;
+use crate::ud_common;
 
 use estimation_core::EstimationError;
 use estimation_core::filter::{Filter, Gate, Gaussian, Joseph, Kalman};

@@ -1,7 +1,7 @@
 //! The UD factorization: the seed's exercise, zero and negative pivots, and property tests
 //! that `U` is unit upper triangular, `D ≥ 0` and `U D Uᵀ = P`.
 
-mod ud_common;
+use crate::ud_common;
 
 use estimation_core::EstimationError;
 use estimation_core::ud::UdFactors;

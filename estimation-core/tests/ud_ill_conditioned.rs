@@ -4,7 +4,7 @@
 //! observed (see the table in the book chapter "Numerical stability"; regenerate it with
 //! `cargo run -p estimation-core --example ill_conditioned`).
 
-mod ud_common;
+use crate::ud_common;
 
 use estimation_core::Real;
 use estimation_core::filter::{Filter, Gate};

@@ -3,7 +3,7 @@
 //! upper triangular, `D` non-negative, and `U D Uᵀ` reproduces the `P` of a Joseph filter
 //! run on the same inputs.
 
-mod ud_common;
+use crate::ud_common;
 
 use estimation_core::filter::{Filter, Gate, Joseph, Kalman};
 use estimation_core::ud::Ud;

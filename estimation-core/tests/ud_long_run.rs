@@ -2,7 +2,7 @@
 //! debug builds (the 10⁶-step version is `examples/roundoff_long_run.rs`; figures in the
 //! book chapter "Numerical stability"). The assertions record the behaviour observed.
 
-mod ud_common;
+use crate::ud_common;
 
 use ud_common::long_run::{Summary, System, markdown, run};
 

@@ -1,7 +1,7 @@
 //! `nav select-sensors` and `nav identify-noise` on `nav lkf` problem files: the JSON output
 //! against the library (exhaustive search) and against the noise a simulation used.
 
-mod common;
+use crate::common;
 
 use common::{matrix, nav, stderr, stdout, write_problem};
 use estimation_core::convex::selection::{Candidate, Criterion, SelectionProblem, exhaustive};

@@ -1,7 +1,7 @@
 //! `nav demo`: the drive_0708 outage protocol with two filters side by side (figures
 //! written), and every available filter on every built-in problem in both precisions.
 
-mod common;
+use crate::common;
 
 use common::{example_path, nav, stderr, stdout};
 

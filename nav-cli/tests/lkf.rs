@@ -1,7 +1,7 @@
 //! `nav lkf` on the example problem: the output format, covariance symmetry, agreement with
 //! a direct run of the library filter, gating, and `--output`.
 
-mod common;
+use crate::common;
 
 use common::{example_path, matrix, nav, records, stderr, stdout, vector};
 use estimation_core::Real;

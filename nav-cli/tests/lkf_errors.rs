@@ -1,6 +1,6 @@
 //! `nav lkf` on bad input: every error exits non-zero and names what is wrong.
 
-mod common;
+use crate::common;
 
 use common::{example_path, nav, records, stderr, stdout, write_problem};
 use serde_json::{Value, json};

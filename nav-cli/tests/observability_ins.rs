@@ -2,7 +2,7 @@
 //! its usage errors. The analytic subspaces themselves are checked in the binary's unit
 //! tests (`observability::classic_tests`).
 
-mod common;
+use crate::common;
 
 use common::{nav, stderr, stdout};
 use serde_json::Value;

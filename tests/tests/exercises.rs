@@ -3,7 +3,7 @@
 //! The book's chapter "Exercises" includes each test below (the `ANCHOR` markers) and
 //! prints the answer it asserts. Each test checks the code's answer against a value worked
 //! by hand, so a change of the code's answer fails here. Run with
-//! `cargo test -p scenario-tests --test exercises -- --nocapture` to see the answers.
+//! `cargo test -p scenario-tests --test integration exercises:: -- --nocapture` to see the answers.
 
 use estimation_core::StateLayout;
 use estimation_core::jacobian::central_difference;
