@@ -1,7 +1,8 @@
 //! The covariance-form Kalman filter, generic over the update form.
 
 use super::validate::{
-    ensure_finite_fast, validate_correct_inputs, validate_covariance, validate_initial_covariance,
+    CheckedNoise, ensure_finite_fast, validate_correct_inputs, validate_covariance,
+    validate_initial_covariance,
 };
 use super::{CovarianceUpdate, Filter, Gate, Joseph, UpdateReport};
 use crate::linalg::{Cholesky, ensure_finite, ensure_shape, kernels};
@@ -23,15 +24,19 @@ where
     x: OVector<T, N>,
     p: OMatrix<T, N, N>,
     form: F,
+    /// The last process noise `Q` that passed validation (not part of the belief).
+    q_checked: CheckedNoise<T, N>,
 }
 
 /// Checks the inputs of a time update and returns `P(−) = Φ P Φᵀ + Q` (one triangle of the
-/// second product, mirrored: exactly symmetric). Shared by the covariance-form filters.
+/// second product, mirrored: exactly symmetric). Shared by the covariance-form filters;
+/// `q_checked` skips the symmetry check of a `Q` equal to the last one that passed.
 pub(crate) fn predicted_covariance<T: Real, N: Dim>(
     p: &OMatrix<T, N, N>,
     x_pred: &OVector<T, N>,
     phi: &OMatrix<T, N, N>,
     q: &OMatrix<T, N, N>,
+    q_checked: &mut CheckedNoise<T, N>,
 ) -> Result<OMatrix<T, N, N>>
 where
     DefaultAllocator: Allocator<N, N> + Allocator<N>,
@@ -41,7 +46,7 @@ where
     ensure_shape("transition matrix Φ", phi, n, n)?;
     ensure_finite_fast("predicted state", x_pred)?;
     ensure_finite_fast("transition matrix Φ", phi)?;
-    validate_covariance("process noise Q", q, n)?;
+    q_checked.validate("process noise Q", q, n)?;
     // P(−) = Φ P Φᵀ + Q: one triangle of the second product, mirrored (exactly symmetric)
     let (nd, _) = p.shape_generic();
     let mut p_pred = OMatrix::<T, N, N>::zeros_generic(nd, nd);
@@ -98,7 +103,12 @@ where
         let n = x0.nrows();
         ensure_finite("initial state x0", &x0)?;
         validate_initial_covariance("initial covariance P0", &p0, n)?;
-        Ok(Self { x: x0, p: p0, form })
+        Ok(Self {
+            x: x0,
+            p: p0,
+            form,
+            q_checked: CheckedNoise::new(),
+        })
     }
 
     /// The update form.
@@ -234,7 +244,7 @@ where
         phi: &OMatrix<T, N, N>,
         q: &OMatrix<T, N, N>,
     ) -> Result<()> {
-        let p = predicted_covariance(&self.p, &x_pred, phi, q)?;
+        let p = predicted_covariance(&self.p, &x_pred, phi, q, &mut self.q_checked)?;
         self.x = x_pred;
         self.p = p;
         Ok(())

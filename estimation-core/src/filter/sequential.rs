@@ -2,7 +2,8 @@
 
 use super::kalman::predicted_covariance;
 use super::validate::{
-    is_diagonal, validate_correct_inputs, validate_covariance, validate_initial_covariance,
+    CheckedNoise, is_diagonal, validate_correct_inputs, validate_covariance,
+    validate_initial_covariance,
 };
 use super::{CovarianceUpdate, Filter, Gate, Joseph, UpdateReport};
 use crate::linalg::{Cholesky, ensure_finite, ensure_shape};
@@ -38,6 +39,8 @@ where
     x: OVector<T, N>,
     p: OMatrix<T, N, N>,
     form: F,
+    /// The last process noise `Q` that passed validation (not part of the belief).
+    q_checked: CheckedNoise<T, N>,
 }
 
 impl<T: Real, N: Dim, F: CovarianceUpdate> Sequential<T, N, F>
@@ -51,7 +54,12 @@ where
         let n = x0.nrows();
         ensure_finite("initial state x0", &x0)?;
         validate_initial_covariance("initial covariance P0", &p0, n)?;
-        Ok(Self { x: x0, p: p0, form })
+        Ok(Self {
+            x: x0,
+            p: p0,
+            form,
+            q_checked: CheckedNoise::new(),
+        })
     }
 
     /// The update form applied to each scalar measurement.
@@ -97,7 +105,7 @@ where
         phi: &OMatrix<T, N, N>,
         q: &OMatrix<T, N, N>,
     ) -> Result<()> {
-        let p = predicted_covariance(&self.p, &x_pred, phi, q)?;
+        let p = predicted_covariance(&self.p, &x_pred, phi, q, &mut self.q_checked)?;
         self.x = x_pred;
         self.p = p;
         Ok(())

@@ -49,6 +49,75 @@ where
     Ok(())
 }
 
+/// `a == b` element by element, scanned without an early exit (so that it vectorizes); a NaN
+/// in either matrix makes them differ.
+pub(crate) fn same_matrix<T: Real, R: Dim, C: Dim>(
+    a: &OMatrix<T, R, C>,
+    b: &OMatrix<T, R, C>,
+) -> bool
+where
+    DefaultAllocator: Allocator<R, C>,
+{
+    a.shape() == b.shape()
+        && a.as_slice()
+            .iter()
+            .zip(b.as_slice())
+            .fold(true, |same, (x, y)| same & (x == y))
+}
+
+/// The last process noise matrix `Q` that passed [`validate_covariance`]: a constant `Q` (the
+/// usual case) is checked once, and every later step only compares it with the kept copy
+/// (one contiguous, vectorized scan instead of the strided symmetry scan). Any change of `Q`,
+/// or a NaN in it, fails the comparison and runs the full check again, so a bad `Q` is still
+/// reported as an error at the step that passes it.
+///
+/// Not part of a filter's belief: two caches always compare equal, so a filter's `==` is
+/// decided by its estimate and covariance alone.
+#[derive(Debug, Clone, Default)]
+pub(crate) struct CheckedNoise<T: Real, N: Dim>(Option<OMatrix<T, N, N>>)
+where
+    DefaultAllocator: Allocator<N, N>;
+
+impl<T: Real, N: Dim> PartialEq for CheckedNoise<T, N>
+where
+    DefaultAllocator: Allocator<N, N>,
+{
+    fn eq(&self, _other: &Self) -> bool {
+        true
+    }
+}
+
+impl<T: Real, N: Dim> CheckedNoise<T, N>
+where
+    DefaultAllocator: Allocator<N, N>,
+{
+    /// An empty cache.
+    pub(crate) fn new() -> Self {
+        Self(None)
+    }
+
+    /// [`validate_covariance`] of `q`, skipped when `q` equals the kept copy of the last `q`
+    /// that passed; a `q` that passes is kept.
+    pub(crate) fn validate(
+        &mut self,
+        what: &'static str,
+        q: &OMatrix<T, N, N>,
+        n: usize,
+    ) -> Result<()> {
+        if let Some(kept) = &self.0
+            && same_matrix(kept, q)
+        {
+            return Ok(());
+        }
+        validate_covariance(what, q, n)?;
+        match &mut self.0 {
+            Some(kept) if kept.shape() == q.shape() => kept.copy_from(q),
+            _ => self.0 = Some(q.clone()),
+        }
+        Ok(())
+    }
+}
+
 /// [`validate_covariance`] and a non-negative diagonal: the check on an initial `P0`.
 pub(crate) fn validate_initial_covariance<T: Real, N: Dim>(
     what: &'static str,

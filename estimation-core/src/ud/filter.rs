@@ -2,7 +2,7 @@
 
 use super::{UdFactors, agee_turner_update, bierman_update, factor::reconstruct, thornton_update};
 use crate::filter::validate::{
-    ensure_finite_fast, is_diagonal, validate_correct_inputs, validate_covariance,
+    ensure_finite_fast, is_diagonal, same_matrix, validate_correct_inputs, validate_covariance,
 };
 use crate::filter::{Filter, Gate, Gaussian, UpdateReport};
 use crate::linalg::{Cholesky, ensure_finite, ensure_shape, kernels};
@@ -210,18 +210,6 @@ where
         let x = self.x.clone();
         self.commit(x, u, d)
     }
-}
-
-/// `a == b` element by element, scanned without an early exit (so that it vectorizes).
-fn same_matrix<T: Real, N: Dim>(a: &OMatrix<T, N, N>, b: &OMatrix<T, N, N>) -> bool
-where
-    DefaultAllocator: Allocator<N, N>,
-{
-    a.shape() == b.shape()
-        && a.as_slice()
-            .iter()
-            .zip(b.as_slice())
-            .fold(true, |same, (x, y)| same & (x == y))
 }
 
 /// `S = H U D Uᵀ Hᵀ + R` (for the report): `F = Uᵀ Hᵀ` by the triangular kernel, then
