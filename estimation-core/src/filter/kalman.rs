@@ -312,6 +312,36 @@ mod tests {
     }
 
     #[test]
+    fn a_kept_q_does_not_hide_a_bad_q() {
+        let mut f = Kalman::new(Vector2::new(0.0, 1.0), Matrix2::identity(), Joseph).unwrap();
+        let phi = Matrix2::new(1.0, 0.1, 0.0, 1.0);
+        let q = Matrix2::new(1e-3, 0.0, 0.0, 1e-2);
+        f.propagate(phi * f.state(), &phi, &q).unwrap();
+        f.propagate(phi * f.state(), &phi, &q).unwrap();
+        let before = f.clone();
+        // after a valid Q has been kept: an asymmetric Q and a NaN Q are still rejected
+        let asymmetric = Matrix2::new(1e-3, 1e-4, 0.0, 1e-2);
+        assert!(matches!(
+            f.propagate(phi * f.state(), &phi, &asymmetric),
+            Err(crate::EstimationError::NotSymmetric { row: 0, col: 1, .. })
+        ));
+        let mut nan = q;
+        nan[(1, 1)] = f64::NAN;
+        assert!(matches!(
+            f.propagate(phi * f.state(), &phi, &nan),
+            Err(crate::EstimationError::NotFinite { .. })
+        ));
+        assert_eq!(f, before);
+        assert_eq!(f.covariance_ref(), before.covariance_ref());
+        // and the kept Q is unchanged by the rejections: the same step as without them
+        let mut g = before.clone();
+        f.propagate(phi * f.state(), &phi, &q).unwrap();
+        g.q_checked = CheckedNoise::new();
+        g.propagate(phi * g.state(), &phi, &q).unwrap();
+        assert_eq!(f.covariance_ref(), g.covariance_ref());
+    }
+
+    #[test]
     fn failed_update_leaves_filter_unchanged() {
         let mut f = Kalman::new(Vector2::new(0.0, 1.0), Matrix2::identity(), Joseph).unwrap();
         let before = f.clone();
