@@ -1,7 +1,8 @@
 //! The covariance-form Kalman filter, generic over the update form.
 
 use super::validate::{
-    ensure_finite_fast, validate_correct_inputs, validate_covariance, validate_initial_covariance,
+    CheckedNoise, ensure_finite_fast, validate_correct_inputs, validate_covariance,
+    validate_initial_covariance,
 };
 use super::{CovarianceUpdate, Filter, Gate, Joseph, UpdateReport};
 use crate::linalg::{Cholesky, ensure_finite, ensure_shape, kernels};
@@ -23,15 +24,19 @@ where
     x: OVector<T, N>,
     p: OMatrix<T, N, N>,
     form: F,
+    /// The last process noise `Q` that passed validation (not part of the belief).
+    q_checked: CheckedNoise<T, N>,
 }
 
 /// Checks the inputs of a time update and returns `P(−) = Φ P Φᵀ + Q` (one triangle of the
-/// second product, mirrored: exactly symmetric). Shared by the covariance-form filters.
+/// second product, mirrored: exactly symmetric). Shared by the covariance-form filters;
+/// `q_checked` skips the symmetry check of a `Q` equal to the last one that passed.
 pub(crate) fn predicted_covariance<T: Real, N: Dim>(
     p: &OMatrix<T, N, N>,
     x_pred: &OVector<T, N>,
     phi: &OMatrix<T, N, N>,
     q: &OMatrix<T, N, N>,
+    q_checked: &mut CheckedNoise<T, N>,
 ) -> Result<OMatrix<T, N, N>>
 where
     DefaultAllocator: Allocator<N, N> + Allocator<N>,
@@ -41,7 +46,7 @@ where
     ensure_shape("transition matrix Φ", phi, n, n)?;
     ensure_finite_fast("predicted state", x_pred)?;
     ensure_finite_fast("transition matrix Φ", phi)?;
-    validate_covariance("process noise Q", q, n)?;
+    q_checked.validate("process noise Q", q, n)?;
     // P(−) = Φ P Φᵀ + Q: one triangle of the second product, mirrored (exactly symmetric)
     let (nd, _) = p.shape_generic();
     let mut p_pred = OMatrix::<T, N, N>::zeros_generic(nd, nd);
@@ -98,7 +103,12 @@ where
         let n = x0.nrows();
         ensure_finite("initial state x0", &x0)?;
         validate_initial_covariance("initial covariance P0", &p0, n)?;
-        Ok(Self { x: x0, p: p0, form })
+        Ok(Self {
+            x: x0,
+            p: p0,
+            form,
+            q_checked: CheckedNoise::new(),
+        })
     }
 
     /// The update form.
@@ -234,7 +244,7 @@ where
         phi: &OMatrix<T, N, N>,
         q: &OMatrix<T, N, N>,
     ) -> Result<()> {
-        let p = predicted_covariance(&self.p, &x_pred, phi, q)?;
+        let p = predicted_covariance(&self.p, &x_pred, phi, q, &mut self.q_checked)?;
         self.x = x_pred;
         self.p = p;
         Ok(())
@@ -299,6 +309,36 @@ mod tests {
         }
         assert!((a.state() - Vector2::from_column_slice(b.state().as_slice())).norm() < 1e-12);
         let _ = DeVries;
+    }
+
+    #[test]
+    fn a_kept_q_does_not_hide_a_bad_q() {
+        let mut f = Kalman::new(Vector2::new(0.0, 1.0), Matrix2::identity(), Joseph).unwrap();
+        let phi = Matrix2::new(1.0, 0.1, 0.0, 1.0);
+        let q = Matrix2::new(1e-3, 0.0, 0.0, 1e-2);
+        f.propagate(phi * f.state(), &phi, &q).unwrap();
+        f.propagate(phi * f.state(), &phi, &q).unwrap();
+        let before = f.clone();
+        // after a valid Q has been kept: an asymmetric Q and a NaN Q are still rejected
+        let asymmetric = Matrix2::new(1e-3, 1e-4, 0.0, 1e-2);
+        assert!(matches!(
+            f.propagate(phi * f.state(), &phi, &asymmetric),
+            Err(crate::EstimationError::NotSymmetric { row: 0, col: 1, .. })
+        ));
+        let mut nan = q;
+        nan[(1, 1)] = f64::NAN;
+        assert!(matches!(
+            f.propagate(phi * f.state(), &phi, &nan),
+            Err(crate::EstimationError::NotFinite { .. })
+        ));
+        assert_eq!(f, before);
+        assert_eq!(f.covariance_ref(), before.covariance_ref());
+        // and the kept Q is unchanged by the rejections: the same step as without them
+        let mut g = before.clone();
+        f.propagate(phi * f.state(), &phi, &q).unwrap();
+        g.q_checked = CheckedNoise::new();
+        g.propagate(phi * g.state(), &phi, &q).unwrap();
+        assert_eq!(f.covariance_ref(), g.covariance_ref());
     }
 
     #[test]
