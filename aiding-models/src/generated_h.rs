@@ -7,6 +7,10 @@
 //! structurally zero beyond the first nine columns, so they serve every `N ≥ 9`; any other
 //! layout falls back to num-dual. [`JacobianMethod::WrittenOut`] has no aid counterpart (no
 //! hand-written `H` exists) and uses num-dual.
+//!
+//! The aids with appended states (Doppler, barometer, heading, pseudorange and rate) are
+//! covered in every layout whose blocks fit: the `appended` submodule places the generated
+//! columns at the aid's offsets.
 
 use crate::generated::{
     gnss_position_h15, gnss_velocity_h15, gnss_velocity_h21, nhc_h15, zupt_h15,
@@ -18,6 +22,8 @@ use crate::{
 use estimation_core::model::Measurement;
 use ins_models::error_model::JacobianMethod;
 use nalgebra::{SMatrix, SVector};
+
+mod appended;
 
 /// An aid with a code-generated `H` for some error-state layouts.
 pub trait GeneratedJacobian<const N: usize, const M: usize> {

@@ -1,5 +1,6 @@
 //! F of the error models per evaluation: generated (codegen) vs num-dual vs central finite
-//! differences, at the error-model benchmark's nav point.
+//! differences, at the error-model benchmark's nav point (and the 21-state `F` in the wander-
+//! and free-azimuth frames at the same point, wander angle 0.37 rad).
 //!
 //! `cargo bench -p codegen --bench jacobian`
 
@@ -51,6 +52,33 @@ fn benches(c: &mut Criterion) {
             )
         })
     });
+    for (frame, azimuth) in [
+        ("wander", ins_models::transport_rate::Azimuth::WanderAzimuth),
+        ("free", ins_models::transport_rate::Azimuth::FreeAzimuth),
+    ] {
+        let mut nav = nav;
+        nav.azimuth = azimuth;
+        nav.wander_angle = 0.37;
+        let generated: fn(&NavPoint<f64>, &[f64; 4]) -> _ = match azimuth {
+            ins_models::transport_rate::Azimuth::FreeAzimuth => psi21_free_dynamics_matrix,
+            _ => psi21_wander_dynamics_matrix,
+        };
+        c.bench_function(&format!("F 21 {frame} generated"), |b| {
+            b.iter(|| generated(black_box(&nav), black_box(&[0.0; 4])))
+        });
+        c.bench_function(&format!("F 21 {frame} num-dual"), |b| {
+            b.iter(|| m21.dynamics_matrix(black_box(&nav)))
+        });
+        c.bench_function(&format!("F 21 {frame} central differences"), |b| {
+            b.iter(|| {
+                central_difference(
+                    |x| m21.rates(x, black_box(&nav)),
+                    &SVector::<f64, 21>::zeros(),
+                    1e-3,
+                )
+            })
+        });
+    }
 }
 
 criterion_group! {

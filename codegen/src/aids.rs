@@ -27,6 +27,9 @@ pub fn aid_entries() -> Vec<Entry> {
         Entry::new("aiding-models", "nhc15", nhc15),
         Entry::new("aiding-models", "zupt15", zupt15),
     ]
+    .into_iter()
+    .chain(crate::appended::appended_entries())
+    .collect()
 }
 
 /// Nominal linearization context at which the aids are traced: distinctive values (none
@@ -72,12 +75,12 @@ fn layout15() -> Result<StateLayout, CodegenError> {
 }
 
 /// The 21-state error layout (… and gyro and accelerometer scale factors).
-fn layout21() -> Result<StateLayout, CodegenError> {
+pub(crate) fn layout21() -> Result<StateLayout, CodegenError> {
     let m = TwentyOneStateModel::with_biases_and_scale_factors(WhiteNoise::default(), RC, RC, RC)?;
     Ok(m.layout().clone())
 }
 
-fn index(layout: &StateLayout) -> Result<ErrorStateIndex, CodegenError> {
+pub(crate) fn index(layout: &StateLayout) -> Result<ErrorStateIndex, CodegenError> {
     Ok(ErrorStateIndex::from_layout(layout)?)
 }
 
@@ -138,7 +141,7 @@ fn gnss_velocity<const N: usize>(
 }
 
 /// The symbol bound to a context value (`Scalar::from_f64` returns it).
-fn bound_symbol(value: f64) -> Sym {
+pub(crate) fn bound_symbol(value: f64) -> Sym {
     <Sym as estimation_core::Scalar>::from_f64(value)
 }
 

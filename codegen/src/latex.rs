@@ -13,12 +13,22 @@ use std::fmt::Write;
 /// LaTeX of a state or symbol name written with Unicode (`ΔR_E` → `\Delta R_E`,
 /// `θ_gxy` → `\theta_{gxy}`).
 pub fn latex_of_text(text: &str) -> String {
-    let mut out = String::new();
     let (head, sub) = match text.split_once('_') {
-        Some((h, s)) => (h, Some(s)),
+        Some((h, s)) => (h, Some(greek(s))),
         None => (text, None),
     };
-    for c in head.chars() {
+    let out = greek(head);
+    match sub {
+        Some(s) if s.chars().count() == 1 || s.starts_with('\\') => format!("{out}_{s}"),
+        Some(s) => format!("{out}_{{{s}}}"),
+        None => out,
+    }
+}
+
+/// Greek letters and `Δ`, `δ` as LaTeX commands.
+fn greek(text: &str) -> String {
+    let mut out = String::new();
+    for c in text.chars() {
         let g = match c {
             'Δ' => "\\Delta ",
             'δ' => "\\delta ",
@@ -31,6 +41,7 @@ pub fn latex_of_text(text: &str) -> String {
             'α' => "\\alpha",
             'λ' => "\\lambda",
             'τ' => "\\tau",
+            'μ' => "\\mu",
             _ => {
                 out.push(c);
                 continue;
@@ -38,12 +49,7 @@ pub fn latex_of_text(text: &str) -> String {
         };
         out.push_str(g);
     }
-    let out = out.trim_end().to_string();
-    match sub {
-        Some(s) if s.chars().count() == 1 => format!("{out}_{s}"),
-        Some(s) => format!("{out}_{{{s}}}"),
-        None => out,
-    }
+    out.trim_end().to_string()
 }
 
 /// The LaTeX form of `d` as a markdown fragment (call inside the derivation's scope).

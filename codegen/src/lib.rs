@@ -33,6 +33,7 @@
 
 mod aid;
 mod aids;
+mod appended;
 mod derivation;
 mod diff;
 mod expr;
@@ -188,11 +189,27 @@ fn module_file(modules: &[(&str, String)]) -> String {
     s
 }
 
-/// `psi9` before `psi15`: the letters, then the number.
-fn natural_key(name: &str) -> (String, u64) {
-    let digits: String = name.chars().filter(char::is_ascii_digit).collect();
-    let letters: String = name.chars().filter(|c| !c.is_ascii_digit()).collect();
-    (letters, digits.parse().unwrap_or(0))
+/// rustfmt's version order: runs of letters compared as text, runs of digits as numbers
+/// (`psi9` before `psi9_free` before `psi15`).
+fn natural_key(name: &str) -> Vec<(String, u64)> {
+    // (text, the number after it) pairs
+    let mut key: Vec<(String, u64)> = vec![];
+    let mut in_digits = false;
+    for c in name.chars() {
+        let digit = c.to_digit(10);
+        let start_pair = key.is_empty() || (in_digits && digit.is_none());
+        if start_pair {
+            key.push((String::new(), 0));
+        }
+        in_digits = digit.is_some();
+        if let Some(last) = key.last_mut() {
+            match digit {
+                Some(d) => last.1 = last.1 * 10 + u64::from(d),
+                None => last.0.push(c),
+            }
+        }
+    }
+    key
 }
 
 /// Writes every generated file under `root`; returns the files whose contents changed.

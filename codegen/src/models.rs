@@ -4,7 +4,9 @@
 //! blocks, whose own dynamics are then exactly `0`) and add the block dynamics
 //! `ẋ_b = λ_b x_b` with a symbolic `λ_b` per block (`0` for a random constant or random
 //! walk, `−1/τ` for a Gauss–Markov block, [`StochasticModel::decay_rate`]), so one generated
-//! function serves every stochastic model.
+//! function serves every stochastic model. Each is generated in the geographic frame
+//! (`psi9`, …), the wander-azimuth frame (`psi9_wander`, …) and the free-azimuth frame
+//! (`psi9_free`, …).
 
 use crate::derivation::{Derivation, LinearizeAt};
 use crate::nav::nav_point_symbols;
@@ -15,6 +17,7 @@ use ins_models::error_model::{
     ErrorModel, FifteenStateModel, NavPoint, NineStateModel, StochasticModel, TwentyOneStateModel,
     WhiteNoise,
 };
+use ins_models::transport_rate::Azimuth;
 use nalgebra::{Rotation3, Vector3};
 
 /// Every derivation the generator writes.
@@ -23,6 +26,12 @@ pub fn entries() -> Vec<Entry> {
         Entry::new("ins-models", "psi9", psi9),
         Entry::new("ins-models", "psi15", psi15),
         Entry::new("ins-models", "psi21", psi21),
+        Entry::new("ins-models", "psi9_wander", psi9_wander),
+        Entry::new("ins-models", "psi15_wander", psi15_wander),
+        Entry::new("ins-models", "psi21_wander", psi21_wander),
+        Entry::new("ins-models", "psi9_free", psi9_free),
+        Entry::new("ins-models", "psi15_free", psi15_free),
+        Entry::new("ins-models", "psi21_free", psi21_free),
     ]
     .into_iter()
     .chain(crate::aids::aid_entries())
@@ -53,9 +62,37 @@ fn short_block_name(block: &str) -> &'static str {
     }
 }
 
-/// `F = ∂ẋ/∂δx` of an error model at `δx = 0`; `model` must have random-constant blocks.
-fn error_model<const N: usize>(model: &ErrorModel<N>, function: &str) -> Derivation {
-    let nav = nav_point_symbols("nav", &nominal_nav());
+/// The nominal point in the frame of `azimuth` (wander angle `0.37` rad off geographic).
+fn nominal_nav_in(azimuth: Azimuth) -> NavPoint<f64> {
+    let mut nav = nominal_nav();
+    if azimuth != Azimuth::Geographic {
+        nav.azimuth = azimuth;
+        nav.wander_angle = 0.37;
+    }
+    nav
+}
+
+/// The frame sentence of the generated doc comment (none for the geographic frame).
+fn frame_doc(azimuth: Azimuth) -> Option<&'static str> {
+    match azimuth {
+        Azimuth::Geographic => None,
+        Azimuth::WanderAzimuth => Some(
+            "Wander-azimuth frame (`ρ_z = 0`, any wander angle `nav.wander_angle`; `nav.azimuth` must be `WanderAzimuth`).",
+        ),
+        Azimuth::FreeAzimuth => Some(
+            "Free-azimuth frame (`ρ_z = −Ω sin φ`, any wander angle `nav.wander_angle`; `nav.azimuth` must be `FreeAzimuth`).",
+        ),
+    }
+}
+
+/// `F = ∂ẋ/∂δx` of an error model at `δx = 0` in the frame of `azimuth`; `model` must have
+/// random-constant blocks.
+fn error_model<const N: usize>(
+    model: &ErrorModel<N>,
+    function: &str,
+    azimuth: Azimuth,
+) -> Derivation {
+    let nav = nav_point_symbols("nav", &nominal_nav_in(azimuth));
     let layout = model.layout();
     let x = Derivation::state::<N>(layout, "x");
     let blocks = &layout.blocks()[3..];
@@ -82,7 +119,11 @@ fn error_model<const N: usize>(model: &ErrorModel<N>, function: &str) -> Derivat
         .doc("and the instrument-error equations), derived symbolically from")
         .doc("[`ErrorModel::rates`](crate::error_model::ErrorModel::rates) by the `codegen` crate.")
         .doc("")
-        .doc(&format!("States: {}.", layout.state_names().join(", ")))
+        .doc(&format!("States: {}.", layout.state_names().join(", ")));
+    if let Some(frame) = frame_doc(azimuth) {
+        d = d.doc("").doc(frame);
+    }
+    d = d
         .uses("crate::error_model::NavPoint")
         .arg("nav", "&NavPoint<f64>");
     if !blocks.is_empty() {
@@ -112,17 +153,53 @@ fn noise() -> WhiteNoise {
 
 const RC: StochasticModel = StochasticModel::RandomConstant;
 
-fn psi9() -> Result<Derivation, CodegenError> {
+fn nine(function: &str, azimuth: Azimuth) -> Result<Derivation, CodegenError> {
     let m = NineStateModel::canonical(noise())?;
-    Ok(error_model(&m, "psi9_dynamics_matrix"))
+    Ok(error_model(&m, function, azimuth))
+}
+
+fn fifteen(function: &str, azimuth: Azimuth) -> Result<Derivation, CodegenError> {
+    let m = FifteenStateModel::with_biases(noise(), RC, RC)?;
+    Ok(error_model(&m, function, azimuth))
+}
+
+fn twenty_one(function: &str, azimuth: Azimuth) -> Result<Derivation, CodegenError> {
+    let m = TwentyOneStateModel::with_biases_and_scale_factors(noise(), RC, RC, RC)?;
+    Ok(error_model(&m, function, azimuth))
+}
+
+fn psi9() -> Result<Derivation, CodegenError> {
+    nine("psi9_dynamics_matrix", Azimuth::Geographic)
 }
 
 fn psi15() -> Result<Derivation, CodegenError> {
-    let m = FifteenStateModel::with_biases(noise(), RC, RC)?;
-    Ok(error_model(&m, "psi15_dynamics_matrix"))
+    fifteen("psi15_dynamics_matrix", Azimuth::Geographic)
 }
 
 fn psi21() -> Result<Derivation, CodegenError> {
-    let m = TwentyOneStateModel::with_biases_and_scale_factors(noise(), RC, RC, RC)?;
-    Ok(error_model(&m, "psi21_dynamics_matrix"))
+    twenty_one("psi21_dynamics_matrix", Azimuth::Geographic)
+}
+
+fn psi9_wander() -> Result<Derivation, CodegenError> {
+    nine("psi9_wander_dynamics_matrix", Azimuth::WanderAzimuth)
+}
+
+fn psi15_wander() -> Result<Derivation, CodegenError> {
+    fifteen("psi15_wander_dynamics_matrix", Azimuth::WanderAzimuth)
+}
+
+fn psi21_wander() -> Result<Derivation, CodegenError> {
+    twenty_one("psi21_wander_dynamics_matrix", Azimuth::WanderAzimuth)
+}
+
+fn psi9_free() -> Result<Derivation, CodegenError> {
+    nine("psi9_free_dynamics_matrix", Azimuth::FreeAzimuth)
+}
+
+fn psi15_free() -> Result<Derivation, CodegenError> {
+    fifteen("psi15_free_dynamics_matrix", Azimuth::FreeAzimuth)
+}
+
+fn psi21_free() -> Result<Derivation, CodegenError> {
+    twenty_one("psi21_free_dynamics_matrix", Azimuth::FreeAzimuth)
 }

@@ -22,9 +22,11 @@ fn vector(
 /// The generated code reads them from the argument `arg` (a `&NavPoint<f64>`); `nominal`
 /// gives the values at which branches of the model (if any) are taken.
 ///
-/// The local-level frame is the geographic one (wander angle `α = 0`, north-slaved azimuth,
-/// as in the course notes' F): the generated functions serve geographic mechanizations; a
-/// wander- or free-azimuth F would trace `α` as one more input.
+/// The frame follows `nominal.azimuth`: geographic (north-slaved, as in the course notes'
+/// F) has the wander angle `α = 0` as a constant; wander and free azimuth read it as one
+/// more input, `α_w` (`nav.wander_angle`; `α` names the earth rate in the printed F), so
+/// their generated F serves any wander angle, and their velocity components are `v_x`,
+/// `v_y`, `v_z` (L axes).
 pub fn nav_point_symbols(arg: &str, nominal: &NavPoint<f64>) -> NavPoint<Sym> {
     let s = |text: &str, latex: &str, rust: &str, v: f64| {
         Sym::input(text, latex, format!("{arg}.{rust}"), v)
@@ -48,16 +50,16 @@ pub fn nav_point_symbols(arg: &str, nominal: &NavPoint<f64>) -> NavPoint<Sym> {
     };
     let latitude = s("φ", "\\varphi", "latitude", nominal.latitude);
     let height = s("h", "h", "height", nominal.height);
+    let geographic = nominal.azimuth == Azimuth::Geographic;
+    let v_names = if geographic {
+        ["v_E", "v_N", "v_U"]
+    } else {
+        ["v_x", "v_y", "v_z"]
+    };
     NavPoint {
         latitude,
         height,
-        velocity_l: vector(
-            &nominal.velocity_l,
-            ["v_E", "v_N", "v_U"],
-            ["v_E", "v_N", "v_U"],
-            "velocity_l",
-            arg,
-        ),
+        velocity_l: vector(&nominal.velocity_l, v_names, v_names, "velocity_l", arg),
         c_b_l: c,
         specific_force_b: vector(
             &nominal.specific_force_b,
@@ -74,7 +76,12 @@ pub fn nav_point_symbols(arg: &str, nominal: &NavPoint<f64>) -> NavPoint<Sym> {
             arg,
         ),
         earth,
-        wander_angle: Sym::from_f64(0.0),
-        azimuth: Azimuth::Geographic,
+        wander_angle: match nominal.azimuth {
+            Azimuth::Geographic => Sym::from_f64(0.0),
+            Azimuth::WanderAzimuth | Azimuth::FreeAzimuth => {
+                s("α_w", "\\alpha_w", "wander_angle", nominal.wander_angle)
+            }
+        },
+        azimuth: nominal.azimuth,
     }
 }

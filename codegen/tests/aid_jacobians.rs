@@ -4,13 +4,21 @@
 //! finite differences of the `f64` prediction (to their own accuracy). A context value the
 //! tracer had baked in as a constant instead of reading it from the arguments would fail
 //! here, since every case draws a new context.
+//!
+//! The aids with appended states (Doppler, barometer, heading, pseudorange and rate) are
+//! checked through `GeneratedJacobian` in the engine's layout (21 INS states, then the
+//! aid's), so the placement of the generated columns is checked with them.
 
+use aiding_models::constellation::Transmission;
 use aiding_models::generated::*;
 use aiding_models::{
-    Aid, ErrorStateIndex, GnssPosition, GnssVelocity, NonHolonomic, ZeroVelocity, linearize,
+    Aid, Barometer, DopplerErrors, DopplerVelocity, ErrorStateIndex, GeneratedJacobian,
+    GnssPosition, GnssVelocity, Heading, NonHolonomic, Pseudorange, PseudorangeRate, Receiver,
+    ReceiverClock, ZeroVelocity, linearize, linearize_by,
 };
 use estimation_core::jacobian::central_difference;
 use estimation_core::model::Measurement;
+use ins_models::error_model::{JacobianMethod, StochasticModel};
 use nalgebra::{Matrix3, SMatrix, SVector, Vector2, Vector3};
 use proptest::prelude::*;
 use proptest::test_runner::RngSeed;
@@ -196,4 +204,257 @@ proptest! {
             |x| Measurement::<15, 2>::predict(&n, x), &SVector::<f64, 15>::zeros(), 1e-6);
         prop_assert!((nhc_h15(&c.velocity, &c.c_b_l) - h_fd).abs().max() < 1e-6);
     }
+}
+
+// ---- the aids with appended states, through `GeneratedJacobian` in the engine's layout
+
+/// The 21 INS states, then the aid's own (as `nav-cli`'s engines append them).
+const APPENDED_AT: usize = 21;
+
+/// The rest of a random context for the aids with appended states.
+#[derive(Clone, Debug)]
+struct Extra {
+    longitude: f64,
+    height: f64,
+    c_b_s: Matrix3<f64>,
+    satellite: Vector3<f64>,
+    satellite_velocity: Vector3<f64>,
+}
+
+prop_compose! {
+    fn extra()(
+        longitude in -3.1f64..3.1,
+        height in -300.0f64..9000.0,
+        m in prop::array::uniform3(-3.2f64..3.2),
+        azimuth in -3.1f64..3.1,
+        elevation in -1.4f64..1.4,
+        sv in prop::array::uniform3(-3900.0f64..3900.0),
+    ) -> Extra {
+        let (ce, se) = (elevation.cos(), elevation.sin());
+        Extra {
+            longitude,
+            height,
+            c_b_s: *nalgebra::Rotation3::from_euler_angles(m[0], m[1], m[2]).matrix(),
+            satellite: Vector3::new(ce * azimuth.cos(), ce * azimuth.sin(), se) * 2.656e7,
+            satellite_velocity: Vector3::from(sv),
+        }
+    }
+}
+
+fn doppler<const K: usize>(c: &Context, e: &Extra, index: ErrorStateIndex) -> DopplerVelocity<K> {
+    let rc = StochasticModel::RandomConstant;
+    DopplerVelocity {
+        ins_latitude: c.latitude,
+        ins_velocity_enu: c.velocity,
+        c_b_l: c.c_b_l,
+        omega_ib_b: c.omega,
+        lever_arm_b: c.lever,
+        c_b_s: e.c_b_s,
+        velocity_s: Vector3::zeros(),
+        sigma_s: Vector3::repeat(0.05),
+        index,
+        states: APPENDED_AT,
+        errors: DopplerErrors {
+            bias: rc,
+            scale_factor: rc,
+            boresight: rc,
+        },
+    }
+}
+
+fn barometer(c: &Context, e: &Extra) -> Barometer {
+    Barometer {
+        ins_height: e.height,
+        c_b_l: c.c_b_l,
+        lever_arm_b: c.lever,
+        height: e.height,
+        sigma: 0.5,
+        index: I21,
+        state: APPENDED_AT,
+        bias: StochasticModel::RandomConstant,
+    }
+}
+
+fn heading<const BIAS: bool>(c: &Context) -> Heading<BIAS> {
+    Heading {
+        c_b_l: c.c_b_l,
+        heading: 0.0,
+        sigma: 0.01,
+        index: I21,
+        state: APPENDED_AT,
+        bias: StochasticModel::RandomConstant,
+    }
+}
+
+fn receiver(c: &Context, e: &Extra, index: ErrorStateIndex) -> Receiver {
+    Receiver {
+        ins_geodetic: Vector3::new(c.latitude, e.longitude, e.height),
+        ins_velocity_enu: c.velocity,
+        c_b_l: c.c_b_l,
+        omega_ib_b: c.omega,
+        lever_arm_b: c.lever,
+        clock: Vector2::new(12.3, -0.4),
+        clock_model: ReceiverClock::TCXO,
+        index,
+        clock_index: APPENDED_AT,
+    }
+}
+
+fn transmission(e: &Extra) -> Transmission {
+    Transmission {
+        satellite: 3,
+        position: e.satellite,
+        velocity: e.satellite_velocity,
+        travel_time: 0.07,
+    }
+}
+
+fn pseudorange(c: &Context, e: &Extra) -> Pseudorange {
+    Pseudorange {
+        receiver: receiver(c, e, I21),
+        satellite: transmission(e),
+        pseudorange: 0.0,
+        sigma: 3.0,
+    }
+}
+
+fn pseudorange_rate(c: &Context, e: &Extra, index: ErrorStateIndex) -> PseudorangeRate {
+    PseudorangeRate {
+        receiver: receiver(c, e, index),
+        satellite: transmission(e),
+        rate: 0.0,
+        sigma: 0.1,
+    }
+}
+
+/// The generated `H` (placed in the aid's layout by `GeneratedJacobian`) equals
+/// num-dual's to 1e-12 relative, with the same zeros.
+fn generated_equals_num_dual<A, const N: usize, const M: usize>(aid: &A) -> Result<(), String>
+where
+    A: Measurement<N, M> + Aid<M> + GeneratedJacobian<N, M>,
+{
+    let h = aid.generated_h().ok_or("no generated H for this layout")?;
+    let ad = num_dual::<A, N, M>(aid);
+    if relative_error(&h, &ad) >= 1e-12 || !same_zeros(&h, &ad) {
+        return Err(format!("generated\n{h}num-dual\n{ad}"));
+    }
+    Ok(())
+}
+
+/// Central differences of the `f64` prediction at `δx = 0`, Richardson-extrapolated
+/// (`(4 D(s/2) − D(s))/3`, error `O(s⁴)`) when `richardson`: the pseudorange is ~2e7 m, so
+/// its round-off (~4e-9 m) allows only large steps.
+fn finite_differences<A, const N: usize, const M: usize>(
+    aid: &A,
+    step: f64,
+    richardson: bool,
+) -> SMatrix<f64, M, N>
+where
+    A: Measurement<N, M>,
+{
+    let zero = SVector::<f64, N>::zeros();
+    let d = |s| central_difference(|x| aid.predict(x), &zero, s);
+    match richardson {
+        true => (d(step / 2.0) * 4.0 - d(step)) / 3.0,
+        false => d(step),
+    }
+}
+
+fn equals_finite_differences<A, const N: usize, const M: usize>(
+    aid: &A,
+    step: f64,
+    richardson: bool,
+) -> Result<(), String>
+where
+    A: Measurement<N, M> + GeneratedJacobian<N, M>,
+{
+    let h = aid.generated_h().ok_or("no generated H for this layout")?;
+    let fd = finite_differences(aid, step, richardson);
+    let e = (h - fd).abs().max();
+    if e >= 1e-6 {
+        return Err(format!("|H − FD| = {e:e}\n{}", h - fd));
+    }
+    Ok(())
+}
+
+const APPENDED_CASES: u32 = 300;
+
+proptest! {
+    #![proptest_config(config(APPENDED_CASES))]
+
+    #[test]
+    fn doppler_equals_num_dual(c in context(), e in extra()) {
+        generated_equals_num_dual::<_, 28, 3>(&doppler::<1>(&c, &e, I21))?;
+        generated_equals_num_dual::<_, 30, 3>(&doppler::<3>(&c, &e, I21))?;
+    }
+
+    /// Without gyro scale factors (and the aid's states right after the 15 INS states):
+    /// the traced scale-factor columns are dropped, the rest placed at the offsets.
+    #[test]
+    fn doppler_and_rate_in_a_15_state_layout_equal_num_dual(c in context(), e in extra()) {
+        let mut d = doppler::<3>(&c, &e, I15);
+        d.states = 15;
+        generated_equals_num_dual::<_, 24, 3>(&d)?;
+        let mut r = pseudorange_rate(&c, &e, I15);
+        r.receiver.clock_index = 15;
+        generated_equals_num_dual::<_, 17, 1>(&r)?;
+    }
+
+    #[test]
+    fn barometer_and_heading_equal_num_dual(c in context(), e in extra()) {
+        generated_equals_num_dual::<_, 22, 1>(&barometer(&c, &e))?;
+        generated_equals_num_dual::<_, 21, 1>(&heading::<false>(&c))?;
+        generated_equals_num_dual::<_, 22, 1>(&heading::<true>(&c))?;
+    }
+
+    #[test]
+    fn pseudorange_and_rate_equal_num_dual(c in context(), e in extra()) {
+        generated_equals_num_dual::<_, 23, 1>(&pseudorange(&c, &e))?;
+        generated_equals_num_dual::<_, 23, 1>(&pseudorange_rate(&c, &e, I21))?;
+    }
+}
+
+proptest! {
+    #![proptest_config(config(100))]
+
+    /// Central differences (step 1e-6; Richardson from 2e-2 for the pseudorange, from 1e-3
+    /// for its rate, whose line of sight comes from ~2e7 m coordinates) to 1e-6.
+    #[test]
+    fn appended_aids_equal_finite_differences(c in context(), e in extra()) {
+        equals_finite_differences::<_, 28, 3>(&doppler::<1>(&c, &e, I21), 1e-6, false)?;
+        equals_finite_differences::<_, 30, 3>(&doppler::<3>(&c, &e, I21), 1e-6, false)?;
+        equals_finite_differences::<_, 22, 1>(&barometer(&c, &e), 1e-6, false)?;
+        equals_finite_differences::<_, 21, 1>(&heading::<false>(&c), 1e-6, false)?;
+        equals_finite_differences::<_, 22, 1>(&heading::<true>(&c), 1e-6, false)?;
+        equals_finite_differences::<_, 23, 1>(&pseudorange(&c, &e), 2e-2, true)?;
+        let rate = pseudorange_rate(&c, &e, I21);
+        equals_finite_differences::<_, 23, 1>(&rate, 1e-3, true)?;
+    }
+}
+
+/// A layout the aid's blocks do not fit falls back to num-dual (no out-of-range writes).
+#[test]
+fn appended_aids_outside_the_layout_have_no_generated_h() {
+    let c = Context {
+        latitude: 0.5,
+        velocity: Vector3::new(10.0, 2.0, 0.1),
+        c_b_l: Matrix3::identity(),
+        omega: Vector3::new(0.01, 0.02, 0.03),
+        lever: Vector3::new(1.0, 0.5, -0.2),
+    };
+    let mut b = barometer(
+        &c,
+        &Extra {
+            longitude: 0.1,
+            height: 50.0,
+            c_b_s: Matrix3::identity(),
+            satellite: Vector3::zeros(),
+            satellite_velocity: Vector3::zeros(),
+        },
+    );
+    assert!(GeneratedJacobian::<22, 1>::generated_h(&b).is_some());
+    b.state = 22;
+    assert!(GeneratedJacobian::<22, 1>::generated_h(&b).is_none());
+    let lin = linearize_by::<_, 23, 1>(&b, JacobianMethod::Generated);
+    assert_eq!((lin.h[(0, 2)], lin.h[(0, 22)]), (-1.0, 1.0));
 }

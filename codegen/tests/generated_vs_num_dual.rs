@@ -1,4 +1,5 @@
-//! The generated `F` of the 9-, 15- and 21-state error models against num-dual's `F` of the
+//! The generated `F` of the 9-, 15- and 21-state error models (geographic, wander- and
+//! free-azimuth frames) against num-dual's `F` of the
 //! same generic `ErrorModel::rates` (1e-12 relative, thousands of seeded random points and
 //! stochastic models), and against central finite differences of the `f64` rates (to their
 //! own accuracy).
@@ -122,6 +123,70 @@ proptest! {
             .unwrap();
         let decay = [0.0, sf.decay_rate(), sf.decay_rate(), sf.decay_rate()];
         let f_gen = psi21_dynamics_matrix(&nav, &decay);
+        let f_fd = central_difference(|x| model.rates(x, &nav), &SVector::zeros(), 1e-3);
+        prop_assert!(relative_error(&f_gen, &f_fd) < 1e-9, "{}", f_gen - f_fd);
+    }
+}
+
+/// A nav point in the wander- or free-azimuth frame, with any wander angle.
+fn in_frame(mut nav: NavPoint<f64>, free: bool, wander_angle: f64) -> NavPoint<f64> {
+    nav.azimuth = if free {
+        ins_models::transport_rate::Azimuth::FreeAzimuth
+    } else {
+        ins_models::transport_rate::Azimuth::WanderAzimuth
+    };
+    nav.wander_angle = wander_angle;
+    nav
+}
+
+proptest! {
+    #![proptest_config(config(400))]
+
+    #[test]
+    fn wander_and_free_azimuth_equal_num_dual(nav in nav_point(), free in any::<bool>(),
+                                              alpha in -3.2f64..3.2, gb in stochastic_model(),
+                                              ab in stochastic_model(), sf in stochastic_model()) {
+        let nav = in_frame(nav, free, alpha);
+        let m9 = NineStateModel::canonical(noise()).unwrap();
+        let (f9, f15, f21) = if free {
+            (psi9_free_dynamics_matrix(&nav),
+             psi15_free_dynamics_matrix(&nav, &[gb.decay_rate(), ab.decay_rate()]),
+             psi21_free_dynamics_matrix(&nav, &[gb.decay_rate(), ab.decay_rate(),
+                                                sf.decay_rate(), sf.decay_rate()]))
+        } else {
+            (psi9_wander_dynamics_matrix(&nav),
+             psi15_wander_dynamics_matrix(&nav, &[gb.decay_rate(), ab.decay_rate()]),
+             psi21_wander_dynamics_matrix(&nav, &[gb.decay_rate(), ab.decay_rate(),
+                                                  sf.decay_rate(), sf.decay_rate()]))
+        };
+        let ad9 = m9.dynamics_matrix(&nav);
+        prop_assert!(relative_error(&f9, &ad9) < 1e-12, "{}", f9 - ad9);
+        prop_assert!(same_zeros(&f9, &ad9));
+        let m15 = FifteenStateModel::with_biases(noise(), gb, ab).unwrap();
+        let ad15 = m15.dynamics_matrix(&nav);
+        prop_assert!(relative_error(&f15, &ad15) < 1e-12, "{}", f15 - ad15);
+        prop_assert!(same_zeros(&f15, &ad15));
+        let m21 = TwentyOneStateModel::with_biases_and_scale_factors(noise(), gb, ab, sf)
+            .unwrap();
+        let ad21 = m21.dynamics_matrix(&nav);
+        prop_assert!(relative_error(&f21, &ad21) < 1e-12, "{}", f21 - ad21);
+        prop_assert!(same_zeros(&f21, &ad21));
+    }
+}
+
+proptest! {
+    #![proptest_config(config(128))]
+
+    /// As `psi21_equals_finite_differences`, in the wander- and free-azimuth frames.
+    #[test]
+    fn wander_and_free_azimuth_equal_finite_differences(nav in nav_point(),
+                                                        free in any::<bool>(),
+                                                        alpha in -3.2f64..3.2) {
+        let nav = in_frame(nav, free, alpha);
+        let rc = StochasticModel::RandomConstant;
+        let model = TwentyOneStateModel::with_biases_and_scale_factors(noise(), rc, rc, rc)
+            .unwrap();
+        let f_gen = model.dynamics_matrix_generated(&nav).unwrap();
         let f_fd = central_difference(|x| model.rates(x, &nav), &SVector::zeros(), 1e-3);
         prop_assert!(relative_error(&f_gen, &f_fd) < 1e-9, "{}", f_gen - f_fd);
     }

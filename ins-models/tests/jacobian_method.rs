@@ -1,5 +1,6 @@
 //! The three `F` methods agree, the generated code is used where it covers the model
-//! (geographic frame, the 9/15/21-state layouts) and the written-out `F` elsewhere.
+//! (the 9/15/21-state layouts in the geographic, wander- and free-azimuth frames) and the
+//! written-out `F` elsewhere.
 
 use ins_models::error_model::*;
 use ins_models::transport_rate::Azimuth;
@@ -51,18 +52,29 @@ fn generated_covers_the_geographic_layouts_and_agrees() {
         agree(&m15, &p);
         agree(&m21, &p);
         agree(&m33, &p);
-        // wander and free azimuth: not generated, the written-out F serves them
+        // wander and free azimuth: generated for any wander angle, and equal to the others
         for azimuth in [Azimuth::WanderAzimuth, Azimuth::FreeAzimuth] {
             let mut q = p;
             q.azimuth = azimuth;
-            q.wander_angle = 0.3;
-            assert!(!m21.generated_covers(&q));
+            q.wander_angle = 0.3 - 0.05 * k as f64;
+            assert!(m9.generated_covers(&q) && m15.generated_covers(&q));
+            assert!(m21.generated_covers(&q) && !m33.generated_covers(&q));
             assert_eq!(
                 m21.dynamics_matrix_by(JacobianMethod::Generated, &q),
-                m21.dynamics_matrix_written_out(&q)
+                m21.dynamics_matrix_generated(&q).unwrap()
             );
+            agree(&m9, &q);
+            agree(&m15, &q);
             agree(&m21, &q);
         }
+        // a geographic point with a wander angle is not a frame the generator traced
+        let mut q = p;
+        q.wander_angle = 0.3;
+        assert!(!m21.generated_covers(&q));
+        assert_eq!(
+            m21.dynamics_matrix_by(JacobianMethod::Generated, &q),
+            m21.dynamics_matrix_written_out(&q)
+        );
     }
     assert_eq!(JacobianMethod::default(), JacobianMethod::Generated);
 }

@@ -3,14 +3,28 @@
 //! code, no work for structural zeros. Regenerate with `cargo run -p codegen`; the
 //! derivations (text and LaTeX) are in `codegen/derivations/`.
 
+mod barometer;
+mod doppler1;
+mod doppler3;
 mod gnss_position15;
 mod gnss_velocity15;
 mod gnss_velocity21;
+mod heading;
+mod heading_bias;
 mod nhc15;
+mod pseudorange;
+mod pseudorange_rate;
 mod zupt15;
 
+pub use barometer::barometer_h;
+pub use doppler1::doppler1_h;
+pub use doppler3::doppler3_h;
 pub use gnss_position15::gnss_position_h15;
 pub use gnss_velocity15::gnss_velocity_h15;
 pub use gnss_velocity21::gnss_velocity_h21;
+pub use heading::heading_h;
+pub use heading_bias::heading_bias_h;
 pub use nhc15::nhc_h15;
+pub use pseudorange::pseudorange_h;
+pub use pseudorange_rate::pseudorange_rate_h;
 pub use zupt15::zupt_h15;

@@ -8,13 +8,18 @@
 //! **Coverage of the generated code.** `cargo run -p codegen` emits `F` for the 9-state
 //! model and for the 15- and 21-state augmentations with biases (and scale factors) in the
 //! layout of [`ErrorModel::with_biases`] / [`ErrorModel::with_biases_and_scale_factors`],
-//! in the geographic frame (`α = 0`, [`Azimuth::Geographic`]). Anywhere else (wander or
-//! free azimuth, the 33-state misalignment model) [`JacobianMethod::Generated`] falls back
-//! to the written-out `F`, which covers every augmentation and azimuth mode;
+//! in each of the three frames: geographic (`α = 0`, [`Azimuth::Geographic`]), wander
+//! azimuth and free azimuth (any wander angle `α`). Anywhere else (the 33-state
+//! misalignment model, a geographic nav point with `α ≠ 0`) [`JacobianMethod::Generated`]
+//! falls back to the written-out `F`, which covers every augmentation and azimuth mode;
 //! [`ErrorModel::generated_covers`] tells which applies.
 
 use super::{ErrorModel, NavPoint};
-use crate::generated::{psi9_dynamics_matrix, psi15_dynamics_matrix, psi21_dynamics_matrix};
+use crate::generated::{
+    psi9_dynamics_matrix, psi9_free_dynamics_matrix, psi9_wander_dynamics_matrix,
+    psi15_dynamics_matrix, psi15_free_dynamics_matrix, psi15_wander_dynamics_matrix,
+    psi21_dynamics_matrix, psi21_free_dynamics_matrix, psi21_wander_dynamics_matrix,
+};
 use crate::transport_rate::Azimuth;
 use nalgebra::SMatrix;
 use serde::{Deserialize, Serialize};
@@ -61,9 +66,10 @@ fn resize<const M: usize, const N: usize>(f: &SMatrix<f64, M, M>) -> SMatrix<f64
 
 impl<const N: usize> ErrorModel<N> {
     /// Whether a generated `F` covers this model at `nav`: 9 states, or the 15/21-state
-    /// bias (and scale-factor) layout, in the geographic frame with `α = 0`.
+    /// bias (and scale-factor) layout, in the geographic frame with `α = 0` or in the
+    /// wander- or free-azimuth frame with any `α`.
     pub fn generated_covers(&self, nav: &NavPoint<f64>) -> bool {
-        if nav.azimuth != Azimuth::Geographic || nav.wander_angle != 0.0 {
+        if nav.azimuth == Azimuth::Geographic && nav.wander_angle != 0.0 {
             return false;
         }
         let o = &self.offsets;
@@ -86,10 +92,17 @@ impl<const N: usize> ErrorModel<N> {
             return None;
         }
         let d = &self.decay;
-        Some(match N {
-            9 => resize(&psi9_dynamics_matrix(nav)),
-            15 => resize(&psi15_dynamics_matrix(nav, &[d[9], d[12]])),
-            _ => resize(&psi21_dynamics_matrix(nav, &[d[9], d[12], d[15], d[18]])),
+        let (d15, d21) = (&[d[9], d[12]], &[d[9], d[12], d[15], d[18]]);
+        Some(match (N, nav.azimuth) {
+            (9, Azimuth::Geographic) => resize(&psi9_dynamics_matrix(nav)),
+            (9, Azimuth::WanderAzimuth) => resize(&psi9_wander_dynamics_matrix(nav)),
+            (9, Azimuth::FreeAzimuth) => resize(&psi9_free_dynamics_matrix(nav)),
+            (15, Azimuth::Geographic) => resize(&psi15_dynamics_matrix(nav, d15)),
+            (15, Azimuth::WanderAzimuth) => resize(&psi15_wander_dynamics_matrix(nav, d15)),
+            (15, Azimuth::FreeAzimuth) => resize(&psi15_free_dynamics_matrix(nav, d15)),
+            (_, Azimuth::Geographic) => resize(&psi21_dynamics_matrix(nav, d21)),
+            (_, Azimuth::WanderAzimuth) => resize(&psi21_wander_dynamics_matrix(nav, d21)),
+            (_, Azimuth::FreeAzimuth) => resize(&psi21_free_dynamics_matrix(nav, d21)),
         })
     }
 

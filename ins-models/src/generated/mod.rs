@@ -4,9 +4,21 @@
 //! derivations (text and LaTeX) are in `codegen/derivations/`.
 
 mod psi15;
+mod psi15_free;
+mod psi15_wander;
 mod psi21;
+mod psi21_free;
+mod psi21_wander;
 mod psi9;
+mod psi9_free;
+mod psi9_wander;
 
 pub use psi9::psi9_dynamics_matrix;
+pub use psi9_free::psi9_free_dynamics_matrix;
+pub use psi9_wander::psi9_wander_dynamics_matrix;
 pub use psi15::psi15_dynamics_matrix;
+pub use psi15_free::psi15_free_dynamics_matrix;
+pub use psi15_wander::psi15_wander_dynamics_matrix;
 pub use psi21::psi21_dynamics_matrix;
+pub use psi21_free::psi21_free_dynamics_matrix;
+pub use psi21_wander::psi21_wander_dynamics_matrix;
