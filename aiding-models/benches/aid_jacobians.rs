@@ -122,6 +122,17 @@ fn placed<A: GeneratedJacobian<N, M>, const N: usize, const M: usize>(
     }
 }
 
+fn heading_at<const BIAS: bool>(c_b_l: Matrix3<f64>) -> Heading<BIAS> {
+    Heading {
+        c_b_l,
+        heading: 2.0,
+        sigma: 0.01,
+        index: I21,
+        state: 21,
+        bias: StochasticModel::RandomConstant,
+    }
+}
+
 fn appended(
     c: &mut Criterion,
     lat: f64,
@@ -174,23 +185,9 @@ fn appended(
         bias: rc,
     };
     three::<_, 22, 1>(c, "barometer 22", &baro, placed(&baro));
-    let heading = Heading::<false> {
-        c_b_l,
-        heading: 2.0,
-        sigma: 0.01,
-        index: I21,
-        state: 21,
-        bias: rc,
-    };
+    let heading = heading_at::<false>(c_b_l);
     three::<_, 21, 1>(c, "heading 21", &heading, placed(&heading));
-    let heading_bias = Heading::<true> {
-        c_b_l,
-        heading: 2.0,
-        sigma: 0.01,
-        index: I21,
-        state: 21,
-        bias: rc,
-    };
+    let heading_bias = heading_at::<true>(c_b_l);
     three::<_, 22, 1>(c, "heading+bias 22", &heading_bias, placed(&heading_bias));
     let receiver = Receiver {
         ins_geodetic: Vector3::new(lat, 0.2, 100.0),

@@ -16,10 +16,11 @@ use aiding_models::{
     Aid, Barometer, DopplerErrors, DopplerVelocity, ErrorStateIndex, Heading, Pseudorange,
     PseudorangeRate, Receiver, ReceiverClock,
 };
+use estimation_core::Scalar;
 use estimation_core::StateLayout;
 use ins_models::earth::{c_enu_to_ecef, earth_rate_enu, geodetic_to_ecef};
 use ins_models::error_model::StochasticModel;
-use nalgebra::{Rotation3, Vector2, Vector3};
+use nalgebra::{Rotation3, SVector, Vector2, Vector3};
 
 /// The derivations of the aids with appended states.
 pub fn appended_entries() -> Vec<Entry> {
@@ -115,6 +116,7 @@ fn doppler3() -> Result<Derivation, CodegenError> {
     doppler::<3, 24>("doppler3_h")
 }
 
+// ANCHOR: barometer
 fn barometer() -> Result<Derivation, CodegenError> {
     let n = nominal_context();
     let layout = traced_layout::<Barometer, 1>(false)?;
@@ -139,6 +141,7 @@ fn barometer() -> Result<Derivation, CodegenError> {
         &aid, &layout, c, names,
     ))
 }
+// ANCHOR_END: barometer
 
 fn heading_of<const BIAS: bool, const N: usize>(
     function: &str,
@@ -242,10 +245,23 @@ fn receiver(
     Ok((receiver, named))
 }
 
-fn with_names(d: Derivation, named: Vec<(Sym, String, String)>) -> Derivation {
+/// Names `C_L^E`, the IMU position, the earth rate, and the line of sight `d = r_s − r_a`
+/// and geometric range `ρ_g = |d|` at `δx = 0` (computed by the aid's own `antenna_position`, so they are
+/// the nodes its prediction built).
+fn with_names<const N: usize>(
+    d: Derivation,
+    named: Vec<(Sym, String, String)>,
+    receiver: &Receiver,
+    satellite: &Vector3<f64>,
+) -> Derivation {
+    let r_a = receiver.antenna_position(&SVector::<Sym, N>::zeros());
+    let los = satellite.map(bound_symbol) - r_a;
+    let range = (los[0] * los[0] + los[1] * los[1] + los[2] * los[2]).sqrt();
     named
         .into_iter()
         .fold(d, |d, (s, text, latex)| d.name(s, &text, &latex))
+        .name_vector(&los, "d", "d")
+        .name(range, "ρ_g", "\\rho_g")
 }
 
 fn pseudorange() -> Result<Derivation, CodegenError> {
@@ -269,7 +285,12 @@ fn pseudorange() -> Result<Derivation, CodegenError> {
         rows: ["ρ"],
     };
     let d = measurement_jacobian_at_zero::<_, 11, 1>(&aid, &layout, c, names);
-    Ok(with_names(d, named))
+    Ok(with_names::<11>(
+        d,
+        named,
+        &aid.receiver,
+        &aid.satellite.position,
+    ))
 }
 
 fn pseudorange_rate() -> Result<Derivation, CodegenError> {
@@ -294,5 +315,10 @@ fn pseudorange_rate() -> Result<Derivation, CodegenError> {
         rows: ["dρ/dt"],
     };
     let d = measurement_jacobian_at_zero::<_, 17, 1>(&aid, &layout, c, names);
-    Ok(with_names(d, named))
+    Ok(with_names::<17>(
+        d,
+        named,
+        &aid.receiver,
+        &aid.satellite.position,
+    ))
 }

@@ -329,14 +329,18 @@ fn pseudorange_rate(c: &Context, e: &Extra, index: ErrorStateIndex) -> Pseudoran
 
 /// The generated `H` (placed in the aid's layout by `GeneratedJacobian`) equals
 /// num-dual's to 1e-12 relative, with the same zeros.
-fn generated_equals_num_dual<A, const N: usize, const M: usize>(aid: &A) -> Result<(), String>
+fn generated_equals_num_dual<A, const N: usize, const M: usize>(
+    aid: &A,
+) -> Result<(), TestCaseError>
 where
     A: Measurement<N, M> + Aid<M> + GeneratedJacobian<N, M>,
 {
-    let h = aid.generated_h().ok_or("no generated H for this layout")?;
+    let h = aid
+        .generated_h()
+        .ok_or_else(|| TestCaseError::fail("no generated H for this layout"))?;
     let ad = num_dual::<A, N, M>(aid);
     if relative_error(&h, &ad) >= 1e-12 || !same_zeros(&h, &ad) {
-        return Err(format!("generated\n{h}num-dual\n{ad}"));
+        return Err(TestCaseError::fail(format!("generated\n{h}num-dual\n{ad}")));
     }
     Ok(())
 }
@@ -364,15 +368,17 @@ fn equals_finite_differences<A, const N: usize, const M: usize>(
     aid: &A,
     step: f64,
     richardson: bool,
-) -> Result<(), String>
+) -> Result<(), TestCaseError>
 where
     A: Measurement<N, M> + GeneratedJacobian<N, M>,
 {
-    let h = aid.generated_h().ok_or("no generated H for this layout")?;
+    let h = aid
+        .generated_h()
+        .ok_or_else(|| TestCaseError::fail("no generated H for this layout"))?;
     let fd = finite_differences(aid, step, richardson);
     let e = (h - fd).abs().max();
     if e >= 1e-6 {
-        return Err(format!("|H − FD| = {e:e}\n{}", h - fd));
+        return Err(TestCaseError::fail(format!("|H − FD| = {e:e}\n{}", h - fd)));
     }
     Ok(())
 }
@@ -417,13 +423,15 @@ proptest! {
 proptest! {
     #![proptest_config(config(100))]
 
-    /// Central differences (step 1e-6; Richardson from 2e-2 for the pseudorange, from 1e-3
-    /// for its rate, whose line of sight comes from ~2e7 m coordinates) to 1e-6.
+    /// Central differences (step 1e-6, 1e-4 for the barometer's heights; Richardson from
+    /// 2e-2 for the pseudorange, from 1e-3 for its rate, whose line of sight comes from
+    /// ~2e7 m coordinates) to 1e-6.
     #[test]
     fn appended_aids_equal_finite_differences(c in context(), e in extra()) {
         equals_finite_differences::<_, 28, 3>(&doppler::<1>(&c, &e, I21), 1e-6, false)?;
         equals_finite_differences::<_, 30, 3>(&doppler::<3>(&c, &e, I21), 1e-6, false)?;
-        equals_finite_differences::<_, 22, 1>(&barometer(&c, &e), 1e-6, false)?;
+        // heights to 9 km: round-off ulp(9e3)/(2 step) needs a step above 1e-6
+        equals_finite_differences::<_, 22, 1>(&barometer(&c, &e), 1e-4, false)?;
         equals_finite_differences::<_, 21, 1>(&heading::<false>(&c), 1e-6, false)?;
         equals_finite_differences::<_, 22, 1>(&heading::<true>(&c), 1e-6, false)?;
         equals_finite_differences::<_, 23, 1>(&pseudorange(&c, &e), 2e-2, true)?;
