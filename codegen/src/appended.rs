@@ -180,6 +180,9 @@ fn heading_bias() -> Result<Derivation, CodegenError> {
     heading_of::<true, 10>("heading_bias_h")
 }
 
+/// Quantities to name in the printed forms: node, text, LaTeX.
+type Names = Vec<(Sym, String, String)>;
+
 /// Nominal satellite at transmission (ECEF, a GPS-like orbit radius).
 fn satellite() -> Transmission {
     Transmission {
@@ -193,10 +196,7 @@ fn satellite() -> Transmission {
 /// The receiver with its context bound: `φ, λ, h`, `Ĉ_B^L`, `ω̂_IB^B`, `l^B`, and the
 /// quantities it derives in `f64` (`C_L^E`, the IMU's ECEF position, the earth rate) bound
 /// to their symbolic expressions; returns the receiver and the named `C_L^E` entries.
-fn receiver(
-    c: &mut AidContext,
-    layout: &StateLayout,
-) -> Result<(Receiver, Vec<(Sym, String, String)>), CodegenError> {
+fn receiver(c: &mut AidContext, layout: &StateLayout) -> Result<(Receiver, Names), CodegenError> {
     let n = nominal_context();
     let g = c.vector_named(
         "ins_geodetic",
@@ -250,7 +250,7 @@ fn receiver(
 /// the nodes its prediction built).
 fn with_names<const N: usize>(
     d: Derivation,
-    named: Vec<(Sym, String, String)>,
+    named: Names,
     receiver: &Receiver,
     satellite: &Vector3<f64>,
 ) -> Derivation {
