@@ -92,17 +92,19 @@ impl<const N: usize> ErrorModel<N> {
             return None;
         }
         let d = &self.decay;
-        let (d15, d21) = (&[d[9], d[12]], &[d[9], d[12], d[15], d[18]]);
+        // read only in the 15- and 21-state arms (`decay` has N entries)
+        let d15 = || [d[9], d[12]];
+        let d21 = || [d[9], d[12], d[15], d[18]];
         Some(match (N, nav.azimuth) {
             (9, Azimuth::Geographic) => resize(&psi9_dynamics_matrix(nav)),
             (9, Azimuth::WanderAzimuth) => resize(&psi9_wander_dynamics_matrix(nav)),
             (9, Azimuth::FreeAzimuth) => resize(&psi9_free_dynamics_matrix(nav)),
-            (15, Azimuth::Geographic) => resize(&psi15_dynamics_matrix(nav, d15)),
-            (15, Azimuth::WanderAzimuth) => resize(&psi15_wander_dynamics_matrix(nav, d15)),
-            (15, Azimuth::FreeAzimuth) => resize(&psi15_free_dynamics_matrix(nav, d15)),
-            (_, Azimuth::Geographic) => resize(&psi21_dynamics_matrix(nav, d21)),
-            (_, Azimuth::WanderAzimuth) => resize(&psi21_wander_dynamics_matrix(nav, d21)),
-            (_, Azimuth::FreeAzimuth) => resize(&psi21_free_dynamics_matrix(nav, d21)),
+            (15, Azimuth::Geographic) => resize(&psi15_dynamics_matrix(nav, &d15())),
+            (15, Azimuth::WanderAzimuth) => resize(&psi15_wander_dynamics_matrix(nav, &d15())),
+            (15, Azimuth::FreeAzimuth) => resize(&psi15_free_dynamics_matrix(nav, &d15())),
+            (_, Azimuth::Geographic) => resize(&psi21_dynamics_matrix(nav, &d21())),
+            (_, Azimuth::WanderAzimuth) => resize(&psi21_wander_dynamics_matrix(nav, &d21())),
+            (_, Azimuth::FreeAzimuth) => resize(&psi21_free_dynamics_matrix(nav, &d21())),
         })
     }
 
