@@ -262,18 +262,22 @@ pub fn receiver(seed: u64) -> aiding_models::simulate::GnssReceiver {
     )
 }
 
-/// A simulated flight of about 4 minutes at `dt` epochs: cruise, turns both ways,
-/// speed changes and a climb and descent (every error state the aids bring is excited
-/// except a Doppler boresight about the velocity axis).
-pub fn flight(dt: f64) -> Vec<TruthSample> {
-    let initial = InitialState {
+/// The start of the simulated flight: 30.5° N, 114.3° E, 500 m, 50 m/s heading 10°.
+pub fn flight_start() -> InitialState {
+    InitialState {
         lat_deg: 30.5,
         lon_deg: 114.3,
         height_m: 500.0,
         speed_m_s: 50.0,
         heading_deg: 10.0,
         flight_path_deg: 0.0,
-    };
+    }
+}
+
+/// The segments of the simulated flight, about 4 minutes: cruise, turns both ways, speed
+/// changes and a climb and descent (every error state the aids bring is excited except a
+/// Doppler boresight about the velocity axis).
+pub fn flight_segments() -> Vec<Segment> {
     let turn = |d: f64, deg: f64| Segment::Turn {
         duration_s: d,
         heading_change_deg: deg,
@@ -286,7 +290,7 @@ pub fn flight(dt: f64) -> Vec<TruthSample> {
         duration_s: d,
         flight_path_change_deg: deg,
     };
-    let segments = [
+    vec![
         Segment::Cruise { duration_s: 20.0 },
         turn(20.0, 90.0),
         speed(20.0, 25.0),
@@ -299,8 +303,12 @@ pub fn flight(dt: f64) -> Vec<TruthSample> {
         Segment::Cruise { duration_s: 20.0 },
         speed(20.0, 20.0),
         turn(20.0, -60.0),
-    ];
-    truth(initial, &segments, dt)
+    ]
+}
+
+/// The simulated flight ([`flight_segments`]) at `dt` epochs.
+pub fn flight(dt: f64) -> Vec<TruthSample> {
+    truth(flight_start(), &flight_segments(), dt)
 }
 
 /// GNSS position and velocity updates at the current epoch from the receiver (aids built

@@ -103,7 +103,7 @@ pub struct WindowReport {
     pub rejected: usize,
 }
 
-fn trajectory() -> Trajectory {
+pub(crate) fn trajectory() -> Trajectory {
     let start = Start {
         lat_deg: 45.0,
         lon_deg: 7.0,
@@ -147,7 +147,7 @@ pub fn fifteen_state_model(imu: &ImuErrorModel) -> ErrorModel<15> {
 }
 
 /// The true antenna ECEF position and velocity (lever arm zero: the IMU point).
-fn antenna(truth: &TruthSample) -> (Vector3<f64>, Vector3<f64>) {
+pub(crate) fn antenna(truth: &TruthSample) -> (Vector3<f64>, Vector3<f64>) {
     let nav = truth.nav_state(0.0);
     let c_l_e = c_enu_to_ecef(truth.lat, truth.lon);
     (nav.position_ecef(), c_l_e * truth.v_enu)
@@ -180,6 +180,38 @@ pub fn run_21(s: &TightScenario) -> WindowReport {
     run_with::<21, 23>(s, model)
 }
 
+/// The constellation and the pseudorange simulator of the scenario: full tracking above a
+/// 10° mask, the `window_satellites` highest at the window's start tracked in the window.
+pub fn gnss_simulator(
+    s: &TightScenario,
+    first: &TruthSample,
+) -> (Constellation, PseudorangeSimulator) {
+    let constellation = Constellation::walker(&ConstellationDesign::GPS);
+    let mask = Visibility {
+        mask: 10f64.to_radians(),
+        windows: vec![],
+    };
+    let (r0, _) = antenna(first);
+    let subset = mask.highest(&constellation, s.window_start, &r0, s.window_satellites);
+    let visibility = Visibility {
+        windows: vec![SubsetWindow {
+            t_start: s.window_start,
+            t_end: s.window_start + s.window_length + 1.0,
+            satellites: subset,
+        }],
+        ..mask
+    };
+    let gnss = PseudorangeSimulator::new(
+        constellation.clone(),
+        visibility,
+        s.clock,
+        s.true_clock,
+        s.sigma,
+        s.seed + 1,
+    );
+    (constellation, gnss)
+}
+
 /// Runs both filters on the same data with an `N`-state INS model (`A = N + 2`).
 pub fn run_with<const N: usize, const A: usize>(
     s: &TightScenario,
@@ -190,29 +222,7 @@ pub fn run_with<const N: usize, const A: usize>(
     let mut sim = ImuSimulator::new(traj, 1.0 / s.imu_rate_hz, 2).expect("valid simulator");
     let mut injector = ImuErrorInjector::new(imu_model, s.seed).expect("valid IMU model");
     let first = sim.truth();
-    let constellation = Constellation::walker(&ConstellationDesign::GPS);
-    let mask = Visibility {
-        mask: 10f64.to_radians(),
-        windows: vec![],
-    };
-    let (r0, _) = antenna(&first);
-    let subset = mask.highest(&constellation, s.window_start, &r0, s.window_satellites);
-    let visibility = Visibility {
-        windows: vec![SubsetWindow {
-            t_start: s.window_start,
-            t_end: s.window_start + s.window_length + 1.0,
-            satellites: subset,
-        }],
-        ..mask
-    };
-    let mut gnss = PseudorangeSimulator::new(
-        constellation.clone(),
-        visibility,
-        s.clock,
-        s.true_clock,
-        s.sigma,
-        s.seed + 1,
-    );
+    let (constellation, mut gnss) = gnss_simulator(s, &first);
     let mut fix_rng = StdRng::seed_from_u64(s.seed + 2);
     let e = first.euler;
     let init = InitialState {

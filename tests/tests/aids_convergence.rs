@@ -256,3 +256,71 @@ fn heading_bias_converges_with_gnss() {
     );
     assert!(ratio < 0.2, "heading bias σ/prior {ratio}");
 }
+
+/// `nav run` with Doppler, barometer and heading from their files (the configuration path
+/// of the command): every appended state ends within 3σ of the injected value, the
+/// observable ones well below their prior, the GNSS-aided position within a few metres, and
+/// each sensor's updates are counted in the run summary.
+#[test]
+fn nav_run_with_doppler_barometer_and_heading_converges_in_closed_loop() {
+    use scenario_tests::sensor_run::{Injected, final_position_error, simulate};
+    let dir = std::env::temp_dir().join(format!("sextant-sensors-{}", std::process::id()));
+    let injected = Injected::default();
+    let w = simulate(&dir, 150.0, 11, &injected, "");
+    let config = nav_cli::run::config::RunConfig::from_file(&w.config).unwrap();
+    let result = nav_cli::run::run_config(&config).unwrap();
+    let s = &result.summary;
+    assert_eq!(s.doppler.accepted + s.doppler.rejected, 750);
+    assert_eq!(s.barometer.accepted + s.barometer.rejected, 750);
+    assert_eq!(s.heading.accepted + s.heading.rejected, 750);
+    assert!(
+        s.doppler.rejected + s.barometer.rejected + s.heading.rejected < 10,
+        "{s:?}"
+    );
+    let d = injected.doppler;
+    let truth = [
+        d[0],
+        d[1],
+        d[2],
+        d[3],
+        d[4],
+        d[5],
+        d[6],
+        injected.barometer,
+        injected.heading,
+    ];
+    let prior = [0.1, 0.1, 0.1, 0.02, 0.02, 0.02, 0.02, 5.0, 0.05];
+    let names: Vec<&str> = result.appended.iter().map(|a| a.name.as_str()).collect();
+    assert_eq!(
+        names,
+        [
+            "b_dx", "b_dy", "b_dz", "k_d", "μ_x", "μ_y", "μ_z", "b_h", "b_ψ"
+        ]
+    );
+    for ((a, t), p) in result.appended.iter().zip(truth).zip(prior) {
+        println!(
+            "{:>5}: estimate {:+.5} truth {:+.5} σ {:.5} (σ/prior {:.3})",
+            a.name,
+            a.estimate,
+            t,
+            a.sigma,
+            a.sigma / p
+        );
+        assert!(
+            (a.estimate - t).abs() < 3.0 * a.sigma,
+            "{}: {} vs {t} ± {}",
+            a.name,
+            a.estimate,
+            a.sigma
+        );
+    }
+    // bias, scale factor, barometer and heading biases are well observed
+    for k in [0, 1, 2, 3, 7, 8] {
+        let a = &result.appended[k];
+        assert!(a.sigma < 0.5 * prior[k], "{}: σ {}", a.name, a.sigma);
+    }
+    let (horizontal, vertical) = final_position_error(&w.navresult, &w.last);
+    println!("final position error: horizontal {horizontal:.3} m, vertical {vertical:.3} m");
+    assert!(horizontal < 3.0 && vertical < 3.0);
+    let _ = std::fs::remove_dir_all(&dir);
+}

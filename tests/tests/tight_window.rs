@@ -87,3 +87,39 @@ fn the_twenty_one_state_tight_filter_holds_three_satellites_too() {
     let (eb, sb) = r.clock_bias_before;
     assert!(eb.abs() < 3.0 * sb, "bias error {eb} vs σ {sb}");
 }
+
+/// The same experiment through `nav run`: the files of the scenario and two configurations
+/// that differ only in `[filter] coupling`. With three satellites in the window, the
+/// tightly coupled run stays bounded where the loosely coupled one drifts.
+#[test]
+fn nav_run_with_coupling_tight_beats_loose_in_the_three_satellite_window() {
+    use scenario_tests::tight_run::{max_horizontal_error, write};
+    let dir = std::env::temp_dir().join(format!("sextant-tight-run-{}", std::process::id()));
+    let s = TightScenario::default();
+    let files = write(&s, &dir);
+    let run = |path: &std::path::Path| {
+        let c = nav_cli::run::config::RunConfig::from_file(path).unwrap();
+        nav_cli::run::run_config(&c).unwrap()
+    };
+    let loose = run(&files.loose);
+    let tight = run(&files.tight);
+    assert!(loose.summary.gnss_accepted > 100, "{:?}", loose.summary);
+    assert_eq!(loose.summary.pseudorange.accepted, 0);
+    assert_eq!(tight.summary.gnss_accepted, 0);
+    assert!(
+        tight.summary.pseudorange.accepted > 1000,
+        "{:?}",
+        tight.summary
+    );
+    let names: Vec<&str> = tight.appended.iter().map(|a| a.name.as_str()).collect();
+    assert_eq!(names, ["clock_bias", "clock_drift"]);
+    let from = s.window_start;
+    let e_loose = max_horizontal_error(&dir.join("loose.nav"), &files.truth, from);
+    let e_tight = max_horizontal_error(&dir.join("tight.nav"), &files.truth, from);
+    println!(
+        "nav run, max horizontal error in the window: tight {e_tight:.2} m, loose {e_loose:.2} m"
+    );
+    assert!(e_tight < 6.0, "tight {e_tight}");
+    assert!(e_loose > 4.0 * e_tight, "loose {e_loose} tight {e_tight}");
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -11,9 +11,11 @@ mod error;
 mod fine;
 mod gyrocompass;
 mod leveling;
+mod rest;
 
 pub use crate::attitude::{body_to_enu, euler_from_body_to_enu};
 pub use error::AlignmentError;
 pub use fine::{FineAlignment, FineAlignmentConfig, ImuSample};
 pub use gyrocompass::{CoarseAlignment, GyroUncertainty, gyrocompass};
 pub use leveling::{Leveling, coarse_level, mean_vector};
+pub use rest::{RestConfig, RestDetector};

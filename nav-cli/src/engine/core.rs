@@ -1,24 +1,21 @@
 //! One closed-loop error-state GNSS/INS filter of `N` states: mechanization at the IMU
 //! rate, covariance propagation, aiding updates with χ² gating, feedback and reset.
 
-use super::correction::{
-    ImuCorrection, InstrumentOffsets, correct_instruments, correct_navigation,
-};
+use super::correction::{ImuCorrection, InstrumentOffsets};
 use super::error::EngineError;
-use super::filter::{ErrorFilter, check_variances};
+use super::filter::ErrorFilter;
 use super::propagation::CovariancePropagator;
 use super::settings::{EngineSettings, InitialState, InitialUncertainty};
 use super::solution::{AidOutcome, Solution};
+use super::start::{self, Inertial};
 use aiding_models::{
     Aid, ErrorStateIndex, GeneratedJacobian, GnssPosition, NonHolonomic, ZeroVelocity, linearize_by,
 };
 use estimation_core::filter::Gate;
 use estimation_core::model::Measurement;
-use ins_models::attitude::Euler;
 use ins_models::error_model::ErrorModel;
-use ins_models::mechanization::{ImuIncrement, NavState, Strapdown};
-use ins_models::transport_rate::Azimuth;
-use nalgebra::{SMatrix, SVector, Vector2, Vector3};
+use ins_models::mechanization::NavState;
+use nalgebra::Vector3;
 
 /// A GNSS position fix of the antenna.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -34,20 +31,13 @@ pub struct PositionFix {
 /// The closed-loop integration filter with an `N`-state error model.
 #[derive(Debug, Clone)]
 pub struct Engine<const N: usize> {
-    ins: Strapdown,
+    inertial: Inertial,
     filter: ErrorFilter<N>,
     propagator: CovariancePropagator<N>,
-    correction: ImuCorrection,
     index: ErrorStateIndex,
     instruments: InstrumentOffsets,
     settings: EngineSettings,
-    time: f64,
     rejected_in_a_row: usize,
-    last_rates: (Vector3<f64>, Vector3<f64>),
-}
-
-fn offset(model_layout: &estimation_core::StateLayout, name: &str) -> Option<usize> {
-    model_layout.range(name).ok().map(|r| r.start)
 }
 
 impl<const N: usize> Engine<N> {
@@ -59,78 +49,37 @@ impl<const N: usize> Engine<N> {
         sigma: &InitialUncertainty,
         settings: EngineSettings,
     ) -> Result<Self, EngineError> {
-        let at = |source| EngineError::Filter {
-            time,
-            stage: "start",
-            source,
-        };
-        let layout = model.layout().clone();
-        let index = ErrorStateIndex::from_layout(&layout).map_err(at)?;
-        let instruments = InstrumentOffsets {
-            gyro_bias: offset(&layout, "gyro_bias"),
-            accel_bias: offset(&layout, "accel_bias"),
-            gyro_scale_factor: offset(&layout, "gyro_scale_factor"),
-            accel_scale_factor: offset(&layout, "accel_scale_factor"),
-        };
-        let ned_to_enu = |v: &Vector3<f64>| Vector3::new(v[1], v[0], v[2]);
-        let mut sd = SVector::<f64, N>::zeros();
-        let mut put = |start: Option<usize>, v: Vector3<f64>| {
-            if let Some(i) = start {
-                sd.fixed_rows_mut::<3>(i).copy_from(&v);
-            }
-        };
-        put(Some(index.position), ned_to_enu(&sigma.position_ned));
-        put(Some(index.velocity), ned_to_enu(&sigma.velocity_ned));
-        put(Some(index.attitude), ned_to_enu(&sigma.attitude));
-        put(instruments.gyro_bias, sigma.gyro_bias);
-        put(instruments.accel_bias, sigma.accel_bias);
-        put(instruments.gyro_scale_factor, sigma.gyro_scale_factor);
-        put(instruments.accel_scale_factor, sigma.accel_scale_factor);
-        check_variances("initial standard deviation", &sd).map_err(at)?;
-        let p0 = SMatrix::<f64, N, N>::from_diagonal(&sd.component_mul(&sd));
-        let filter = ErrorFilter::new(settings.filter, p0).map_err(at)?;
-        let g = &init.geodetic;
-        let v = &init.velocity_ned;
-        let a = &init.attitude;
-        let nav = NavState::from_geodetic(
-            g[0],
-            g[1],
-            g[2],
-            0.0,
-            &Vector3::new(v[1], v[0], -v[2]),
-            &Euler::new(a[0], a[1], a[2]),
-        );
+        let (index, instruments) = start::offsets(model.layout(), time)?;
+        let sd = start::ins_sigma::<N>(&index, &instruments, sigma);
+        let filter = start::initial_filter(settings.filter, &sd, time)?;
         Ok(Self {
-            ins: Strapdown::new(nav, Azimuth::Geographic),
+            inertial: Inertial::new(init, time, &settings),
             filter,
             propagator: CovariancePropagator::with_jacobian(
                 model,
                 settings.covariance_interval,
                 settings.jacobian,
             ),
-            correction: init.correction,
             index,
             instruments,
             settings,
-            time,
             rejected_in_a_row: 0,
-            last_rates: (Vector3::zeros(), Vector3::zeros()),
         })
     }
 
     /// Time of the current state \[s of week\].
     pub fn time(&self) -> f64 {
-        self.time
+        self.inertial.time
     }
 
     /// The navigation state.
     pub fn navigation(&self) -> &NavState {
-        &self.ins.state
+        &self.inertial.ins.state
     }
 
     /// The instrument corrections.
     pub fn correction(&self) -> &ImuCorrection {
-        &self.correction
+        &self.inertial.correction
     }
 
     /// The error filter.
@@ -151,25 +100,7 @@ impl<const N: usize> Engine<N> {
         dtheta: &Vector3<f64>,
         dv: &Vector3<f64>,
     ) -> Result<(), EngineError> {
-        let dt = time - self.time;
-        if dt.is_nan() || dt <= 0.0 {
-            return Err(EngineError::TimeBackwards {
-                what: "IMU",
-                time,
-                previous: self.time,
-            });
-        }
-        let raw = ImuIncrement {
-            dt,
-            dtheta: *dtheta,
-            dv: *dv,
-        };
-        let imu = self.correction.apply(&raw);
-        self.ins
-            .step(&imu, None)
-            .map_err(|source| EngineError::Mechanization { time, source })?;
-        self.time = time;
-        self.last_rates = (imu.dtheta / dt, imu.dv / dt);
+        let imu = self.inertial.step(time, dtheta, dv)?;
         if self.propagator.add(&imu) {
             self.flush_covariance()?;
         }
@@ -177,26 +108,9 @@ impl<const N: usize> Engine<N> {
     }
 
     fn flush_covariance(&mut self) -> Result<(), EngineError> {
-        let time = self.time;
         self.propagator
-            .flush(&self.ins.state, &mut self.filter)
-            .map_err(|source| EngineError::Filter {
-                time,
-                stage: "propagate",
-                source,
-            })
-    }
-
-    fn gate(&self) -> Gate<f64> {
-        let s = &self.settings;
-        if self.rejected_in_a_row >= s.gate_reopen_after {
-            return Gate::None;
-        }
-        match (s.gate_nis, s.gate_probability) {
-            (Some(t), _) => Gate::Threshold(t),
-            (None, Some(p)) => Gate::Probability(p),
-            (None, None) => Gate::None,
-        }
+            .flush(&self.inertial.ins.state, &mut self.filter)
+            .map_err(start::filter_error(self.inertial.time, "propagate"))
     }
 
     /// Linearizes `aid` (`H` by the configured Jacobian method: generated by default),
@@ -211,52 +125,24 @@ impl<const N: usize> Engine<N> {
         A: Measurement<N, M> + Aid<M> + GeneratedJacobian<N, M>,
     {
         self.flush_covariance()?;
-        let time = self.time;
         let lin = linearize_by::<A, N, M>(aid, self.settings.jacobian);
-        let report = self
-            .filter
-            .correct(&lin.innovation, &lin.h, &lin.r, gate)
-            .map_err(|source| EngineError::Filter {
-                time,
-                stage,
-                source,
-            })?;
-        if report.accepted {
-            self.feed_back().map_err(|source| EngineError::Filter {
-                time,
-                stage,
-                source,
-            })?;
-        }
-        Ok(AidOutcome::new(A::NAME, time, &report))
-    }
-
-    /// Closed loop: the estimated errors go into the whole state and the instrument
-    /// corrections, and the error estimate returns to zero.
-    fn feed_back(&mut self) -> estimation_core::Result<()> {
-        let dx = *self.filter.state();
-        self.ins.state = correct_navigation(&self.ins.state, &dx);
-        correct_instruments(&mut self.correction, &self.instruments, &dx);
-        self.filter.reset_state()
+        let (outcome, _) = start::update(
+            &mut self.filter,
+            &mut self.inertial,
+            &self.instruments,
+            A::NAME,
+            &lin,
+            gate,
+            stage,
+        )?;
+        Ok(outcome)
     }
 
     /// GNSS position update at the current time (the caller mechanizes to the fix time).
     pub fn update_position(&mut self, fix: &PositionFix) -> Result<AidOutcome, EngineError> {
-        let nav = &self.ins.state;
-        let (lat, lon, _) = nav.lat_lon_wander();
-        let s = &self.settings;
-        let sigma = fix
-            .sigma_ned
-            .map(|x| (x * s.gnss_sigma_scale).max(s.gnss_sigma_floor));
-        let aid = GnssPosition {
-            ins_geodetic: Vector3::new(lat, lon, nav.h),
-            c_b_l: nav.c_b_l,
-            lever_arm_b: s.lever_arm_b,
-            fix_geodetic: fix.geodetic,
-            sigma_enu: Vector3::new(sigma[1], sigma[0], sigma[2]),
-            index: self.index,
-        };
-        let outcome = self.update::<GnssPosition, 3>(&aid, self.gate(), "update gnss_position")?;
+        let aid = start::position_aid(&self.inertial.ins.state, fix, &self.settings, self.index);
+        let gate = start::gnss_gate(&self.settings, self.rejected_in_a_row);
+        let outcome = self.update::<GnssPosition, 3>(&aid, gate, "update gnss_position")?;
         self.rejected_in_a_row = if outcome.accepted {
             0
         } else {
@@ -267,52 +153,34 @@ impl<const N: usize> Engine<N> {
 
     /// Non-holonomic constraint at the current time, if configured and moving.
     pub fn update_nhc(&mut self) -> Result<Option<AidOutcome>, EngineError> {
-        let Some(nhc) = self.settings.nhc else {
-            return Ok(None);
-        };
-        let nav = &self.ins.state;
-        if nav.v_l.norm() < nhc.min_speed {
-            return Ok(None);
+        match start::nhc_aid(&self.inertial.ins.state, &self.settings, self.index) {
+            None => Ok(None),
+            Some(aid) => self
+                .update::<NonHolonomic, 2>(&aid, Gate::None, "update nhc")
+                .map(Some),
         }
-        let aid = NonHolonomic {
-            ins_velocity_enu: nav.v_l,
-            c_b_l: nav.c_b_l,
-            sigma: Vector2::new(nhc.sigma[0], nhc.sigma[1]),
-            index: self.index,
-        };
-        self.update::<NonHolonomic, 2>(&aid, Gate::None, "update nhc")
-            .map(Some)
     }
 
     /// Zero-velocity update at the current time, if configured and the static detector
     /// fires on the last sample's corrected rates.
     pub fn update_zupt(&mut self) -> Result<Option<AidOutcome>, EngineError> {
-        let Some(z) = self.settings.zupt else {
-            return Ok(None);
-        };
-        let (omega, force) = self.last_rates;
-        let (lat, _, _) = self.ins.state.lat_lon_wander();
-        let g = ins_models::earth::normal_gravity(lat, self.ins.state.h);
-        if omega.norm() > z.gyro_tolerance || (force.norm() - g).abs() > z.accel_tolerance {
-            return Ok(None);
+        let at_rest = self.inertial.at_rest();
+        match start::zupt_aid(
+            &self.inertial.ins.state,
+            &self.settings,
+            at_rest,
+            self.index,
+        ) {
+            None => Ok(None),
+            Some(aid) => self
+                .update::<ZeroVelocity, 3>(&aid, Gate::None, "update zupt")
+                .map(Some),
         }
-        let aid = ZeroVelocity {
-            ins_velocity_enu: self.ins.state.v_l,
-            sigma: z.sigma,
-            index: self.index,
-        };
-        self.update::<ZeroVelocity, 3>(&aid, Gate::None, "update zupt")
-            .map(Some)
     }
 
     /// The solution at the current time.
     pub fn solution(&self) -> Solution {
-        Solution::new(
-            self.time,
-            &self.ins.state,
-            &self.filter.standard_deviations(),
-            &self.index,
-            &self.correction,
-        )
+        self.inertial
+            .solution(&self.filter.standard_deviations(), &self.index)
     }
 }

@@ -5,14 +5,13 @@
 //! fix time (as KF-GINS does), so the update happens at the fix's own time. Fixes inside a
 //! configured outage window are skipped.
 
-use super::any::AnyEngine;
+use super::any::{Aiding, AnyEngine};
 use super::core::PositionFix;
 use super::error::EngineError;
 use super::solution::{AidOutcome, Solution};
 use crate::evaluate::TIME_TOLERANCE;
 use crate::io::IoError;
 use crate::io::kfgins_imu::ImuIncrement;
-use std::iter::Peekable;
 
 /// What the loop produces goes here.
 pub trait Sink {
@@ -71,33 +70,80 @@ pub struct RunSummary {
     pub nhc_updates: u64,
     /// Zero-velocity updates.
     pub zupt_updates: u64,
+    /// Doppler velocity updates.
+    pub doppler: AidCount,
+    /// Barometer updates.
+    pub barometer: AidCount,
+    /// Heading updates.
+    pub heading: AidCount,
+    /// Pseudorange updates (tightly coupled).
+    pub pseudorange: AidCount,
+    /// Pseudorange-rate updates (tightly coupled).
+    pub pseudorange_rate: AidCount,
 }
 
-fn next_fix<G>(
-    gnss: &mut Peekable<G>,
+/// Updates of one aid: used, and rejected by its gate.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct AidCount {
+    /// Used.
+    pub accepted: u64,
+    /// Rejected by the gate.
+    pub rejected: u64,
+}
+
+impl RunSummary {
+    fn count(&mut self, o: &AidOutcome) {
+        let (accepted, rejected) = match o.aid {
+            "gnss_position" => (&mut self.gnss_accepted, &mut self.gnss_rejected),
+            "doppler" => (&mut self.doppler.accepted, &mut self.doppler.rejected),
+            "barometer" => (&mut self.barometer.accepted, &mut self.barometer.rejected),
+            "heading" => (&mut self.heading.accepted, &mut self.heading.rejected),
+            "pseudorange" => (
+                &mut self.pseudorange.accepted,
+                &mut self.pseudorange.rejected,
+            ),
+            "pseudorange_rate" => (
+                &mut self.pseudorange_rate.accepted,
+                &mut self.pseudorange_rate.rejected,
+            ),
+            _ => return,
+        };
+        if o.accepted {
+            *accepted += 1;
+        } else {
+            *rejected += 1;
+        }
+    }
+}
+
+/// The next input at or after `after` (strictly after with `strict`), GNSS in outages
+/// skipped and counted.
+fn next_input<G>(
+    inputs: &mut G,
     after: f64,
+    strict: bool,
     plan: &RunPlan,
     summary: &mut RunSummary,
-) -> Result<Option<PositionFix>, EngineError>
+) -> Result<Option<Aiding>, EngineError>
 where
-    G: Iterator<Item = Result<PositionFix, IoError>>,
+    G: Iterator<Item = Result<Aiding, IoError>>,
 {
-    for fix in gnss.by_ref() {
-        let fix = fix?;
-        if fix.time <= after {
+    for input in inputs.by_ref() {
+        let input = input?;
+        let t = input.time();
+        if t < after || (strict && t == after) {
             continue;
         }
-        if plan.in_outage(fix.time) {
+        if input.is_gnss() && plan.in_outage(input.time()) {
             summary.gnss_in_outage += 1;
             continue;
         }
-        return Ok(Some(fix));
+        return Ok(Some(input));
     }
     Ok(None)
 }
 
-/// Runs the loop. `make` builds the engine at the time of the first IMU sample at or after
-/// the start; the solution is reported at that time and after every later sample.
+/// Runs the loop over IMU samples and GNSS position fixes (see [`integrate_aided`]).
 pub fn integrate<I, G, S>(
     make: impl FnOnce(f64) -> Result<AnyEngine, EngineError>,
     imu: I,
@@ -108,6 +154,27 @@ pub fn integrate<I, G, S>(
 where
     I: IntoIterator<Item = Result<ImuIncrement, IoError>>,
     G: IntoIterator<Item = Result<PositionFix, IoError>>,
+    S: Sink,
+{
+    let inputs = gnss.into_iter().map(|f| f.map(Aiding::Position));
+    integrate_aided(make, imu, inputs, plan, sink)
+}
+
+/// Runs the loop. `make` builds the engine at the time of the first IMU sample at or after
+/// the start; the solution is reported at that time and after every later sample. The
+/// aiding inputs (GNSS and sensors, merged in time order; times after the start must
+/// increase, equal times are taken in stream order) update at their own times; GNSS inputs
+/// in an outage window are skipped.
+pub fn integrate_aided<I, G, S>(
+    make: impl FnOnce(f64) -> Result<AnyEngine, EngineError>,
+    imu: I,
+    inputs: G,
+    plan: &RunPlan,
+    sink: &mut S,
+) -> Result<(AnyEngine, RunSummary), EngineError>
+where
+    I: IntoIterator<Item = Result<ImuIncrement, IoError>>,
+    G: IntoIterator<Item = Result<Aiding, IoError>>,
     S: Sink,
 {
     let mut imu = imu.into_iter();
@@ -129,8 +196,9 @@ where
     let mut engine = make(t0)?;
     let mut summary = RunSummary::default();
     sink.epoch(&engine.solution())?;
-    let mut gnss = gnss.into_iter().peekable();
-    let mut fix = next_fix(&mut gnss, t0, plan, &mut summary)?;
+    let mut inputs = inputs.into_iter();
+    let mut next = next_input(&mut inputs, t0, true, plan, &mut summary)?;
+    let mut outcomes = Vec::new();
     let settings = engine.settings().clone();
     let mut next_nhc = settings.nhc.map(|n| t0 + n.interval);
     let mut next_zupt = settings.zupt.map(|z| t0 + z.interval);
@@ -149,22 +217,22 @@ where
             });
         }
         let mut used = 0.0;
-        while let Some(f) = fix.filter(|f| f.time <= s.time) {
-            let upto = (f.time - t_prev) / dt;
-            if f.time > engine.time() {
+        while let Some(input) = next.take_if(|a| a.time() <= s.time) {
+            let time = input.time();
+            let upto = (time - t_prev) / dt;
+            if time > engine.time() {
                 let part = upto - used;
-                engine.propagate(f.time, &(s.delta_angle * part), &(s.delta_velocity * part))?;
+                engine.propagate(time, &(s.delta_angle * part), &(s.delta_velocity * part))?;
                 summary.imu_samples += u64::from(used == 0.0);
                 used = upto;
             }
-            let outcome = engine.update_position(&f)?;
-            if outcome.accepted {
-                summary.gnss_accepted += 1;
-            } else {
-                summary.gnss_rejected += 1;
+            outcomes.clear();
+            engine.update_aiding(&input, &mut outcomes)?;
+            for o in &outcomes {
+                summary.count(o);
+                sink.aid(o)?;
             }
-            sink.aid(&outcome)?;
-            fix = next_fix(&mut gnss, f.time, plan, &mut summary)?;
+            next = next_input(&mut inputs, time, false, plan, &mut summary)?;
         }
         if s.time > engine.time() {
             let part = 1.0 - used;

@@ -15,8 +15,10 @@
 //!   the error filter chosen by [`FilterChoice`] (conventional, Joseph, De Vries, UD); the
 //!   aids are the models of [`aiding_models`].
 //! - [`AnyEngine`]: the state model (15 or 21 states) chosen at run time.
-//! - [`TightEngine<N, A>`]: tightly coupled, the `N` INS states and the receiver clock
-//!   (`A = N + 2`), updated per satellite with pseudorange and pseudorange rate.
+//! - [`AugmentedEngine<N, A>`] ([`TightEngine`]): the `N` INS states and appended states —
+//!   the receiver clock (tightly coupled: updated per satellite with pseudorange and
+//!   pseudorange rate) and the error states of Doppler, barometer and heading sensors
+//!   ([`appended`]).
 //! - [`integrate`]: the streaming loop over IMU and GNSS readers, with outages by
 //!   configuration; memory does not grow with the data length.
 
@@ -30,18 +32,27 @@ mod propagation;
 mod settings;
 mod solution;
 
-pub use any::{AnyEngine, ModelSpec, StateModel};
+pub use any::{APPENDED_STATES, Aiding, AnyEngine, ModelSpec, StateModel};
 pub use core::{Engine, PositionFix};
 pub use correction::{ImuCorrection, InstrumentOffsets, correct_instruments, correct_navigation};
-pub use driver::{Discard, RunPlan, RunSummary, Sink, integrate};
+pub use driver::{AidCount, Discard, RunPlan, RunSummary, Sink, integrate, integrate_aided};
 pub use error::EngineError;
 pub use filter::{ErrorFilter, FilterChoice};
 pub use propagation::CovariancePropagator;
 pub use settings::{EngineSettings, InitialState, InitialUncertainty, NhcSettings, ZuptSettings};
 pub use solution::{AidOutcome, Solution};
 
-// tightly coupled integration: INS states + receiver clock, pseudorange and rate updates
+// augmented engine: INS states + receiver clock (tightly coupled: pseudorange and rate
+// updates) + the error states of Doppler, barometer and heading sensors
+mod aided;
+pub mod appended;
 mod augmented;
+mod start;
 mod tight;
+pub use aided::{BarometerReading, DopplerReading, HeadingReading};
+pub use appended::{
+    AppendedLayout, AugmentedSettings, BarometerSettings, ClockSettings, DopplerSettings,
+    HeadingSettings,
+};
 pub use augmented::{AugmentedPropagator, augment};
-pub use tight::{TightEngine, TightSettings};
+pub use tight::{AppendedEstimate, AugmentedEngine, TightEngine, TightSettings};

@@ -50,9 +50,10 @@ pub struct NhcSettings {
     pub min_speed: f64,
 }
 
-/// Zero-velocity updates while a static detector fires: the specific force within
-/// `accel_tolerance` of gravity and the angular rate below `gyro_tolerance`, both averaged
-/// over the covariance interval.
+/// Zero-velocity updates while the rest detector fires over the last `window` IMU samples
+/// ([`ins_models::alignment::RestDetector`]): mean angular-rate magnitude below
+/// `gyro_tolerance`, mean specific force within `accel_tolerance` of gravity, spread of the
+/// specific-force magnitude below `accel_std` (`window` 1: the last sample alone).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ZuptSettings {
     /// Standard deviation of each velocity component at rest \[m/s\].
@@ -63,6 +64,11 @@ pub struct ZuptSettings {
     pub gyro_tolerance: f64,
     /// Specific-force threshold about gravity \[m/s²\].
     pub accel_tolerance: f64,
+    /// IMU samples in the detector's window (at least 1).
+    pub window: usize,
+    /// Largest standard deviation of the specific-force magnitude over the window
+    /// \[m/s²\] (`∞`: no test).
+    pub accel_std: f64,
 }
 
 /// How the engine runs.

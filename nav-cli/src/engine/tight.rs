@@ -1,34 +1,34 @@
-//! Tightly coupled GNSS/INS: the closed-loop error-state filter of `N` INS states (15 or 21)
-//! augmented by the receiver clock bias and drift (`A = N + 2` states), updated with each
-//! satellite's pseudorange and pseudorange rate (one scalar update per measurement, each
-//! gated by χ² with one degree of freedom; Groves 2013, §14.3.2 and §14.4).
+//! The closed-loop error-state filter of `N` INS states (15 or 21) augmented by appended
+//! states (`A ≥ N` in all; layout in [`super::appended`]): the receiver clock bias and drift
+//! for tightly coupled GNSS — each satellite's pseudorange and pseudorange rate is one
+//! scalar update gated by χ² with one degree of freedom (Groves 2013, §14.3.2 and §14.4) —
+//! and the error states of Doppler, barometer and heading sensors (`aided.rs`).
 //!
 //! Unlike the loosely coupled [`super::Engine`], which needs a position fix (four or more
 //! satellites) before it can update, every tracked satellite contributes, so with two or
 //! three satellites the position error stays bounded along their lines of sight.
 
+use super::appended::{AppendedLayout, AugmentedSettings, ClockSettings, stacked_dynamics};
 use super::augmented::AugmentedPropagator;
-use super::correction::{
-    ImuCorrection, InstrumentOffsets, correct_instruments, correct_navigation,
-};
+use super::correction::InstrumentOffsets;
 use super::error::EngineError;
-use super::filter::{ErrorFilter, check_variances};
+use super::filter::ErrorFilter;
 use super::settings::{EngineSettings, InitialState, InitialUncertainty};
 use super::solution::{AidOutcome, Solution};
+use super::start::{self, Inertial};
 use aiding_models::pseudorange_simulator::SatelliteObservation;
 use aiding_models::{
-    Aid, Constellation, ErrorStateIndex, Pseudorange, PseudorangeRate, Receiver, ReceiverClock,
-    linearize,
+    Aid, Constellation, ErrorStateIndex, Linearized, Pseudorange, PseudorangeRate, Receiver,
+    ReceiverClock, linearize,
 };
 use estimation_core::filter::Gate;
 use estimation_core::model::Measurement;
-use ins_models::attitude::Euler;
 use ins_models::error_model::ErrorModel;
-use ins_models::mechanization::{ImuIncrement, NavState, Strapdown};
-use ins_models::transport_rate::Azimuth;
-use nalgebra::{SMatrix, SVector, Vector2, Vector3};
+use ins_models::mechanization::NavState;
+use nalgebra::{SVector, Vector2, Vector3};
 
-/// The tightly coupled settings beyond the engine's.
+/// The tightly coupled settings beyond the engine's (the clock only; see
+/// [`AugmentedSettings`] for sensors as well).
 #[derive(Debug, Clone, PartialEq)]
 pub struct TightSettings {
     /// Filter form, covariance interval, lever arm, gate probability (per measurement).
@@ -45,127 +45,163 @@ pub struct TightSettings {
     pub sigma_pseudorange_rate: f64,
 }
 
-/// The tightly coupled closed-loop filter: `N` INS error states and the clock, `A = N + 2`.
-#[derive(Debug, Clone)]
-pub struct TightEngine<const N: usize, const A: usize> {
-    ins: Strapdown,
-    filter: ErrorFilter<A>,
-    propagator: AugmentedPropagator<N, A>,
-    correction: ImuCorrection,
-    index: ErrorStateIndex,
-    instruments: InstrumentOffsets,
-    clock: Vector2<f64>,
-    settings: TightSettings,
-    time: f64,
-    omega_ib_b: Vector3<f64>,
-}
-
-/// The initial standard deviations of the INS blocks of a layout (NED inputs to ENU states).
-fn ins_sigma<const A: usize>(
-    index: &ErrorStateIndex,
-    instruments: &InstrumentOffsets,
-    sigma: &InitialUncertainty,
-) -> SVector<f64, A> {
-    let ned_to_enu = |v: &Vector3<f64>| Vector3::new(v[1], v[0], v[2]);
-    let blocks = [
-        (Some(index.position), ned_to_enu(&sigma.position_ned)),
-        (Some(index.velocity), ned_to_enu(&sigma.velocity_ned)),
-        (Some(index.attitude), ned_to_enu(&sigma.attitude)),
-        (instruments.gyro_bias, sigma.gyro_bias),
-        (instruments.accel_bias, sigma.accel_bias),
-        (instruments.gyro_scale_factor, sigma.gyro_scale_factor),
-        (instruments.accel_scale_factor, sigma.accel_scale_factor),
-    ];
-    let mut sd = SVector::<f64, A>::zeros();
-    for (start, v) in blocks {
-        if let Some(i) = start {
-            sd.fixed_rows_mut::<3>(i).copy_from(&v);
+impl From<TightSettings> for AugmentedSettings {
+    fn from(t: TightSettings) -> Self {
+        Self {
+            engine: t.engine,
+            clock: Some(ClockSettings {
+                clock: t.clock,
+                initial: t.initial_clock,
+                initial_sigma: t.initial_clock_sigma,
+                sigma_pseudorange: t.sigma_pseudorange,
+                sigma_pseudorange_rate: t.sigma_pseudorange_rate,
+                constellation: None,
+            }),
+            doppler: None,
+            barometer: None,
+            heading: None,
         }
     }
-    sd
 }
 
-impl<const N: usize, const A: usize> TightEngine<N, A> {
-    /// A filter at `time` with the initial state and uncertainty; `A` must be `N + 2`.
+/// One appended state's estimate at the end of a run.
+#[derive(Debug, Clone, PartialEq)]
+pub struct AppendedEstimate {
+    /// The component's name (`b_dx`, `k_d`, `μ_x`, `b_h`, `b_ψ`, `clock_bias`, …).
+    pub name: String,
+    /// Total estimate (units of the state).
+    pub estimate: f64,
+    /// Its standard deviation.
+    pub sigma: f64,
+}
+
+/// The closed-loop filter of `N` INS error states and `A − N` appended states.
+#[derive(Debug, Clone)]
+pub struct AugmentedEngine<const N: usize, const A: usize> {
+    pub(super) inertial: Inertial,
+    pub(super) filter: ErrorFilter<A>,
+    propagator: AugmentedPropagator<N, A>,
+    pub(super) index: ErrorStateIndex,
+    instruments: InstrumentOffsets,
+    pub(super) layout: AppendedLayout,
+    /// Total estimates of the appended states (entries below `N` unused, zero).
+    pub(super) appended: SVector<f64, A>,
+    names: Vec<String>,
+    pub(super) settings: AugmentedSettings,
+    pub(super) omega_ib_b: Vector3<f64>,
+    pub(super) rejected_in_a_row: usize,
+}
+
+/// The tightly coupled engine: INS states and the receiver clock.
+pub type TightEngine<const N: usize, const A: usize> = AugmentedEngine<N, A>;
+
+impl<const N: usize, const A: usize> AugmentedEngine<N, A> {
+    /// A filter at `time` with the initial state and uncertainty; `A` must hold the `N` INS
+    /// states and every configured appended block (unused states at the end are held at
+    /// zero with zero variance).
     pub fn new(
         model: ErrorModel<N>,
         time: f64,
         init: &InitialState,
         sigma: &InitialUncertainty,
-        settings: TightSettings,
+        settings: impl Into<AugmentedSettings>,
     ) -> Result<Self, EngineError> {
-        if A != N + 2 {
+        let settings = settings.into();
+        let (layout, blocks) = settings.blocks(N);
+        if layout.end > A {
             return Err(EngineError::Setting {
-                what: "tightly coupled state size",
-                reason: format!("{A} states for an {N}-state INS model (must be N + 2)"),
+                what: "augmented state size",
+                reason: format!(
+                    "{A} states for an {N}-state INS model and {} appended states",
+                    layout.end - N
+                ),
             });
         }
-        let at = |source| EngineError::Filter {
-            time,
-            stage: "start",
-            source,
-        };
-        let layout = model.layout();
-        let index = ErrorStateIndex::from_layout(layout).map_err(at)?;
-        let offset = |name: &str| layout.range(name).ok().map(|r| r.start);
-        let instruments = InstrumentOffsets {
-            gyro_bias: offset("gyro_bias"),
-            accel_bias: offset("accel_bias"),
-            gyro_scale_factor: offset("gyro_scale_factor"),
-            accel_scale_factor: offset("accel_scale_factor"),
-        };
-        let mut sd = ins_sigma::<A>(&index, &instruments, sigma);
-        sd.fixed_rows_mut::<2>(N)
-            .copy_from(&settings.initial_clock_sigma);
-        check_variances("initial standard deviation", &sd).map_err(at)?;
-        let p0 = SMatrix::<f64, A, A>::from_diagonal(&sd.component_mul(&sd));
-        let filter = ErrorFilter::new(settings.engine.filter, p0).map_err(at)?;
-        let (g, v, a) = (&init.geodetic, &init.velocity_ned, &init.attitude);
-        let nav = NavState::from_geodetic(
-            g[0],
-            g[1],
-            g[2],
-            0.0,
-            &Vector3::new(v[1], v[0], -v[2]),
-            &Euler::new(a[0], a[1], a[2]),
-        );
+        let (index, instruments) = start::offsets(model.layout(), time)?;
+        let mut sd = start::ins_sigma::<A>(&index, &instruments, sigma);
+        let mut names = Vec::new();
+        let mut at = N;
+        for b in &blocks {
+            for (name, s) in b.names.iter().zip(&b.sigma) {
+                sd[at] = *s;
+                names.push(name.clone());
+                at += 1;
+            }
+        }
+        let filter = start::initial_filter(settings.engine.filter, &sd, time)?;
+        let mut appended = SVector::<f64, A>::zeros();
+        if let (Some(i), Some(c)) = (layout.clock, &settings.clock) {
+            appended.fixed_rows_mut::<2>(i).copy_from(&c.initial);
+        }
         Ok(Self {
-            ins: Strapdown::new(nav, Azimuth::Geographic),
+            inertial: Inertial::new(init, time, &settings.engine),
             filter,
             propagator: AugmentedPropagator::new(
                 model,
-                settings.clock,
+                stacked_dynamics(&blocks, A - N),
                 settings.engine.covariance_interval,
             ),
-            correction: init.correction,
             index,
             instruments,
-            clock: settings.initial_clock,
+            layout,
+            appended,
+            names,
             settings,
-            time,
             omega_ib_b: Vector3::zeros(),
+            rejected_in_a_row: 0,
         })
     }
 
     /// Time of the current state \[s\].
     pub fn time(&self) -> f64 {
-        self.time
+        self.inertial.time
     }
 
     /// The navigation state.
     pub fn navigation(&self) -> &NavState {
-        &self.ins.state
+        &self.inertial.ins.state
     }
 
-    /// The error filter (INS states, then clock bias and drift).
+    /// The error filter (INS states, then the appended states).
     pub fn filter(&self) -> &ErrorFilter<A> {
         &self.filter
     }
 
-    /// The estimated clock bias \[m\] and drift \[m/s\], and their standard deviations.
+    /// The settings.
+    pub fn settings(&self) -> &AugmentedSettings {
+        &self.settings
+    }
+
+    /// Where the appended blocks sit.
+    pub fn layout(&self) -> &AppendedLayout {
+        &self.layout
+    }
+
+    /// The estimated clock bias \[m\] and drift \[m/s\], and their standard deviations
+    /// (zeros without a clock).
     pub fn clock(&self) -> (Vector2<f64>, Vector2<f64>) {
+        let Some(i) = self.layout.clock else {
+            return (Vector2::zeros(), Vector2::zeros());
+        };
         let sd = self.filter.standard_deviations();
-        (self.clock, Vector2::new(sd[N], sd[N + 1]))
+        (
+            Vector2::new(self.appended[i], self.appended[i + 1]),
+            Vector2::new(sd[i], sd[i + 1]),
+        )
+    }
+
+    /// Every appended state's total estimate and standard deviation, in layout order.
+    pub fn appended_estimates(&self) -> Vec<AppendedEstimate> {
+        let sd = self.filter.standard_deviations();
+        self.names
+            .iter()
+            .enumerate()
+            .map(|(k, name)| AppendedEstimate {
+                name: name.clone(),
+                estimate: self.appended[N + k],
+                sigma: sd[N + k],
+            })
+            .collect()
     }
 
     /// Mechanizes one raw IMU increment ending at `time`, advances the clock estimate
@@ -176,24 +212,11 @@ impl<const N: usize, const A: usize> TightEngine<N, A> {
         dtheta: &Vector3<f64>,
         dv: &Vector3<f64>,
     ) -> Result<(), EngineError> {
-        let dt = time - self.time;
-        if dt.is_nan() || dt <= 0.0 {
-            return Err(EngineError::TimeBackwards {
-                what: "IMU",
-                time,
-                previous: self.time,
-            });
+        let imu = self.inertial.step(time, dtheta, dv)?;
+        let dt = imu.dt;
+        if let Some(i) = self.layout.clock {
+            self.appended[i] += self.appended[i + 1] * dt;
         }
-        let imu = self.correction.apply(&ImuIncrement {
-            dt,
-            dtheta: *dtheta,
-            dv: *dv,
-        });
-        self.ins
-            .step(&imu, None)
-            .map_err(|source| EngineError::Mechanization { time, source })?;
-        self.time = time;
-        self.clock[0] += self.clock[1] * dt;
         self.omega_ib_b = imu.dtheta / dt;
         if self.propagator.add(&imu) {
             self.flush_covariance()?;
@@ -201,19 +224,14 @@ impl<const N: usize, const A: usize> TightEngine<N, A> {
         Ok(())
     }
 
-    fn flush_covariance(&mut self) -> Result<(), EngineError> {
-        let time = self.time;
+    pub(super) fn flush_covariance(&mut self) -> Result<(), EngineError> {
         self.propagator
-            .flush(&self.ins.state, &mut self.filter)
-            .map_err(|source| EngineError::Filter {
-                time,
-                stage: "propagate",
-                source,
-            })
+            .flush(&self.inertial.ins.state, &mut self.filter)
+            .map_err(start::filter_error(self.inertial.time, "propagate"))
     }
 
-    fn receiver(&self) -> Receiver {
-        let nav = &self.ins.state;
+    fn receiver(&self, clock: &ClockSettings, at: usize) -> Receiver {
+        let nav = &self.inertial.ins.state;
         let (lat, lon, _) = nav.lat_lon_wander();
         Receiver {
             ins_geodetic: Vector3::new(lat, lon, nav.h),
@@ -221,62 +239,75 @@ impl<const N: usize, const A: usize> TightEngine<N, A> {
             c_b_l: nav.c_b_l,
             omega_ib_b: self.omega_ib_b,
             lever_arm_b: self.settings.engine.lever_arm_b,
-            clock: self.clock,
-            clock_model: self.settings.clock,
+            clock: Vector2::new(self.appended[at], self.appended[at + 1]),
+            clock_model: clock.clock,
             index: self.index,
-            clock_index: N,
+            clock_index: at,
         }
     }
 
-    fn gate(&self) -> Gate<f64> {
-        self.settings
+    /// An update with a linearized measurement and a gate, then feedback of the INS and
+    /// appended estimates and reset (the covariance is flushed first).
+    pub(super) fn apply<const M: usize>(
+        &mut self,
+        name: &'static str,
+        lin: &Linearized<A, M>,
+        gate: Gate<f64>,
+        stage: &'static str,
+    ) -> Result<AidOutcome, EngineError> {
+        self.flush_covariance()?;
+        let (outcome, fed_back) = start::update(
+            &mut self.filter,
+            &mut self.inertial,
+            &self.instruments,
+            name,
+            lin,
+            gate,
+            stage,
+        )?;
+        if let Some(dx) = fed_back {
+            for i in N..A {
+                self.appended[i] += dx[i];
+            }
+        }
+        Ok(outcome)
+    }
+
+    fn update<T>(&mut self, aid: &T, stage: &'static str) -> Result<AidOutcome, EngineError>
+    where
+        T: Measurement<A, 1> + Aid<1>,
+    {
+        let gate = self
+            .settings
             .engine
             .gate_probability
-            .map_or(Gate::None, Gate::Probability)
-    }
-
-    /// One scalar update with gating, then feedback and reset.
-    fn update<M>(&mut self, aid: &M, stage: &'static str) -> Result<AidOutcome, EngineError>
-    where
-        M: Measurement<A, 1> + Aid<1>,
-    {
-        let time = self.time;
-        let at = |source| EngineError::Filter {
-            time,
-            stage,
-            source,
-        };
-        let lin = linearize::<M, A, 1>(aid);
-        let report = self
-            .filter
-            .correct(&lin.innovation, &lin.h, &lin.r, self.gate())
-            .map_err(at)?;
-        if report.accepted {
-            let dx = *self.filter.state();
-            self.ins.state = correct_navigation(&self.ins.state, &dx);
-            correct_instruments(&mut self.correction, &self.instruments, &dx);
-            self.clock += Vector2::new(dx[N], dx[N + 1]);
-            self.filter.reset_state().map_err(at)?;
-        }
-        Ok(AidOutcome::new(M::NAME, time, &report))
+            .map_or(Gate::None, Gate::Probability);
+        self.apply(T::NAME, &linearize::<T, A, 1>(aid), gate, stage)
     }
 
     /// Updates with every satellite's pseudorange, then every rate, at the current time (the
     /// caller mechanizes to the epoch). The satellite positions come from `constellation`
     /// by the light-time equation from the INS antenna position. Unknown satellites are
-    /// skipped.
+    /// skipped. An error if the engine has no clock.
     pub fn update_satellites(
         &mut self,
         constellation: &Constellation,
         observations: &[SatelliteObservation],
     ) -> Result<Vec<AidOutcome>, EngineError> {
+        let (Some(at), Some(clock)) = (self.layout.clock, self.settings.clock.clone()) else {
+            return Err(EngineError::Setting {
+                what: "pseudorange",
+                reason: "no receiver clock configured (loosely coupled run)".into(),
+            });
+        };
         self.flush_covariance()?;
         let mut outcomes = Vec::with_capacity(2 * observations.len());
         for ranges in [true, false] {
             for obs in observations {
-                let rx = self.receiver();
+                let rx = self.receiver(&clock, at);
                 let r_a = rx.antenna_position(&SVector::<f64, A>::zeros());
-                let Some(satellite) = constellation.transmission(obs.satellite, self.time, &r_a)
+                let Some(satellite) =
+                    constellation.transmission(obs.satellite, self.inertial.time, &r_a)
                 else {
                     continue;
                 };
@@ -285,7 +316,7 @@ impl<const N: usize, const A: usize> TightEngine<N, A> {
                         receiver: rx,
                         satellite,
                         pseudorange: obs.pseudorange,
-                        sigma: self.settings.sigma_pseudorange,
+                        sigma: clock.sigma_pseudorange,
                     };
                     self.update(&aid, "update pseudorange")?
                 } else {
@@ -293,7 +324,7 @@ impl<const N: usize, const A: usize> TightEngine<N, A> {
                         receiver: rx,
                         satellite,
                         rate: obs.pseudorange_rate,
-                        sigma: self.settings.sigma_pseudorange_rate,
+                        sigma: clock.sigma_pseudorange_rate,
                     };
                     self.update(&aid, "update pseudorange_rate")?
                 };
@@ -305,19 +336,15 @@ impl<const N: usize, const A: usize> TightEngine<N, A> {
 
     /// The solution at the current time.
     pub fn solution(&self) -> Solution {
-        Solution::new(
-            self.time,
-            &self.ins.state,
-            &self.filter.standard_deviations(),
-            &self.index,
-            &self.correction,
-        )
+        self.inertial
+            .solution(&self.filter.standard_deviations(), &self.index)
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::engine::ImuCorrection;
     use ins_models::error_model::{StochasticModel, WhiteNoise};
 
     fn model() -> ErrorModel<15> {
@@ -355,7 +382,7 @@ mod tests {
     #[test]
     fn bad_sizes_and_bad_inputs_are_errors_that_leave_the_state_unchanged() {
         let (init, sigma, settings) = start();
-        let wrong = TightEngine::<15, 18>::new(model(), 0.0, &init, &sigma, settings.clone());
+        let wrong = TightEngine::<15, 16>::new(model(), 0.0, &init, &sigma, settings.clone());
         assert!(matches!(wrong, Err(EngineError::Setting { .. })));
         let mut bad = settings.clone();
         bad.initial_clock_sigma[1] = f64::NAN;

@@ -19,7 +19,9 @@
 //! | raw IMU + tag → GPS-timed samples | [`raw_convert`] |
 //! | CSV solutions (serde records) | [`solution_csv`] |
 //! | any reader, in a second thread | [`read_ahead`] |
+//! | Doppler, barometer, heading, pseudorange text | [`aid_text`] |
 
+pub mod aid_text;
 mod atomic;
 mod error;
 pub mod kfgins_gnss;

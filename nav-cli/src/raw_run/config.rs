@@ -186,6 +186,10 @@ impl RawRunConfig {
             zupt: self.zupt.clone(),
             outages: self.outages.clone(),
             evaluation: self.evaluation.clone(),
+            doppler: None,
+            barometer: None,
+            heading: None,
+            tight: None,
         }
     }
 }

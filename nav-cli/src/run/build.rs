@@ -106,6 +106,8 @@ pub fn settings(c: &RunConfig) -> EngineSettings {
             interval: z.interval,
             gyro_tolerance: z.gyro_tolerance_dps.to_radians(),
             accel_tolerance: z.accel_tolerance,
+            window: z.window.max(1),
+            accel_std: z.accel_std.unwrap_or(f64::INFINITY),
         }),
     }
 }

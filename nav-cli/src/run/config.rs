@@ -35,6 +35,15 @@ pub struct RunConfig {
     pub outages: Option<OutageConfig>,
     /// Evaluation against a reference (absent: none).
     pub evaluation: Option<EvaluationConfigFile>,
+    /// A Doppler velocity sensor (absent: none).
+    pub doppler: Option<DopplerConfig>,
+    /// A barometric altimeter (absent: none).
+    pub barometer: Option<BarometerConfig>,
+    /// A heading sensor (absent: none).
+    pub heading: Option<HeadingConfig>,
+    /// Tightly coupled GNSS: pseudoranges, receiver clock (needed by
+    /// `[filter] coupling = "tight"`).
+    pub tight: Option<TightConfig>,
 }
 
 /// Inputs.
@@ -180,6 +189,53 @@ pub struct FilterConfig {
     /// Lower bound on the GNSS standard deviations \[m\].
     #[serde(default)]
     pub gnss_sigma_floor: f64,
+    /// `loose` (GNSS position fixes of `inputs.gnss`) or `tight` (pseudoranges and rates
+    /// of `[tight]`, `inputs.gnss` unused).
+    #[serde(default)]
+    pub coupling: Coupling,
+}
+
+/// How GNSS aids the INS.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Coupling {
+    /// Position fixes.
+    #[default]
+    Loose,
+    /// Pseudoranges and pseudorange rates, with the receiver clock states.
+    Tight,
+}
+
+/// The receiver oscillator of a tightly coupled run.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ClockPreset {
+    /// Temperature-compensated crystal.
+    Tcxo,
+    /// Oven-controlled crystal.
+    Ocxo,
+    /// Rubidium.
+    Rubidium,
+}
+
+/// Tightly coupled GNSS.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TightConfig {
+    /// Pseudorange file `sow satellite pseudorange pseudorange_rate`, one satellite a line
+    /// (see `nav_cli::io::aid_text`).
+    pub pseudoranges: PathBuf,
+    /// The receiver oscillator (its Allan-variance parameters h₀, h₋₂).
+    pub clock: ClockPreset,
+    /// Initial clock bias \[m\] and drift \[m/s\].
+    #[serde(default)]
+    pub initial_clock: [f64; 2],
+    /// Their standard deviations.
+    pub initial_clock_sigma: [f64; 2],
+    /// Pseudorange standard deviation \[m\].
+    pub sigma_pseudorange: f64,
+    /// Pseudorange-rate standard deviation \[m/s\].
+    pub sigma_pseudorange_rate: f64,
 }
 
 impl Default for FilterConfig {
@@ -195,6 +251,7 @@ impl Default for FilterConfig {
             lever_arm: [0.0; 3],
             gnss_sigma_scale: default_scale(),
             gnss_sigma_floor: 0.0,
+            coupling: Coupling::Loose,
         }
     }
 }
@@ -223,6 +280,91 @@ pub struct ZuptConfig {
     pub gyro_tolerance_dps: f64,
     /// Specific-force threshold about gravity \[m/s²\].
     pub accel_tolerance: f64,
+    /// IMU samples in the rest detector's sliding window (1: the last sample alone).
+    #[serde(default = "default_one")]
+    pub window: usize,
+    /// Largest standard deviation of the specific-force magnitude over the window
+    /// \[m/s²\] (absent: no test).
+    pub accel_std: Option<f64>,
+}
+
+/// An appended error state's stochastic model: its standard deviation (the initial one,
+/// and the steady-state one of a Gauss–Markov process) and, if given, its correlation time
+/// (absent: a random constant).
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ErrorStateConfig {
+    /// Standard deviation (units of the state).
+    pub sigma: f64,
+    /// Correlation time \[s\] (absent: random constant).
+    pub correlation_time: Option<f64>,
+}
+
+fn default_one() -> usize {
+    1
+}
+
+/// A Doppler velocity sensor (radar, DVL): readings in the sensor axes, bias, scale factor
+/// and boresight states appended.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DopplerConfig {
+    /// Readings file `sow v_x v_y v_z` (see `nav_cli::io::aid_text`).
+    pub file: PathBuf,
+    /// Standard deviations of the three axes \[m/s\].
+    pub sigma: [f64; 3],
+    /// Lever arm from the IMU, body front, right, down \[m\].
+    #[serde(default)]
+    pub lever_arm: [f64; 3],
+    /// Mounting: rotation vector θ of the sensor axes from the body axes \[deg\],
+    /// `C_B^S = exp(−[θ×])` (zero: sensor axes = body axes).
+    #[serde(default)]
+    pub mounting_deg: [f64; 3],
+    /// Scale-factor states: 1 (common) or 3 (per axis).
+    #[serde(default = "default_one")]
+    pub scale_factors: usize,
+    /// Bias \[m/s\].
+    pub bias: ErrorStateConfig,
+    /// Scale factor \[–\].
+    pub scale_factor: ErrorStateConfig,
+    /// Boresight angles \[deg\].
+    pub boresight_deg: ErrorStateConfig,
+    /// χ² gate probability (0 disables the gate).
+    #[serde(default = "default_gate")]
+    pub gate_probability: Option<f64>,
+}
+
+/// A barometric altimeter with a bias state.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BarometerConfig {
+    /// Readings file `sow height`.
+    pub file: PathBuf,
+    /// Standard deviation of a reading \[m\].
+    pub sigma: f64,
+    /// Pressure-port lever arm, body front, right, down \[m\].
+    #[serde(default)]
+    pub lever_arm: [f64; 3],
+    /// Bias \[m\].
+    pub bias: ErrorStateConfig,
+    /// χ² gate probability (0 disables the gate).
+    #[serde(default = "default_gate")]
+    pub gate_probability: Option<f64>,
+}
+
+/// A heading sensor (compass) with an optional bias state.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct HeadingConfig {
+    /// Readings file `sow heading_deg`.
+    pub file: PathBuf,
+    /// Standard deviation of a reading \[deg\].
+    pub sigma_deg: f64,
+    /// Bias \[deg\] (absent: no bias state).
+    pub bias_deg: Option<ErrorStateConfig>,
+    /// χ² gate probability (0 disables the gate).
+    #[serde(default = "default_gate")]
+    pub gate_probability: Option<f64>,
 }
 
 /// GNSS outages: windows given here, or the `outages` array of a JSON file (`info.json`).
@@ -330,6 +472,18 @@ impl RunConfig {
             && let Some(f) = &mut o.file
         {
             join(f);
+        }
+        if let Some(d) = &mut self.doppler {
+            join(&mut d.file);
+        }
+        if let Some(b) = &mut self.barometer {
+            join(&mut b.file);
+        }
+        if let Some(h) = &mut self.heading {
+            join(&mut h.file);
+        }
+        if let Some(t) = &mut self.tight {
+            join(&mut t.pseudoranges);
         }
         if let Some(e) = &mut self.evaluation {
             join(&mut e.reference);

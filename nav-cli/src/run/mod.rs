@@ -2,13 +2,17 @@
 //! the solution written in the KF-GINS result format and as CSV, innovations and NIS, and,
 //! given a reference, the evaluation of `book/src/data-and-evaluation.md`.
 
+pub mod aids;
 pub mod build;
 pub mod config;
 pub mod output;
 
 use std::path::PathBuf;
 
-use crate::engine::{AnyEngine, EngineError, PositionFix, RunPlan, RunSummary, integrate};
+use crate::engine::{
+    Aiding, AnyEngine, AppendedEstimate, EngineError, PositionFix, RunPlan, RunSummary,
+    integrate_aided,
+};
 use crate::evaluate::{
     Evaluation, EvaluationConfig, EvaluationError, Outages, Reference, evaluate,
 };
@@ -78,6 +82,8 @@ pub struct RunResult {
     pub files: Vec<PathBuf>,
     /// The evaluation, if a reference was configured.
     pub evaluation: Option<Evaluation>,
+    /// The appended states' final estimates and standard deviations (sensor errors, clock).
+    pub appended: Vec<AppendedEstimate>,
 }
 
 /// The outage windows of a configuration.
@@ -103,7 +109,13 @@ pub fn run_config_with(
     plots: Option<&std::path::Path>,
 ) -> Result<RunResult, RunError> {
     let imu = crate::io::read_ahead::ReadAhead::new(KfGinsImuReader::open(&c.inputs.imu)?);
-    let gnss = KfGinsGnssReader::open(&c.inputs.gnss)?;
+    // tightly coupled: the pseudoranges of `[tight]` replace the position fixes
+    let gnss: Box<dyn Iterator<Item = Result<crate::io::kfgins_gnss::GnssFix, IoError>>> =
+        if aids::is_tight(c) {
+            Box::new(std::iter::empty())
+        } else {
+            Box::new(KfGinsGnssReader::open(&c.inputs.gnss)?)
+        };
     run_streams(c, imu, gnss, plots)
 }
 
@@ -141,7 +153,17 @@ where
     let init = build::initial_state(c);
     let sigma = build::initial_uncertainty(c);
     let settings = build::settings(c);
-    let gnss = gnss.into_iter().map(|r| r.map(|g| position_fix(&g)));
+    let gnss: aids::Inputs<'_> = if aids::is_tight(c) {
+        aids::satellite_epochs(c)?
+    } else {
+        Box::new(
+            gnss.into_iter()
+                .map(|r| r.map(|g| Aiding::Position(position_fix(&g)))),
+        )
+    };
+    let mut streams = vec![gnss];
+    streams.extend(aids::sensor_streams(c)?);
+    let inputs = aids::Merged::new(streams);
     let o = &c.output;
     for path in [&o.navresult, &o.solution_csv, &o.innovations_csv]
         .into_iter()
@@ -174,23 +196,30 @@ where
     if let Some(r) = &reference {
         out = out.with_evaluation_tap(r.epochs.iter().map(|e| e.time).collect());
     }
-    let make = |t0| AnyEngine::new(&spec, t0, &init, &sigma, settings);
-    let (summary, files, tap) = match plots {
+    let augmented = match aids::has_sensors(c) {
+        true => Some(aids::augmented_settings(c, settings.clone())?),
+        false => None,
+    };
+    let make = |t0| match augmented {
+        Some(a) => AnyEngine::augmented(&spec, t0, &init, &sigma, a),
+        None => AnyEngine::new(&spec, t0, &init, &sigma, settings),
+    };
+    let (summary, files, tap, engine) = match plots {
         None => {
-            let (_, summary) = integrate(make, imu, gnss, &plan, &mut out)?;
+            let (engine, summary) = integrate_aided(make, imu, inputs, &plan, &mut out)?;
             let (files, tap) = out.finish()?;
-            (summary, files, tap)
+            (summary, files, tap, engine)
         }
         Some(dir) => {
             let (plot_reference, lever_arm) = crate::plot::run_sink::plot_reference(c)?;
             let mut sink =
                 crate::plot::run_sink::PlotSink::new(out, &plot_reference.epochs, lever_arm);
-            let (_, summary) = integrate(make, imu, gnss, &plan, &mut sink)?;
+            let (engine, summary) = integrate_aided(make, imu, inputs, &plan, &mut sink)?;
             let (out, figures) =
                 sink.finish(dir, &crate::plot::run_sink::run_label(c), &plan.outages)?;
             let (mut files, tap) = out.finish()?;
             files.extend(figures);
-            (summary, files, tap)
+            (summary, files, tap, engine)
         }
     };
     let evaluation = match (&c.evaluation, reference, tap) {
@@ -221,6 +250,7 @@ where
         summary,
         files,
         evaluation,
+        appended: engine.appended_estimates(),
     })
 }
 
@@ -241,6 +271,23 @@ pub fn run(args: Args) -> Result<(), RunError> {
         s.nhc_updates,
         s.zupt_updates
     );
+    for (name, n) in [
+        ("Doppler", s.doppler),
+        ("barometer", s.barometer),
+        ("heading", s.heading),
+        ("pseudorange", s.pseudorange),
+        ("pseudorange-rate", s.pseudorange_rate),
+    ] {
+        if n.accepted + n.rejected > 0 {
+            println!(
+                "{name} updates {} (rejected by the gate {})",
+                n.accepted, n.rejected
+            );
+        }
+    }
+    for a in &result.appended {
+        println!("{:>12} = {:+.6e} ± {:.3e}", a.name, a.estimate, a.sigma);
+    }
     for f in &result.files {
         println!("wrote {}", f.display());
     }
