@@ -48,7 +48,12 @@ pub fn prime_vertical_radius<S: Scalar>(lat: S) -> S {
 /// Somigliana's formula on the ellipsoid, with the second-order height correction
 /// `γ(h) = γ₀ [1 − 2(1 + f + m − 2 f sin²φ) h / a + 3 h² / a²]` (NIMA TR8350.2, eq. 4-3).
 pub fn normal_gravity<S: Scalar>(lat: S, h: S) -> S {
-    let s2 = lat.sin().squared();
+    normal_gravity_sin2(lat.sin().squared(), h)
+}
+
+/// [`normal_gravity`] from `sin²φ` instead of the latitude: the form for callers that hold
+/// `sin φ` already (e.g. the element `c₃₃` of `C_L^E`, so that no `atan2` is needed).
+pub fn normal_gravity_sin2<S: Scalar>(s2: S, h: S) -> S {
     let e2 = S::from_f64(ECCENTRICITY_SQUARED);
     let g0 = S::from_f64(GRAVITY_EQUATOR) * (S::one() + S::from_f64(SOMIGLIANA_K) * s2)
         / (S::one() - e2 * s2).sqrt();

@@ -22,9 +22,8 @@
 use super::state::NavState;
 use super::vertical::{VerticalChannel, VerticalLoopState, vertical_corrections};
 use crate::attitude::{rotation_matrix, skew};
-use crate::earth::normal_gravity;
+use crate::earth::normal_gravity_sin2;
 use crate::error::{InsError, Result};
-use crate::frames::lat_lon_wander_matrix;
 use crate::transport_rate::{Azimuth, earth_rate_local, wander_exact};
 use estimation_core::Scalar;
 use nalgebra::{Matrix3, Vector3};
@@ -53,9 +52,16 @@ impl<S: Scalar> ImuIncrement<S> {
 
 /// Local gravity vector `g^L = [0, 0, −γ(φ, h)]` (plumb-bob gravity along the ellipsoid
 /// normal; the `g'` of eq. (8)), from `C_L^E` and height.
+///
+/// The third row of `C_L^E` is the up axis in ECEF, `(c₃₁, c₃₂, c₃₃) = (cos φ sin α,
+/// cos φ cos α, sin φ)` (eq. (11)), so `sin²φ = c₃₃² / (c₃₁² + c₃₂² + c₃₃²)`: exactly
+/// `sin²(atan2(c₃₃, √(c₃₁² + c₃₂²)))` of
+/// [`lat_lon_wander_matrix`](crate::frames::lat_lon_wander_matrix), without its three
+/// `atan2` (the row norm keeps it exact for a slightly non-orthonormal `C_L^E` too).
 pub fn gravity_local<S: Scalar>(c_l_e: &Matrix3<S>, h: S) -> Vector3<S> {
-    let (lat, _, _) = lat_lon_wander_matrix(c_l_e);
-    Vector3::new(S::zero(), S::zero(), -normal_gravity(lat, h))
+    let (d31, d32, d33) = (c_l_e[(2, 0)], c_l_e[(2, 1)], c_l_e[(2, 2)]);
+    let s2 = d33 * d33 / (d31 * d31 + d32 * d32 + d33 * d33);
+    Vector3::new(S::zero(), S::zero(), -normal_gravity_sin2(s2, h))
 }
 
 /// The strapdown integrator: state, azimuth mode, vertical channel and the previous sample

@@ -452,3 +452,28 @@ fn mechanization_is_generic_over_dual_numbers() {
     assert!((ad - fd).abs() < 1e-8, "{ad} {fd}");
     assert!((ad - 1.0).abs() < 1e-3);
 }
+
+/// Gravity from `sin²φ = c₃₃² / |row 3|²` equals Somigliana at the latitude of
+/// `lat_lon_wander_matrix` (three `atan2`) to round-off, at every latitude (poles and
+/// equator included), wander angle and height of a flight, also for a `C_L^E` that has
+/// drifted from orthonormality as much as between two re-orthonormalizations.
+#[test]
+fn gravity_without_atan2_equals_gravity_at_the_atan2_latitude() {
+    let mut worst: f64 = 0.0;
+    for i in 0..=36 {
+        let lat = (-90.0 + 5.0 * i as f64).to_radians();
+        for &alpha in &[0.0, 0.7, -2.9] {
+            for &h in &[-100.0, 0.0, 20.0, 12_000.0] {
+                for &drift in &[0.0, 1e-12] {
+                    let mut c = *crate::frames::c_local_to_ecef(lat, 1.3, alpha).matrix();
+                    c *= 1.0 + drift;
+                    let (lat_atan2, _, _) = crate::frames::lat_lon_wander_matrix(&c);
+                    let reference = normal_gravity(lat_atan2, h);
+                    let g = -gravity_local(&c, h)[2];
+                    worst = worst.max(((g - reference) / reference).abs());
+                }
+            }
+        }
+    }
+    assert!(worst < 4.0 * f64::EPSILON, "relative difference {worst:e}");
+}
