@@ -208,3 +208,140 @@ fn vertical_channel_diverges_with_the_textbook_time_constant() {
     );
     assert!((x[2] - closed).abs() < 1e-3 * closed);
 }
+
+// ---- issue 5: the ins21 stripped vs total rank after the accelerate leg
+
+/// The two legs of `nav observability --model ins21 --aid gnss-position --trajectory
+/// turns` up to the end of the accelerate leg (nav-cli `observability/ins.rs`): 120 s at
+/// rest, then 10 m/s north in 60 s; epochs of 2 s; each leg constant at its middle
+/// (`Φ = e^{F·2 s}`, Van Loan), position aiding; all in units of the prior σ
+/// (`Φ_s = S⁻¹ΦS`, `H_s = HS`).
+fn ins21_static_accelerate_segments() -> Vec<estimation_core::observability::Segment> {
+    use ins_models::simulator::{ImuSimulator, InitialState, Segment as Leg, Trajectory};
+    let legs = [
+        Leg::Static { duration_s: 120.0 },
+        Leg::Accelerate {
+            duration_s: 60.0,
+            speed_change_m_s: 10.0,
+        },
+        Leg::Turn {
+            duration_s: 60.0,
+            heading_change_deg: 90.0,
+        },
+    ];
+    let start = InitialState {
+        lat_deg: 30.0,
+        lon_deg: 114.0,
+        height_m: 20.0,
+        speed_m_s: 0.0,
+        heading_deg: 0.0,
+        flight_path_deg: 0.0,
+    };
+    let rc = StochasticModel::RandomConstant;
+    let model = TwentyOneStateModel::with_biases_and_scale_factors(noise(), rc, rc, rc).unwrap();
+    let deg_per_hour = 1f64.to_radians() / 3600.0;
+    let mut sigma = vec![10.0, 10.0, 10.0, 0.1, 0.1, 0.1, 1e-3, 1e-3, 1e-2];
+    sigma.extend([deg_per_hour; 3]);
+    sigma.extend([9.806_65e-3; 3]);
+    sigma.extend([3e-4; 6]);
+    let s = nalgebra::DMatrix::from_diagonal(&nalgebra::DVector::from_vec(sigma.clone()));
+    let s_inv = nalgebra::DMatrix::from_diagonal(&nalgebra::DVector::from_iterator(
+        21,
+        sigma.iter().map(|v| 1.0 / v),
+    ));
+    let mut h = nalgebra::DMatrix::zeros(3, 21);
+    for i in 0..3 {
+        h[(i, i)] = 1.0;
+    }
+    let mut sim = ImuSimulator::new(Trajectory::new(start, &legs).unwrap(), 1.0, 4).unwrap();
+    let mut truth = vec![sim.truth()];
+    for _ in 0..180 {
+        truth.push(sim.advance().1);
+    }
+    [(60, 60), (150, 30)]
+        .into_iter()
+        .map(|(mid, steps)| {
+            let t = &truth[mid];
+            let nav = NavPoint::wgs84(
+                t.lat,
+                t.h,
+                t.v_enu,
+                t.euler.to_dcm_enu(),
+                t.f_b,
+                t.omega_ib_b,
+            );
+            let f = model.dynamics_matrix(&nav);
+            let (phi, _) = discretize_van_loan(&f, &SMatrix::<f64, 21, 21>::zeros(), 2.0).unwrap();
+            let phi = nalgebra::DMatrix::from_column_slice(21, 21, phi.as_slice());
+            estimation_core::observability::Segment {
+                phi: &s_inv * phi * &s,
+                h: &h * &s,
+                steps,
+            }
+        })
+        .collect()
+}
+
+/// Session 2's open question, answered: after the accelerate leg the stripped matrix had
+/// rank 18 and the total one 17 although the stripping premise holds. Both matrices have
+/// the same structural rank 18: their singular values (in prior-σ units) fall from
+/// `σ₁₈/σ₁ ≈ 2.4e-13` (stripped) and `≈ 2.1e-14` (total) to `σ₁₉/σ₁ ≈ 1e-17` (the SVD's
+/// own round-off), and the default threshold `126·ε ≈ 2.8e-14` cuts the total matrix's
+/// 18th value, just inside the gap. Numerical (a rank decision at the threshold), not
+/// structural and not a bug: any tolerance inside the gap gives 18 for both with the same
+/// null space; one above both 18th values gives 17 for both.
+#[test]
+fn ins21_stripped_and_total_rank_after_accelerating() {
+    use estimation_core::observability::*;
+    let segments = &ins21_static_accelerate_segments();
+    let stripped = stripped_observability_matrix(segments).unwrap();
+    let total = total_observability_matrix(segments).unwrap();
+    let rank = |o: &nalgebra::DMatrix<f64>, t| SvdRank::new(o, t).unwrap();
+    // the observation of session 2, reproduced
+    assert_eq!(rank(&stripped, Tolerance::Default).rank(), 18);
+    assert_eq!(rank(&total, Tolerance::Default).rank(), 17);
+    for o in [&stripped, &total] {
+        let svd = rank(o, Tolerance::Default);
+        let s: Vec<f64> = svd
+            .singular_values()
+            .iter()
+            .map(|v| v / svd.singular_values()[0])
+            .collect();
+        // the gap: the 18th value within a decade of the threshold, the 19th far below
+        assert!(s[17] > 1e-14 && s[17] < 1e-12, "σ18/σ1 {:e}", s[17]);
+        assert!(s[18] < 1e-16, "σ19/σ1 {:e}", s[18]);
+    }
+    // a tolerance inside the gap: rank 18 for both, the same unobservable subspace
+    let inside = Tolerance::Relative(1e-15);
+    let (a, b) = (rank(&stripped, inside), rank(&total, inside));
+    assert_eq!((a.rank(), b.rank()), (18, 18));
+    let angle = largest_principal_angle(&a.null_space(), &b.null_space()).unwrap();
+    eprintln!("principal angle between the null spaces at 1e-15: {angle:e}");
+    let rc = StochasticModel::RandomConstant;
+    let model = TwentyOneStateModel::with_biases_and_scale_factors(noise(), rc, rc, rc).unwrap();
+    let names = model.layout().state_names();
+    let lost = rank(&total, Tolerance::Default).null_space();
+    let kept = a.null_space();
+    for c in 0..lost.ncols() {
+        // the part of the total's null direction outside the structural null space
+        let v = lost.column(c).into_owned();
+        let outside = &v - &kept * (kept.transpose() * &v);
+        if outside.norm() > 0.5 {
+            let terms: Vec<String> = (0..21)
+                .filter(|&i| v[i].abs() > 0.05)
+                .map(|i| format!("{:.2}·{}", v[i], names[i]))
+                .collect();
+            eprintln!(
+                "direction the default threshold drops from the total: {}",
+                terms.join(" + ")
+            );
+        }
+    }
+    assert!(angle < 1e-3, "principal angle {angle:e}");
+    // a tolerance above both 18th values: 17 for both
+    let above = Tolerance::Relative(1e-12);
+    assert_eq!(
+        (rank(&stripped, above).rank(), rank(&total, above).rank()),
+        (17, 17)
+    );
+}

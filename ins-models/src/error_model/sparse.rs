@@ -4,11 +4,12 @@
 //!
 //! $$ \Phi P \Phi^\mathsf{T} + Q_d = \Phi H + Q_d, \qquad H = P \Phi^\mathsf{T} = P + P A^\mathsf{T} $$
 //!
-//! is formed exactly (no term dropped) in two sparse passes: column `i` of `H` is
-//! `P_{·i} + Σ_k A_ik P_{·k}` (one contiguous axpy per non-zero of row `i` of `A`), and the
-//! lower triangle of `Φ H` is `H_ij + Σ_k A_ik H_kj` for `i ≥ j` (a gather from the
-//! contiguous column `j` of `H`), mirrored into the upper one. It costs
-//! `O(nnz(F)·n)` instead of the `O(n³)` of two dense products, allocates nothing, and the
+//! is formed exactly (no term dropped) in two sparse passes of contiguous axpys: column `i`
+//! of `H` is `P_{·i} + Σ_k A_ik P_{·k}` (one axpy per non-zero of row `i` of `A`); with
+//! `T = Hᵀ` (one 21 × 21 transpose), row `i` of the lower triangle of `Φ H` is
+//! `T_{0..=i, i} + Σ_k A_ik T_{0..=i, k}` (axpys on the contiguous prefixes of the columns
+//! of `T`), mirrored into the upper one. It costs `O(nnz(F)·n)` instead of the `O(n³)` of
+//! two dense products, allocates nothing, has no gathers in its inner loops, and the
 //! result is exactly symmetric. The pattern of `F` ([`FSparsity`]) is found once per model
 //! ([`FSparsity::of_model`]) and reused at every step; the 21-state `F` has about 80
 //! non-zeros of 441.
@@ -125,6 +126,13 @@ impl<const N: usize> FSparsity<N> {
     /// used) and the result is exactly symmetric. Equal to
     /// [`propagate_covariance`](super::propagate_covariance) with `Φ = I + FΔt` up to
     /// round-off when the pattern [`covers`](Self::covers) `f`.
+    ///
+    /// Both passes are contiguous axpys (vectorizable, no gathers): `H = P Φᵀ` column by
+    /// column, then its transpose `T = Hᵀ`, whose column `i` is row `i` of `H`, so that
+    /// row `i` of the lower triangle of `Φ H`, `(Φ H)_{i,0..=i} = T_{0..=i,i} + Σ_k A_ik
+    /// T_{0..=i,k}`, is again a sum of contiguous prefixes. The rows of `F` with many
+    /// non-zeros (velocity and attitude, rows 3–8) are the short prefixes, so the second
+    /// pass costs a fraction of the first.
     pub fn propagate(
         &self,
         p: &mut SMatrix<f64, N, N>,
@@ -144,8 +152,7 @@ impl<const N: usize> FSparsity<N> {
         {
             let ps = p.as_slice();
             let hs = h.as_mut_slice();
-            for i in 0..N {
-                let hi = &mut hs[i * N..(i + 1) * N];
+            for (i, hi) in hs.chunks_exact_mut(N).enumerate() {
                 for (&k, &a) in self.row(i).iter().zip(&vals[i]) {
                     let k = usize::from(k);
                     let pk = &ps[k * N..(k + 1) * N];
@@ -155,22 +162,30 @@ impl<const N: usize> FSparsity<N> {
                 }
             }
         }
-        // lower triangle of Φ H + Q_d, column by column, mirrored
-        let hs = h.as_slice();
+        // T = Hᵀ: column k of T is row k of H
+        let t = h.transpose();
+        let ts = t.as_slice();
         let qs = q_d.as_slice();
         let ps = p.as_mut_slice();
+        // row i of the lower triangle of Φ H + Q_d, written into column i (upper triangle)
+        for i in 0..N {
+            let out = &mut ps[i * N..i * N + i + 1];
+            out.copy_from_slice(&ts[i * N..i * N + i + 1]);
+            for (&k, &a) in self.row(i).iter().zip(&vals[i]) {
+                let k = usize::from(k);
+                let tk = &ts[k * N..k * N + i + 1];
+                for (x, y) in out.iter_mut().zip(tk) {
+                    *x += a * y;
+                }
+            }
+            for (j, x) in out.iter_mut().enumerate() {
+                *x += qs[i + j * N];
+            }
+        }
+        // mirror the upper triangle into the lower one
         for j in 0..N {
-            let hj = &hs[j * N..(j + 1) * N];
-            for i in j..N {
-                let ah: f64 = self
-                    .row(i)
-                    .iter()
-                    .zip(&vals[i])
-                    .map(|(&k, &a)| a * hj[usize::from(k)])
-                    .sum();
-                let v = hj[i] + ah + qs[i + j * N];
-                ps[i + j * N] = v;
-                ps[j + i * N] = v;
+            for i in j + 1..N {
+                ps[i + j * N] = ps[j + i * N];
             }
         }
     }
