@@ -101,6 +101,9 @@ pub enum CliError {
     /// `nav run` failed.
     #[error(transparent)]
     Run(#[from] nav_cli::run::RunError),
+    /// The demo's simulated flight failed.
+    #[error(transparent)]
+    Flight(#[from] nav_cli::flight::FlightError),
 }
 
 fn step_suffix(step: Option<usize>) -> String {

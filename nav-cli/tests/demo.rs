@@ -67,6 +67,72 @@ fn demo_prints_a_row_for_every_available_filter_problem_and_precision() {
         let nees: f64 = row.3[1].parse().unwrap();
         assert!((3.0..6.0).contains(&nees), "{row:?}");
     }
+    // the simulated flight's table: one row per filter, next to the linear problems
+    let flight = text
+        .lines()
+        .skip_while(|l| !l.starts_with("simulated flight with truth"))
+        .take_while(|l| !l.is_empty())
+        .collect::<Vec<_>>();
+    assert_eq!(flight.len(), 4, "{text}");
+    for (line, filter) in flight[2..].iter().zip(["joseph", "ud"]) {
+        let cells: Vec<&str> = line.split_whitespace().collect();
+        assert_eq!(cells[0], filter, "{line}");
+        let rms_h: f64 = cells[1].parse().unwrap();
+        assert!(rms_h > 0.0 && rms_h < 1.0, "{line}");
+    }
+}
+
+/// The simulated flight, shortened to 0.3 of its length (about 50 s: take-off roll, climb,
+/// turns), against bounds that follow from the simulated sensors. The fixes have standard
+/// deviations σ_N = σ_E = 0.5 m, σ_D = 1 m, the filter's model is the model the IMU errors
+/// were drawn from, and it starts from an error drawn from its initial σ (the fix σ), so:
+/// - the filtered position is no worse than a raw fix: rms H ≤ √2 σ_N, rms V ≤ σ_D;
+/// - no epoch is off by more than 3√2 σ_N horizontally (a raw fix exceeds it with the
+///   Rayleigh tail `e^{−9}` ≈ 1e-4) or 4 σ_D vertically;
+/// - the standard deviations are honest: the GNSS updates' NIS sum over `3n` degrees of
+///   freedom (innovations of a consistent filter are white) lies in its central 99.9 %
+///   χ² interval; the epochs' position NEES per degree of freedom (correlated in time, so
+///   only a loose check) is within [0.25, 2.5] and ≥ 95 % of the epoch-axes are within 3σ;
+/// - Joseph and UD, the same filter in exact arithmetic, agree to a millimetre.
+#[test]
+fn simulated_flight_errors_are_within_the_bounds_of_the_sensor_sigmas() {
+    use nav_cli::engine::FilterChoice;
+    use nav_cli::flight::{FlightSpec, fly};
+    let spec = FlightSpec {
+        time_scale: 0.3,
+        ..FlightSpec::default()
+    };
+    let (sn, sd) = (spec.sigma_fix_ned[0], spec.sigma_fix_ned[2]);
+    assert_eq!(spec.sigma_fix_ned[1], sn);
+    let joseph = fly(&spec).unwrap();
+    let ud = fly(&FlightSpec {
+        filter: FilterChoice::Ud,
+        ..spec.clone()
+    })
+    .unwrap();
+    let e = &joseph.errors;
+    assert!(joseph.duration_s > 45.0, "{joseph:?}");
+    assert_eq!(joseph.fixes_rejected, 0, "{joseph:?}");
+    assert_eq!(
+        joseph.fixes_used,
+        joseph.duration_s.floor() as u64,
+        "{joseph:?}"
+    );
+    assert_eq!(e.epochs, joseph.imu_samples + 1, "{joseph:?}");
+    assert!(e.rms_h <= 2f64.sqrt() * sn, "{e:?}");
+    assert!(e.rms_v <= sd, "{e:?}");
+    assert!(e.max_h <= 3.0 * 2f64.sqrt() * sn, "{e:?}");
+    assert!(e.max_v <= 4.0 * sd, "{e:?}");
+    let dof = 3 * joseph.fixes_used as usize;
+    let q = |p| estimation_core::filter::chi_square_quantile(p, dof).unwrap() / dof as f64;
+    assert!((q(0.0005)..=q(0.9995)).contains(&e.nis_per_dof), "{e:?}");
+    assert!((0.25..=2.5).contains(&e.nees_per_dof), "{e:?}");
+    assert!(e.within_3_sigma >= 0.95, "{e:?}");
+    let u = &ud.errors;
+    assert!(
+        (e.rms_h - u.rms_h).abs() < 1e-3 && (e.max_v - u.max_v).abs() < 1e-3,
+        "{u:?}"
+    );
 }
 
 #[test]
@@ -80,9 +146,10 @@ fn demo_is_deterministic_for_a_seed() {
             })
             .collect::<Vec<_>>()
     };
-    let a = strip_times(nav(&["demo", "--no-drive", "--seed", "7"]));
-    let b = strip_times(nav(&["demo", "--no-drive", "--seed", "7"]));
-    let c = strip_times(nav(&["demo", "--no-drive", "--seed", "8"]));
+    let run = |seed| nav(&["demo", "--no-drive", "--no-flight", "--seed", seed]);
+    let a = strip_times(run("7"));
+    let b = strip_times(run("7"));
+    let c = strip_times(run("8"));
     assert_eq!(a, b);
     assert_ne!(a, c);
 }

@@ -1,10 +1,15 @@
-//! `nav demo`: the real drive and the built-in linear problems, in one run.
+//! `nav demo`: the real drive, a simulated flight with truth and the built-in linear problems,
+//! in one run.
 //!
 //! 1. **drive_0708**: the vendored car drive through the 11-outage protocol
 //!    (`configs/drive_0708_outage.toml`) with the Joseph and the UD filter side by side, the
 //!    protocol's figures in one table, outputs and SVG figures under `--out` (default
 //!    `target/demo`), one folder per filter.
-//! 2. **Linear problems**: every available filter in `f64` and `f32`. The problems are a
+//! 2. **Simulated flight with truth** ([`nav_cli::flight`]): take-off, climb, turns and
+//!    cruise with a seeded tactical-grade IMU and GNSS fixes, through the same engine with
+//!    the same two filters; errors against the truth (RMS and maximum, horizontal and
+//!    vertical) and the consistency of the standard deviations (NEES, NIS, share in 3σ).
+//! 3. **Linear problems**: every available filter in `f64` and `f32`. The problems are a
 //!    seeded constant-velocity tracking simulation and the classic ill-conditioned
 //!    measurement problem (as one 2-vector update and as two scalar updates). The filters
 //!    are every [`FilterChoice`] that [`build`](crate::filters::build) provides, so a filter
@@ -12,6 +17,7 @@
 
 mod drive;
 mod evaluate;
+mod flight;
 mod rng;
 mod scenario;
 mod table;
@@ -38,9 +44,12 @@ pub struct Args {
     /// Use only this many seconds of the drive (default: all 548 s).
     #[arg(long)]
     pub drive_seconds: Option<f64>,
-    /// Leave the drive out (only the linear problems).
+    /// Leave the drive out.
     #[arg(long)]
     pub no_drive: bool,
+    /// Leave the simulated flight out.
+    #[arg(long)]
+    pub no_flight: bool,
 }
 
 /// The problems for precision `T` (the ill-conditioned one depends on its round-off).
@@ -81,11 +90,16 @@ pub fn run(args: Args) -> Result<(), CliError> {
     }
     // problem-major order: each problem's rows together, f64 then f32
     all.sort_by_key(|r| r.problem_index);
+    let filters = [FilterKind::Joseph, FilterKind::Ud];
     let drive = if args.no_drive {
         Vec::new()
     } else {
-        let filters = [FilterKind::Joseph, FilterKind::Ud];
         drive::run_drive(&filters, args.drive_seconds, &args.out)?
+    };
+    let flight = if args.no_flight {
+        Vec::new()
+    } else {
+        flight::run_flight(&filters, args.seed)?
     };
     let mut out = std::io::stdout().lock();
     let write = |source| CliError::Write {
@@ -95,6 +109,10 @@ pub fn run(args: Args) -> Result<(), CliError> {
     if !drive.is_empty() {
         drive::print(&mut out, &drive).map_err(write)?;
         writeln!(out, "outputs and figures: {}/<filter>/", args.out.display()).map_err(write)?;
+        writeln!(out).map_err(write)?;
+    }
+    if !flight.is_empty() {
+        flight::print(&mut out, &flight).map_err(write)?;
         writeln!(out).map_err(write)?;
     }
     writeln!(out, "linear problems, every filter in f64 and f32").map_err(write)?;
