@@ -2,7 +2,6 @@
 //! module here (one link of the dependencies instead of one per file). A new test
 //! file must be added below; `.ci/run` checks that none is left out.
 
-mod ud_common;
 mod conformance;
 mod consider;
 mod devries;
@@ -16,6 +15,7 @@ mod observability_time_varying;
 mod peer_checksum;
 mod psd_property;
 mod sleep;
+mod ud_common;
 mod ud_conformance;
 mod ud_factor;
 mod ud_ill_conditioned;

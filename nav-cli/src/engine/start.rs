@@ -274,7 +274,7 @@ pub(crate) fn zupt_aid(
     index: ErrorStateIndex,
 ) -> Option<ZeroVelocity> {
     let z = s.zupt?;
-    at_rest.then(|| ZeroVelocity {
+    at_rest.then_some(ZeroVelocity {
         ins_velocity_enu: nav.v_l,
         sigma: z.sigma,
         index,
