@@ -19,7 +19,7 @@ use super::start;
 use super::tight::AugmentedEngine;
 use aiding_models::{
     Aid, DopplerVelocity, GeneratedJacobian, GnssPosition, Heading, NonHolonomic, ZeroVelocity,
-    linearize, linearize_by,
+    linearize_by,
 };
 use estimation_core::filter::Gate;
 use estimation_core::model::Measurement;
@@ -152,7 +152,7 @@ impl<const N: usize, const A: usize> AugmentedEngine<N, A> {
             states: at,
             ..doppler_template::<K>(d)
         };
-        let lin = linearize::<_, A, 3>(&aid);
+        let lin = linearize_by::<_, A, 3>(&aid, self.settings.engine.jacobian);
         self.apply(
             DopplerVelocity::<K>::NAME,
             &lin,
@@ -175,7 +175,7 @@ impl<const N: usize, const A: usize> AugmentedEngine<N, A> {
             state: at,
             ..barometer_template(&b)
         };
-        let lin = linearize::<_, A, 1>(&aid);
+        let lin = linearize_by::<_, A, 1>(&aid, self.settings.engine.jacobian);
         self.apply(
             aiding_models::Barometer::NAME,
             &lin,
@@ -199,7 +199,7 @@ impl<const N: usize, const A: usize> AugmentedEngine<N, A> {
                     state: at,
                     ..heading_template(model, h.sigma)
                 };
-                linearize::<_, A, 1>(&aid)
+                linearize_by::<_, A, 1>(&aid, self.settings.engine.jacobian)
             }
             _ => {
                 let aid = Heading::<false> {
@@ -210,7 +210,7 @@ impl<const N: usize, const A: usize> AugmentedEngine<N, A> {
                     state: 0,
                     bias: ins_models::error_model::StochasticModel::RandomConstant,
                 };
-                linearize::<_, A, 1>(&aid)
+                linearize_by::<_, A, 1>(&aid, self.settings.engine.jacobian)
             }
         };
         self.apply(

@@ -18,8 +18,8 @@ use super::solution::{AidOutcome, Solution};
 use super::start::{self, Inertial};
 use aiding_models::pseudorange_simulator::SatelliteObservation;
 use aiding_models::{
-    Aid, Constellation, ErrorStateIndex, Linearized, Pseudorange, PseudorangeRate, Receiver,
-    ReceiverClock, linearize,
+    Aid, Constellation, ErrorStateIndex, GeneratedJacobian, Linearized, Pseudorange,
+    PseudorangeRate, Receiver, ReceiverClock, linearize_by,
 };
 use estimation_core::filter::Gate;
 use estimation_core::model::Measurement;
@@ -275,14 +275,15 @@ impl<const N: usize, const A: usize> AugmentedEngine<N, A> {
 
     fn update<T>(&mut self, aid: &T, stage: &'static str) -> Result<AidOutcome, EngineError>
     where
-        T: Measurement<A, 1> + Aid<1>,
+        T: Measurement<A, 1> + Aid<1> + GeneratedJacobian<A, 1>,
     {
         let gate = self
             .settings
             .engine
             .gate_probability
             .map_or(Gate::None, Gate::Probability);
-        self.apply(T::NAME, &linearize::<T, A, 1>(aid), gate, stage)
+        let lin = linearize_by::<T, A, 1>(aid, self.settings.engine.jacobian);
+        self.apply(T::NAME, &lin, gate, stage)
     }
 
     /// Updates with every satellite's pseudorange, then every rate, at the current time (the
