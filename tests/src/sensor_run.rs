@@ -7,7 +7,7 @@
 use aiding_models::DopplerErrors;
 use aiding_models::simulate::{BarometerSensor, DopplerSensor, GnssReceiver, HeadingSensor};
 use ins_models::error_model::StochasticModel;
-use ins_models::imu_errors::{ImuErrorInjector, ImuGrade};
+use ins_models::imu_errors::{ImuErrorInjector, ImuErrorModel, ImuGrade};
 use ins_models::simulator::{ImuSimulator, Trajectory, TruthSample};
 use nalgebra::{Matrix3, Vector3};
 use nav_cli::io::kfgins_gnss::{GnssFix, KfGinsGnssWriter};
@@ -49,6 +49,8 @@ pub struct Written {
     pub config: PathBuf,
     /// The navigation result the run will write.
     pub navresult: PathBuf,
+    /// The CSV of every aiding update the run will write.
+    pub innovations: PathBuf,
     /// The truth at the last IMU sample.
     pub last: TruthSample,
 }
@@ -61,17 +63,55 @@ pub(crate) fn io<T, E: std::fmt::Display>(r: Result<T, E>) -> T {
     }
 }
 
+/// The IMU and filter of a simulated run.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Setup {
+    /// The injected IMU errors.
+    pub imu: ImuErrorModel,
+    /// INS error states of the filter: 15 (biases) or 21 (and scale factors).
+    pub states: usize,
+    /// Scale of every sensor's simulated white noise (1: the σ the configuration states;
+    /// 0: noise-free readings, the configuration's σ unchanged).
+    pub sensor_noise: f64,
+}
+
+impl Default for Setup {
+    /// The tactical preset without its misalignments (the filter has no misalignment
+    /// states), and the 21-state filter, whose scale-factor states match the preset's
+    /// 300 ppm.
+    fn default() -> Self {
+        Self {
+            imu: nav_cli::flight::imu_errors(ImuGrade::Tactical),
+            states: 21,
+            sensor_noise: 1.0,
+        }
+    }
+}
+
 /// Simulates `seconds` of the flight into `dir` (seed `seed`) and writes a run
 /// configuration with the sensors; `extra` is appended to it (more TOML tables).
 pub fn simulate(dir: &Path, seconds: f64, seed: u64, injected: &Injected, extra: &str) -> Written {
+    simulate_with(dir, seconds, seed, injected, &Setup::default(), extra)
+}
+
+/// [`simulate`] with the IMU errors and the filter of `setup`.
+pub fn simulate_with(
+    dir: &Path,
+    seconds: f64,
+    seed: u64,
+    injected: &Injected,
+    setup: &Setup,
+    extra: &str,
+) -> Written {
     io(std::fs::create_dir_all(dir));
     let traj = io(Trajectory::new(
         crate::harness::flight_start(),
         &crate::harness::flight_segments(),
     ));
     let mut sim = io(ImuSimulator::new(traj, 1.0 / IMU_HZ, 2));
-    let mut imu_errors = io(ImuErrorInjector::new(ImuGrade::Tactical.model(), seed));
+    let mut imu_errors = io(ImuErrorInjector::new(setup.imu, seed));
     let gm = StochasticModel::RandomConstant;
+    let noise = setup.sensor_noise;
     let errors = DopplerErrors {
         bias: gm,
         scale_factor: gm,
@@ -81,17 +121,17 @@ pub fn simulate(dir: &Path, seconds: f64, seed: u64, injected: &Injected, extra:
     let mut doppler = DopplerSensor::<1>::new(
         lever,
         Matrix3::identity(),
-        Vector3::repeat(0.02),
+        Vector3::repeat(0.02 * noise),
         &errors,
         &injected.doppler,
         seed + 1,
     );
-    let mut baro = BarometerSensor::new(Vector3::zeros(), 0.5, gm, injected.barometer, seed + 2);
-    let mut compass = HeadingSensor::new(0.5f64.to_radians(), gm, injected.heading, seed + 3);
+    let mut baro = BarometerSensor::new(Vector3::zeros(), 0.5 * noise, gm, injected.barometer, seed + 2);
+    let mut compass = HeadingSensor::new(0.5f64.to_radians() * noise, gm, injected.heading, seed + 3);
     let mut gnss = GnssReceiver::new(
         Vector3::zeros(),
-        Vector3::new(0.5, 0.5, 1.0),
-        Vector3::repeat(0.05),
+        Vector3::new(0.5, 0.5, 1.0) * noise,
+        Vector3::repeat(0.05 * noise),
         seed + 4,
     );
     let mut imu_file = io(KfGinsImuWriter::create(dir.join("imu.txt")));
@@ -142,6 +182,8 @@ pub fn simulate(dir: &Path, seconds: f64, seed: u64, injected: &Injected, extra:
         io(std::fs::write(dir.join(name), text));
     }
     let f = first.unwrap_or(last);
+    // the filter's scale-factor prior is the injected σ (21 states), none with 15
+    let scale_ppm = |sigma: f64| if setup.states == 21 { sigma * 1e6 } else { 0.0 };
     let config = format!(
         r#"{head}
 [initial_std]
@@ -150,20 +192,20 @@ velocity_ned = [0.1, 0.1, 0.1]
 attitude_deg = [0.06, 0.06, 0.2]
 gyro_bias_dph = [2.0, 2.0, 2.0]
 accel_bias_mgal = [2000.0, 2000.0, 2000.0]
-gyro_scale_ppm = [0.0, 0.0, 0.0]
-accel_scale_ppm = [0.0, 0.0, 0.0]
+gyro_scale_ppm = [{gs}, {gs}, {gs}]
+accel_scale_ppm = [{as_}, {as_}, {as_}]
 
 [imu_noise]
 arw = 0.1
 vrw = 0.05
 gyro_bias_std = 2.0
 accel_bias_std = 2000.0
-gyro_scale_std = 0.0
-accel_scale_std = 0.0
+gyro_scale_std = {gs}
+accel_scale_std = {as_}
 correlation_time = 10.0
 
 [filter]
-states = "15"
+states = "{states}"
 covariance_interval = 5
 
 [doppler]
@@ -186,12 +228,16 @@ sigma_deg = 0.5
 bias_deg = {{ sigma = 2.8647890 }}
 {extra}"#,
         head = run_head(&f, "out.nav"),
+        states = setup.states,
+        gs = scale_ppm(setup.imu.gyro.scale_factor_sigma),
+        as_ = scale_ppm(setup.imu.accel.scale_factor_sigma),
     );
     let path = dir.join("run.toml");
     io(std::fs::write(&path, config));
     Written {
         config: path,
         navresult: dir.join("out.nav"),
+        innovations: dir.join("innovations.csv"),
         last,
     }
 }
@@ -217,7 +263,7 @@ pub(crate) fn run_head(f: &TruthSample, navresult: &str) -> String {
     let e = f.euler;
     format!(
         "[inputs]\nimu = \"imu.txt\"\ngnss = \"gnss.txt\"\nstart_time = {}\n\n\
-         [output]\nnavresult = \"{navresult}\"\n\n\
+         [output]\nnavresult = \"{navresult}\"\ninnovations_csv = \"innovations.csv\"\n\n\
          [initial]\nposition = [{}, {}, {}]\nvelocity_ned = [{}, {}, {}]\nattitude_deg = [{}, {}, {}]\n",
         f.t,
         f.lat.to_degrees(),
@@ -254,4 +300,60 @@ pub fn final_position_error(navresult: &Path, truth: &TruthSample) -> (f64, f64)
     let text = io(std::fs::read_to_string(navresult));
     let v = fields(text.lines().last().unwrap_or(""));
     (horizontal_error(v[2], v[3], truth), (v[4] - truth.h).abs())
+}
+
+/// One aid's updates in a run's innovation CSV.
+#[derive(Debug, Clone, PartialEq)]
+pub struct AidInnovations {
+    /// The aid (`doppler`, `gnss_position`, …).
+    pub aid: String,
+    /// Updates.
+    pub count: usize,
+    /// Mean NIS per degree of freedom.
+    pub nis_per_dof: f64,
+    /// Largest |innovation component| in the second half of the run (units of the aid).
+    pub late_max: f64,
+}
+
+/// Per aid, in order of first appearance, the statistics of a run's innovation CSV
+/// (`time,aid,accepted,nis,dim,innovation_1..3,sd_1..3`).
+pub fn innovation_summary(path: &Path) -> Vec<AidInnovations> {
+    let text = io(std::fs::read_to_string(path));
+    let rows: Vec<Vec<&str>> = text.lines().skip(1).map(|l| l.split(',').collect()).collect();
+    let num = |r: &[&str], i: usize| r.get(i).and_then(|v| v.parse::<f64>().ok());
+    let times: Vec<f64> = rows.iter().filter_map(|r| num(r, 0)).collect();
+    let middle = match (times.first(), times.last()) {
+        (Some(a), Some(b)) => 0.5 * (a + b),
+        _ => return Vec::new(),
+    };
+    let mut out: Vec<AidInnovations> = Vec::new();
+    for r in &rows {
+        let (Some(t), Some(nis), Some(dim)) = (num(r, 0), num(r, 3), num(r, 4)) else {
+            panic!("innovation row {r:?}");
+        };
+        let k = match out.iter().position(|o| o.aid == r[1]) {
+            Some(k) => k,
+            None => {
+                out.push(AidInnovations {
+                    aid: r[1].to_string(),
+                    count: 0,
+                    nis_per_dof: 0.0,
+                    late_max: 0.0,
+                });
+                out.len() - 1
+            }
+        };
+        let o = &mut out[k];
+        o.count += 1;
+        o.nis_per_dof += nis / dim;
+        if t > middle {
+            for i in 5..8 {
+                o.late_max = o.late_max.max(num(r, i).unwrap_or(0.0).abs());
+            }
+        }
+    }
+    for o in &mut out {
+        o.nis_per_dof /= o.count as f64;
+    }
+    out
 }

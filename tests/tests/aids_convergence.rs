@@ -261,10 +261,13 @@ fn heading_bias_converges_with_gnss() {
 /// of the command): every appended state ends within 3σ of the injected value, the
 /// observable ones well below their prior, the GNSS-aided position within a few metres, and
 /// each sensor's updates are counted in the run summary.
+///
+/// The IMU carries the errors the 21-state filter models (the tactical preset without its
+/// 0.5 mrad misalignments, [`scenario_tests::sensor_run::Setup`]). With the misalignments
+/// injected, which no state models, the Doppler states end 3–8σ off (20 seeds:
+/// `cargo run --profile test -p scenario-tests --example doppler_closed_loop`, book chapter
+/// `add-a-sensor.md`), the overconfidence this test showed before.
 #[test]
-#[ignore = "open defect (issue 7): the closed-loop engine is overconfident on the Doppler \
-            states: b_d and μ_z end 2.6–4.6σ from the injected values at seeds 11, 13, 14 \
-            (barometer, heading, k_d, μ_y inside 3σ); run with --ignored to see it"]
 fn nav_run_with_doppler_barometer_and_heading_converges_in_closed_loop() {
     use scenario_tests::sensor_run::{Injected, final_position_error, simulate};
     let dir = std::env::temp_dir().join(format!("sextant-sensors-{}", std::process::id()));
@@ -281,7 +284,7 @@ fn nav_run_with_doppler_barometer_and_heading_converges_in_closed_loop() {
         "{s:?}"
     );
     let d = injected.doppler;
-    let truth = [
+    let truth: [f64; 9] = [
         d[0],
         d[1],
         d[2],
@@ -326,4 +329,39 @@ fn nav_run_with_doppler_barometer_and_heading_converges_in_closed_loop() {
     println!("final position error: horizontal {horizontal:.3} m, vertical {vertical:.3} m");
     assert!(horizontal < 3.0 && vertical < 3.0);
     let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// The closed loop is exact: with a perfect IMU, noise-free readings and injected Doppler,
+/// barometer and heading errors, the engine's corrected-reading model (`z' = (z − b̂) ⊘
+/// (1 + k̂)`, mounting `exp(−[μ̂×]) C_B^S`), its feedback and its `H` reproduce the readings:
+/// every Doppler innovation of the second half is below 5 % of the 0.02 m/s σ (measured
+/// 5.9e-4 m/s), GNSS below 2 cm, heading below 1e-4 rad. A sign or order slip in the
+/// correction or the feedback leaves a residual of the size of the injected errors
+/// (0.01 × 50 m/s = 0.5 m/s).
+#[test]
+fn nav_run_with_noise_free_sensors_leaves_no_doppler_residual() {
+    use scenario_tests::sensor_run::{Injected, Setup, innovation_summary, simulate_with};
+    let dir = std::env::temp_dir().join(format!("sextant-noise-free-{}", std::process::id()));
+    let setup = Setup {
+        imu: ins_models::imu_errors::ImuErrorModel::default(),
+        states: 15,
+        sensor_noise: 0.0,
+    };
+    let w = simulate_with(&dir, 150.0, 11, &Injected::default(), &setup, "");
+    let config = nav_cli::run::config::RunConfig::from_file(&w.config).unwrap();
+    nav_cli::run::run_config(&config).unwrap();
+    let summary = innovation_summary(&w.innovations);
+    let _ = std::fs::remove_dir_all(&dir);
+    let bound = |aid: &str| match aid {
+        "doppler" => 0.05 * 0.02,
+        "gnss_position" => 0.02,
+        "barometer" => 0.02,
+        "heading" => 1e-4,
+        other => panic!("unexpected aid {other}"),
+    };
+    assert_eq!(summary.len(), 4, "{summary:?}");
+    for a in &summary {
+        println!("{a:?}");
+        assert!(a.late_max < bound(&a.aid), "{a:?}");
+    }
 }
