@@ -51,21 +51,25 @@ def main():
         print("zupt: 0 (rest 0, moving 0, unknown 0)")
         return
     rest = moving = unknown = 0
+    notes = []
     for t in zupts:
         k = bisect.bisect_left(times, t)
         near = [j for j in (k - 1, k) if 0 <= j < len(ref)]
         j = min(near, key=lambda j: abs(times[j] - t))
         if abs(times[j] - t) > 0.2:
             unknown += 1
+            notes.append(f"  {t:.2f}: no reference epoch within 0.2 s")
         elif ref[j][1] < limit:
             rest += 1
         else:
             moving += 1
+            notes.append(f"  {t:.2f}: moving, reference speed {ref[j][1]:.3f} m/s")
     # rest time of the reference over the run (the .pos is 4 Hz; a slot is 0.1 s)
     with open(innovations) as f:
         all_times = [float(r["time"]) for r in csv.DictReader(f)]
     first, last = min(all_times), max(all_times)
     at_rest = sum(1 for t, s in ref if first <= t <= last and s < limit)
+    print("\n".join(notes))
     print(
         f"zupt: {len(zupts)} (rest {rest}, moving {moving}, unknown {unknown}); "
         f"reference at rest {at_rest / 4.0:.1f} s = {at_rest * 2.5:.0f} slots of 0.1 s"

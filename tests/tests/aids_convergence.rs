@@ -335,9 +335,9 @@ fn nav_run_with_doppler_barometer_and_heading_converges_in_closed_loop() {
 /// barometer and heading errors, the engine's corrected-reading model (`z' = (z − b̂) ⊘
 /// (1 + k̂)`, mounting `exp(−[μ̂×]) C_B^S`), its feedback and its `H` reproduce the readings:
 /// every Doppler innovation of the second half is below 5 % of the 0.02 m/s σ (measured
-/// 5.9e-4 m/s), GNSS below 2 cm, heading below 1e-4 rad. A sign or order slip in the
-/// correction or the feedback leaves a residual of the size of the injected errors
-/// (0.01 × 50 m/s = 0.5 m/s).
+/// 5.9e-4 m/s), GNSS and barometer below 2 cm, heading below 1e-4 rad. A sign slip in the
+/// correction fails it (measured: `z + b̂` for `z − b̂` leaves 0.17 m/s, the mounting turned
+/// by `+μ̂` for `−μ̂` 1.9 m/s).
 #[test]
 fn nav_run_with_noise_free_sensors_leaves_no_doppler_residual() {
     use scenario_tests::sensor_run::{Injected, Setup, innovation_summary, simulate_with};
