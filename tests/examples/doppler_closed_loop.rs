@@ -6,8 +6,12 @@
 //! `cargo run --profile test -p scenario-tests --example doppler_closed_loop -- [SEEDS] [SETUPS]`
 //!
 //! SEEDS is a count (seeds 11, 12, …; default 10), SETUPS a comma-separated list of
-//! `tactical-15`, `tactical-21`, `no-misalignment-15`, `no-misalignment-21` (the test's
-//! setup), `biases-only-15` (default: all).
+//! `tactical-15` (the full tactical preset, the test's old setup), `tactical-21`,
+//! `no-misalignment-15`, `no-misalignment-21` (the test's setup), `biases-only-15`,
+//! `gyro-misalignment-21`, `accel-misalignment-21` (only that misalignment injected),
+//! `noise-free-15` (perfect IMU, noise-free readings). Default: the first five. For seed
+//! 11 each aid's mean NIS and largest late innovation go to stderr. Results in the book
+//! chapter `add-a-sensor.md`.
 
 use ins_models::imu_errors::{ImuErrorModel, ImuGrade};
 use scenario_tests::sensor_run::{

@@ -126,8 +126,15 @@ pub fn simulate_with(
         &injected.doppler,
         seed + 1,
     );
-    let mut baro = BarometerSensor::new(Vector3::zeros(), 0.5 * noise, gm, injected.barometer, seed + 2);
-    let mut compass = HeadingSensor::new(0.5f64.to_radians() * noise, gm, injected.heading, seed + 3);
+    let mut baro = BarometerSensor::new(
+        Vector3::zeros(),
+        0.5 * noise,
+        gm,
+        injected.barometer,
+        seed + 2,
+    );
+    let mut compass =
+        HeadingSensor::new(0.5f64.to_radians() * noise, gm, injected.heading, seed + 3);
     let mut gnss = GnssReceiver::new(
         Vector3::zeros(),
         Vector3::new(0.5, 0.5, 1.0) * noise,
@@ -319,7 +326,11 @@ pub struct AidInnovations {
 /// (`time,aid,accepted,nis,dim,innovation_1..3,sd_1..3`).
 pub fn innovation_summary(path: &Path) -> Vec<AidInnovations> {
     let text = io(std::fs::read_to_string(path));
-    let rows: Vec<Vec<&str>> = text.lines().skip(1).map(|l| l.split(',').collect()).collect();
+    let rows: Vec<Vec<&str>> = text
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').collect())
+        .collect();
     let num = |r: &[&str], i: usize| r.get(i).and_then(|v| v.parse::<f64>().ok());
     let times: Vec<f64> = rows.iter().filter_map(|r| num(r, 0)).collect();
     let middle = match (times.first(), times.last()) {
