@@ -1,6 +1,7 @@
 //! Monte Carlo consistency of the 15- and 21-state filters with GNSS position, GNSS
-//! velocity, barometer (Gauss–Markov bias) and heading (bias) aiding on the simulated
-//! flight of the harness (Bar-Shalom, Li & Kirubarajan 2001, §5.4.2):
+//! velocity, barometer (Gauss–Markov bias), heading (bias) and Doppler velocity (bias,
+//! one scale factor, boresight: 7 states) aiding on the simulated flight of the harness
+//! (Bar-Shalom, Li & Kirubarajan 2001, §5.4.2):
 //!
 //! - the run-averaged NEES at checkpoints every 10 s inside the 95 % χ² band at ≥ 2/3 of
 //!   the checkpoints, and its time average inside the same band (the checkpoints of one
@@ -11,10 +12,10 @@
 //!   per cent wide) inside the 99 % band: eight such checks at 95 % would fail together
 //!   one time in three for a consistent filter.
 
-use aiding_models::simulate::{BarometerSensor, HeadingSensor, SensorErrors};
-use aiding_models::{AppendedDynamics, Barometer, Heading};
+use aiding_models::simulate::{BarometerSensor, DopplerSensor, HeadingSensor, SensorErrors};
+use aiding_models::{AppendedDynamics, Barometer, DopplerErrors, DopplerVelocity, Heading};
 use ins_models::error_model::StochasticModel;
-use nalgebra::{SVector, Vector3};
+use nalgebra::{Matrix3, SVector, Vector3};
 use scenario_tests::harness::{
     Plan, chi_square_band, flight, gnss_updates, ins_model, ins_sigma, receiver,
 };
@@ -26,34 +27,70 @@ const BARO_BIAS: StochasticModel = StochasticModel::GaussMarkov {
     correlation_time: 300.0,
 };
 const HEADING_BIAS: StochasticModel = StochasticModel::RandomConstant;
+const DOPPLER: DopplerErrors = DopplerErrors {
+    bias: StochasticModel::RandomConstant,
+    scale_factor: StochasticModel::RandomConstant,
+    boresight: StochasticModel::RandomConstant,
+};
+/// Prior σ of the Doppler bias (3) \[m/s\], scale factor, boresight (3) \[rad\]; the true
+/// values of each run are drawn from them.
+const DOPPLER_PRIOR: [f64; 7] = [0.1, 0.1, 0.1, 0.02, 0.02, 0.02, 0.02];
+/// The aids, in the order of their NIS.
+const AIDS: [&str; 5] = [
+    "gnss_position",
+    "gnss_velocity",
+    "barometer",
+    "heading",
+    "doppler",
+];
 
 /// Run-averaged NEES per checkpoint, and per aid the run-averaged NIS per epoch and its
 /// degrees of freedom.
 struct Statistics {
     nees: Vec<f64>,
-    nis: [(Vec<f64>, usize); 4],
+    nis: [(Vec<f64>, usize); 5],
 }
 
 fn monte_carlo<const NI: usize, const N: usize>(runs: usize) -> Statistics {
+    let lever = Vector3::new(1.0, 0.0, 0.5);
+    let template = DopplerVelocity::<1> {
+        ins_latitude: 0.0,
+        ins_velocity_enu: Vector3::zeros(),
+        c_b_l: Matrix3::identity(),
+        omega_ib_b: Vector3::zeros(),
+        lever_arm_b: lever,
+        c_b_s: Matrix3::identity(),
+        velocity_s: Vector3::zeros(),
+        sigma_s: Vector3::repeat(0.02),
+        index: aiding_models::ErrorStateIndex::NINE,
+        states: NI + 2,
+        errors: DOPPLER,
+    };
     let plan = Plan::<NI, N>::new(
         &ins_model::<NI>(),
         &[
             AppendedDynamics::diagonal(&[BARO_BIAS]),
             AppendedDynamics::diagonal(&[HEADING_BIAS]),
+            aiding_models::Aid::appended_dynamics(&template),
         ],
         flight(DT),
         DT,
     );
-    let (baro_at, heading_at) = (NI, NI + 1);
+    let template = DopplerVelocity {
+        index: plan.index,
+        ..template
+    };
+    let (baro_at, heading_at, doppler_at) = (NI, NI + 1, NI + 2);
     let prior = |i: usize| match i {
         i if i == baro_at => 5.0,
         i if i == heading_at => 0.02,
+        i if i >= doppler_at => DOPPLER_PRIOR[i - doppler_at],
         i => ins_sigma(i),
     };
     let sd = SVector::<f64, N>::from_fn(|i, _| prior(i));
     let mut nees = Vec::new();
     let epochs = plan.truth.len();
-    let mut nis = [3, 3, 1, 1].map(|dof| (vec![0.0; epochs], dof));
+    let mut nis = [3, 3, 1, 1, 3].map(|dof| (vec![0.0; epochs], dof));
     for r in 0..runs {
         let seed = 1000 * r as u64;
         let mut rng = estimation_core::problems::SplitMix64::new(seed + 1);
@@ -66,11 +103,21 @@ fn monte_carlo<const NI: usize, const N: usize>(runs: usize) -> Statistics {
             seed + 4,
         );
         let mut compass = HeadingSensor::new(0.005, HEADING_BIAS, 0.02 * rng.normal(), seed + 5);
+        let injected = DOPPLER_PRIOR.map(|s| s * rng.normal());
+        let mut doppler = DopplerSensor::<1>::new(
+            lever,
+            Matrix3::identity(),
+            template.sigma_s,
+            &DOPPLER,
+            &injected,
+            seed + 6,
+        );
         let mut run = plan.start(&sd, seed);
         let mut checkpoint = 0;
         loop {
             run.set_true_states(baro_at, &baro.true_states());
             run.set_true_states(heading_at, &compass.true_states());
+            run.set_true_states(doppler_at, &doppler.true_states());
             if run.epoch().is_multiple_of(CHECK_EVERY) {
                 if nees.len() <= checkpoint {
                     nees.push(0.0);
@@ -99,7 +146,15 @@ fn monte_carlo<const NI: usize, const N: usize>(runs: usize) -> Statistics {
                 state: heading_at,
                 bias: HEADING_BIAS,
             };
-            let values = [p, v, run.update(&b), run.update(&h)];
+            let d = DopplerVelocity {
+                ins_latitude: c.geodetic[0],
+                ins_velocity_enu: c.velocity_enu,
+                c_b_l: c.c_b_l,
+                omega_ib_b: c.omega_ib_b,
+                velocity_s: doppler.measure(&t),
+                ..template
+            };
+            let values = [p, v, run.update(&b), run.update(&h), run.update(&d)];
             for (acc, value) in nis.iter_mut().zip(values) {
                 acc.0[run.epoch()] += value / runs as f64;
             }
@@ -109,6 +164,7 @@ fn monte_carlo<const NI: usize, const N: usize>(runs: usize) -> Statistics {
             run.propagate();
             baro.advance(DT);
             compass.advance(DT);
+            doppler.advance(DT);
         }
     }
     Statistics { nees, nis }
@@ -125,8 +181,7 @@ fn assert_consistent<const N: usize>(s: &Statistics, runs: usize, label: &str) {
     // checkpoints correlated in time (random constants): require two thirds inside
     assert!(inside * 3 >= s.nees.len() * 2, "{label}: NEES {:?}", s.nees);
     assert!(mean > lo && mean < hi, "{label}: mean NEES {mean}");
-    let names = ["gnss_position", "gnss_velocity", "barometer", "heading"];
-    for (name, (per_epoch, dof)) in names.iter().zip(&s.nis) {
+    for (name, (per_epoch, dof)) in AIDS.iter().zip(&s.nis) {
         let (lo, hi) = chi_square_band(*dof, runs, 0.95);
         let inside = per_epoch.iter().filter(|&&v| v > lo && v < hi).count();
         let count = per_epoch.len() * runs;
@@ -149,18 +204,24 @@ fn assert_consistent<const N: usize>(s: &Statistics, runs: usize, label: &str) {
 }
 
 #[test]
-fn fifteen_and_twenty_one_state_filters_are_consistent_over_sixteen_runs() {
+fn fifteen_state_filter_is_consistent_over_sixteen_runs() {
     let runs = 16;
-    assert_consistent::<17>(&monte_carlo::<15, 17>(runs), runs, "15-state");
-    assert_consistent::<23>(&monte_carlo::<21, 23>(runs), runs, "21-state");
+    assert_consistent::<24>(&monte_carlo::<15, 24>(runs), runs, "15-state");
 }
 
-/// The ≥ 50-run version of the same check (`cargo test -p scenario-tests --test
-/// aids_monte_carlo -- --ignored --nocapture`).
 #[test]
-#[ignore = "60 runs per filter; the 16-run version above runs by default"]
+fn twenty_one_state_filter_is_consistent_over_ten_runs() {
+    // ten runs keep the test under 3 s (the 30-state Joseph update is the cost)
+    let runs = 10;
+    assert_consistent::<30>(&monte_carlo::<21, 30>(runs), runs, "21-state");
+}
+
+/// The ≥ 50-run version of the same checks (`cargo test -p scenario-tests --test
+/// integration aids_monte_carlo:: -- --ignored --nocapture`).
+#[test]
+#[ignore = "60 runs per filter; the 16- and 10-run versions above run by default"]
 fn fifteen_and_twenty_one_state_filters_are_consistent_over_sixty_runs() {
     let runs = 60;
-    assert_consistent::<17>(&monte_carlo::<15, 17>(runs), runs, "15-state");
-    assert_consistent::<23>(&monte_carlo::<21, 23>(runs), runs, "21-state");
+    assert_consistent::<24>(&monte_carlo::<15, 24>(runs), runs, "15-state");
+    assert_consistent::<30>(&monte_carlo::<21, 30>(runs), runs, "21-state");
 }
