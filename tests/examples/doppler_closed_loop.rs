@@ -72,18 +72,7 @@ fn main() {
         "tactical-15,biases-only-15,no-misalignment-15,tactical-21,no-misalignment-21".into()
     });
     let injected = Injected::default();
-    let d = injected.doppler;
-    let truth = [
-        d[0],
-        d[1],
-        d[2],
-        d[3],
-        d[4],
-        d[5],
-        d[6],
-        injected.barometer,
-        injected.heading,
-    ];
+    let truth = injected.appended();
     let dir = std::env::temp_dir().join(format!("sextant-doppler-cl-{}", std::process::id()));
     for name in setups.split(',') {
         let Some(s) = setup(name) else {

@@ -376,3 +376,27 @@ pub fn ins_model<const NI: usize>() -> ErrorModel<NI> {
     }
     ErrorModel::new(aug, noise).expect("model")
 }
+
+/// A Doppler aid (one scale factor, nominal mounting `I`) with its fixed parts: lever arm
+/// `l^B`, noise σ and error models, its appended states from index `states`; the INS
+/// fields and the reading are filled in per update.
+pub fn doppler_template(
+    lever_arm_b: Vector3<f64>,
+    sigma_s: Vector3<f64>,
+    errors: aiding_models::DopplerErrors,
+    states: usize,
+) -> aiding_models::DopplerVelocity<1> {
+    aiding_models::DopplerVelocity {
+        ins_latitude: 0.0,
+        ins_velocity_enu: Vector3::zeros(),
+        c_b_l: Matrix3::identity(),
+        omega_ib_b: Vector3::zeros(),
+        lever_arm_b,
+        c_b_s: Matrix3::identity(),
+        velocity_s: Vector3::zeros(),
+        sigma_s,
+        index: ErrorStateIndex::NINE,
+        states,
+        errors,
+    }
+}

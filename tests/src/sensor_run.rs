@@ -42,6 +42,25 @@ impl Default for Injected {
     }
 }
 
+impl Injected {
+    /// The values in the order of the run's appended states: `b_dx, b_dy, b_dz, k_d, μ_x,
+    /// μ_y, μ_z, b_h, b_ψ`.
+    pub fn appended(&self) -> [f64; 9] {
+        let d = self.doppler;
+        [
+            d[0],
+            d[1],
+            d[2],
+            d[3],
+            d[4],
+            d[5],
+            d[6],
+            self.barometer,
+            self.heading,
+        ]
+    }
+}
+
 /// What the simulation wrote.
 #[derive(Debug, Clone)]
 pub struct Written {

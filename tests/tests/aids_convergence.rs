@@ -6,7 +6,9 @@ use aiding_models::simulate::{BarometerSensor, DopplerSensor, HeadingSensor, Sen
 use aiding_models::{Aid, Barometer, DopplerErrors, DopplerVelocity, ErrorStateIndex, Heading};
 use ins_models::error_model::StochasticModel;
 use nalgebra::{Matrix3, SVector, Vector3};
-use scenario_tests::harness::{Plan, Run, flight, gnss_updates, ins_model, ins_sigma, receiver};
+use scenario_tests::harness::{
+    Plan, Run, doppler_template, flight, gnss_updates, ins_model, ins_sigma, receiver,
+};
 
 const DT: f64 = 1.0;
 
@@ -49,19 +51,7 @@ fn doppler_bias_scale_factor_and_boresight_converge() {
         &injected,
         3,
     );
-    let template = DopplerVelocity::<1> {
-        ins_latitude: 0.0,
-        ins_velocity_enu: Vector3::zeros(),
-        c_b_l: Matrix3::identity(),
-        omega_ib_b: Vector3::zeros(),
-        lever_arm_b: lever,
-        c_b_s: Matrix3::identity(),
-        velocity_s: Vector3::zeros(),
-        sigma_s: sensor.sigma_s,
-        index: ErrorStateIndex::NINE,
-        states: 15,
-        errors,
-    };
+    let template = doppler_template(lever, sensor.sigma_s, errors, 15);
     let plan = Plan::<15, 22>::new(
         &ins_model(),
         &[template.appended_dynamics()],
@@ -283,18 +273,7 @@ fn nav_run_with_doppler_barometer_and_heading_converges_in_closed_loop() {
         s.doppler.rejected + s.barometer.rejected + s.heading.rejected < 10,
         "{s:?}"
     );
-    let d = injected.doppler;
-    let truth: [f64; 9] = [
-        d[0],
-        d[1],
-        d[2],
-        d[3],
-        d[4],
-        d[5],
-        d[6],
-        injected.barometer,
-        injected.heading,
-    ];
+    let truth = injected.appended();
     let prior = [0.1, 0.1, 0.1, 0.02, 0.02, 0.02, 0.02, 5.0, 0.05];
     let names: Vec<&str> = result.appended.iter().map(|a| a.name.as_str()).collect();
     assert_eq!(

@@ -17,7 +17,7 @@ use aiding_models::{AppendedDynamics, Barometer, DopplerErrors, DopplerVelocity,
 use ins_models::error_model::StochasticModel;
 use nalgebra::{Matrix3, SVector, Vector3};
 use scenario_tests::harness::{
-    Plan, chi_square_band, flight, gnss_updates, ins_model, ins_sigma, receiver,
+    Plan, chi_square_band, doppler_template, flight, gnss_updates, ins_model, ins_sigma, receiver,
 };
 
 const DT: f64 = 1.0;
@@ -53,19 +53,7 @@ struct Statistics {
 
 fn monte_carlo<const NI: usize, const N: usize>(runs: usize) -> Statistics {
     let lever = Vector3::new(1.0, 0.0, 0.5);
-    let template = DopplerVelocity::<1> {
-        ins_latitude: 0.0,
-        ins_velocity_enu: Vector3::zeros(),
-        c_b_l: Matrix3::identity(),
-        omega_ib_b: Vector3::zeros(),
-        lever_arm_b: lever,
-        c_b_s: Matrix3::identity(),
-        velocity_s: Vector3::zeros(),
-        sigma_s: Vector3::repeat(0.02),
-        index: aiding_models::ErrorStateIndex::NINE,
-        states: NI + 2,
-        errors: DOPPLER,
-    };
+    let template = doppler_template(lever, Vector3::repeat(0.02), DOPPLER, NI + 2);
     let plan = Plan::<NI, N>::new(
         &ins_model::<NI>(),
         &[
