@@ -9,7 +9,8 @@
 //! `tactical-15` (the full tactical preset, the test's old setup), `tactical-21`,
 //! `no-misalignment-15`, `no-misalignment-21` (the test's setup), `biases-only-15`,
 //! `gyro-misalignment-21`, `accel-misalignment-21` (only that misalignment injected),
-//! `noise-free-15` (perfect IMU, noise-free readings). Default: the first five. For seed
+//! `noise-free-15` (perfect IMU, noise-free readings). Default: the first five. Per setup
+//! also each aid's mean NIS per degree of freedom over all updates of all seeds; for seed
 //! 11 each aid's mean NIS and largest late innovation go to stderr. Results in the book
 //! chapter `add-a-sensor.md`.
 
@@ -86,6 +87,8 @@ fn main() {
         println!("|---|---|---|---|---|---|---|---|---|---|---|---|");
         let (mut worst, mut above, mut count) = (0.0f64, 0, 0);
         let mut squares = [0.0; 9];
+        // per aid: Σ NIS/dof over updates, updates
+        let mut nis: Vec<(String, f64, usize)> = Vec::new();
         for seed in 11..11 + seeds {
             let w = simulate_with(&dir, 150.0, seed, &injected, &s, "");
             let config = match nav_cli::run::config::RunConfig::from_file(&w.config) {
@@ -117,8 +120,18 @@ fn main() {
             let (h, v) = final_position_error(&w.navresult, &w.last);
             let cells: Vec<String> = z.iter().map(|v| format!("{v:+.2}")).collect();
             println!("| {seed} | {} | {h:.3} | {v:.3} |", cells.join(" | "));
+            let aids = innovation_summary(&w.innovations);
+            for a in &aids {
+                match nis.iter_mut().find(|n| n.0 == a.aid) {
+                    Some(n) => {
+                        n.1 += a.nis_per_dof * a.count as f64;
+                        n.2 += a.count;
+                    }
+                    None => nis.push((a.aid.clone(), a.nis_per_dof * a.count as f64, a.count)),
+                }
+            }
             if seed == 11 {
-                for a in innovation_summary(&w.innovations) {
+                for a in aids {
                     eprintln!(
                         "  {}: {} updates, NIS/dof {:.3}, max |ν| in the second half {:.2e}",
                         a.aid, a.count, a.nis_per_dof, a.late_max
@@ -131,7 +144,15 @@ fn main() {
             .map(|q| format!("{:.2}", (q / seeds as f64).sqrt()))
             .collect();
         println!("| rms | {} | | |", rms.join(" | "));
-        println!("\n{name}: worst |z| {worst:.2}, {above} of {count} above 3\n");
+        println!("\n{name}: worst |z| {worst:.2}, {above} of {count} above 3");
+        let means: Vec<String> = nis
+            .iter()
+            .map(|(aid, sum, n)| format!("{aid} {:.3} ({n} updates)", sum / *n as f64))
+            .collect();
+        println!(
+            "{name}: mean NIS per dof over the seeds: {}\n",
+            means.join(", ")
+        );
     }
     let _ = std::fs::remove_dir_all(&dir);
 }
