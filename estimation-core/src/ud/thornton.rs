@@ -69,9 +69,9 @@ where
     (u_new, d_new)
 }
 
-/// Rows of `cols` elements of scratch the sweep needs: the pivot block by rows, its
-/// weighted copy `D̃ w̃ᵀ`, and both again interleaved by column.
-const SCRATCH_ROWS: usize = 4 * PIVOTS;
+/// Rows of `cols` elements of scratch the sweep needs: the pivot block and its weighted
+/// copy `D̃ w̃ᵀ`, both by columns.
+const SCRATCH_ROWS: usize = 2 * PIVOTS;
 
 /// The modified weighted Gram–Schmidt sweep, from the last row to the first, on the rows of
 /// the column-major `n × cols` matrix `w` (overwritten), with the weights `D̃` (`cols`);
@@ -82,7 +82,7 @@ const SCRATCH_ROWS: usize = 4 * PIVOTS;
 /// ## Blocked MGS
 /// The pivot rows are taken in blocks `J = j0 .. j0 + b` (`b ≤ PIVOTS`, the last rows first;
 /// `j0` a multiple of `PIVOTS`). Within the block the textbook sweep runs on a copy of the
-/// `b` rows (`block_mgs`): it yields `d̄_j`, the `Ū_ij` with `i, j ∈ J`, and the final
+/// `b` rows (`Block::mgs`): it yields `d̄_j`, the `Ū_ij` with `i, j ∈ J`, and the final
 /// pivots `w̃_j`. For a row `i < j0` the textbook sweep would then take
 ///
 /// $$ \bar U_{ij} = w_i^{(j)} \tilde D \tilde w_j^\top / \bar d_j,\qquad
@@ -100,9 +100,12 @@ const SCRATCH_ROWS: usize = 4 * PIVOTS;
 /// in exact arithmetic, since MGS made the block's pivots `D̃`-orthogonal, and kept so that
 /// the result is the MGS one, not the classical Gram–Schmidt one, whatever the rounding).
 /// The rows are then updated at once, `w_i ← w_i − Σ_j Ū_ij w̃_j`, a rank-`b` product held
-/// in registers across the columns. `D̄` is still a weighted sum of squares (`block_mgs`),
-/// so `D̄ ≥ 0` holds by construction. A block of at most `PIVOTS` rows (so every problem with
-/// `n ≤ 4`) runs the textbook loop in its textbook rounding order.
+/// in registers across the columns. `D̄` is still a weighted sum of squares (`Block::mgs`),
+/// so `D̄ ≥ 0` holds by construction.
+///
+/// Layout: the block's rows are held by columns (`PIVOTS` lanes per column of `W`, one
+/// vector), so the in-block sweep forms all its inner products with one pivot in one pass
+/// (`Block::mgs`), and the rows above read the pivots' values for a column as one vector.
 ///
 /// The upper triangular `G U_q` stays upper triangular under the sweep (row `j` is zero
 /// left of column `j`, and is only ever updated with rows below it), so each block starts
@@ -122,39 +125,34 @@ fn mwgs_sweep<T: Real>(
 ) {
     let cols = weights.len();
     debug_assert!(w.len() == n * cols && scratch.len() >= SCRATCH_ROWS * cols);
-    let (pivots, rest) = scratch.split_at_mut(PIVOTS * cols);
-    let (vd, rest) = rest.split_at_mut(PIVOTS * cols);
-    let (pt, vt) = rest.split_at_mut(PIVOTS * cols);
+    let (pt, rest) = scratch.split_at_mut(PIVOTS * cols);
+    let vt = &mut rest[..PIVOTS * cols];
     let mut hi = n;
     while hi > 0 {
         let j0 = (hi - 1) / PIVOTS * PIVOTS;
         let bs = hi - j0;
-        // the block's rows, as rows
-        for (jj, row) in pivots.chunks_exact_mut(cols).take(bs).enumerate() {
-            for (o, column) in row.iter_mut().zip(w.chunks_exact(n)) {
-                *o = column[j0 + jj];
+        // the block's rows by columns: (k, j) at k · PIVOTS + j, lanes j ≥ bs zero
+        let mut lo = cols;
+        for (k, (lanes, column)) in pt
+            .chunks_exact_mut(PIVOTS)
+            .zip(w.chunks_exact(n))
+            .enumerate()
+        {
+            if bs == PIVOTS {
+                lanes.copy_from_slice(&column[j0..j0 + PIVOTS]);
+            } else {
+                lanes.fill(T::zero());
+                lanes[..bs].copy_from_slice(&column[j0..hi]);
+            }
+            // its first column with a non-zero entry (the leading zeros of a triangular G)
+            if lo == cols && lanes.iter().any(|&v| v != T::zero()) {
+                lo = k;
             }
         }
-        // its first column with a non-zero entry (the leading zeros of an upper triangular G)
-        let lo = (0..cols)
-            .find(|&k| (0..bs).any(|jj| pivots[jj * cols + k] != T::zero()))
-            .unwrap_or(cols);
-        let block = Block::mgs(pivots, vd, weights, cols, bs, lo, j0, n, u_out, d_out);
+        let block = Block::mgs(pt, vt, weights, lo, bs, j0, n, u_out, d_out);
         if j0 > 0 {
-            // interleave the pivots and their weighted copies by column: (k, j) at k · b + j
-            for k in lo..cols {
-                for jj in 0..bs {
-                    pt[k * bs + jj] = pivots[jj * cols + k];
-                    vt[k * bs + jj] = vd[jj * cols + k];
-                }
-            }
-            let (pt, vt) = (&pt[lo * bs..cols * bs], &vt[lo * bs..cols * bs]);
-            match bs {
-                1 => project_rows::<T, 1>(w, n, lo, j0, pt, vt, &block, u_out),
-                2 => project_rows::<T, 2>(w, n, lo, j0, pt, vt, &block, u_out),
-                3 => project_rows::<T, 3>(w, n, lo, j0, pt, vt, &block, u_out),
-                _ => project_rows::<T, PIVOTS>(w, n, lo, j0, pt, vt, &block, u_out),
-            }
+            let (pt, vt) = (&pt[lo * PIVOTS..], &vt[lo * PIVOTS..]);
+            project_rows(w, n, lo, j0, pt, vt, &block, u_out);
         }
         hi = j0;
     }
@@ -164,64 +162,97 @@ fn mwgs_sweep<T: Real>(
 /// column of `Ū` stays `e_j`) and the Gram entries `gram[l][j] = w̃_l D̃ w̃_jᵀ`, `l > j`.
 struct Block<T> {
     j0: usize,
+    bs: usize,
     inv: [T; PIVOTS],
     gram: [[T; PIVOTS]; PIVOTS],
 }
 
+/// `Σ_k x_k · y_k · s_k` for every lane, the vectors `x_k, y_k` being the `PIVOTS` lanes of
+/// column `k`: four independent accumulators (columns `k mod 4`), summed as a tree.
+#[inline(always)]
+fn lane_dots<T: Real>(lanes: &[T], weighted: impl Fn(&[T], usize) -> T) -> [T; PIVOTS] {
+    let mut acc = [[T::zero(); PIVOTS]; 4];
+    for (k, x) in lanes.chunks_exact(PIVOTS).enumerate() {
+        let s = weighted(x, k);
+        let acc = &mut acc[k % 4];
+        for (o, &v) in acc.iter_mut().zip(x) {
+            *o = kernels::mul_add(v, s, *o);
+        }
+    }
+    let mut out = [T::zero(); PIVOTS];
+    for (l, o) in out.iter_mut().enumerate() {
+        *o = (acc[0][l] + acc[2][l]) + (acc[1][l] + acc[3][l]);
+    }
+    out
+}
+
 impl<T: Real> Block<T> {
-    /// The textbook sweep on the `bs` block rows `pivots` (stride `cols`, from column `lo`):
-    /// `D̄_j`, the in-block `Ū_ij`, the final pivots (in place) and `vd_j = D̃ w̃_jᵀ` (zero for
-    /// a zero `D̄_j`).
+    /// The textbook sweep within the block, on its rows held by columns in `pt` (from
+    /// column `lo`; lanes `j ≥ bs` are zero): `D̄_j`, the in-block `Ū_aj`, the final pivots
+    /// (in place) and their weighted copies `vt_j = D̃ w̃_jᵀ` (zero for a zero `D̄_j`).
     ///
-    /// The inner products run from `lo` rounded down to a multiple of 8 with
-    /// [`kernels::dot`]: the same partial sums, in the same order, as the unblocked sweep
-    /// on rows padded to a multiple of 8.
+    /// For pivot `j` one pass over the columns forms `w_a D̃ w̃_jᵀ` for all four lanes at
+    /// once: `d̄_j` (lane `j`), the numerators of `Ū_aj` (lanes `a < j`) and the Gram
+    /// entries of the final pivots `l > j`; a second pass removes `w̃_j` from the lanes
+    /// `a < j`.
     #[allow(clippy::too_many_arguments)] // the sweep's state, passed explicitly
     fn mgs(
-        pivots: &mut [T],
-        vd: &mut [T],
+        pt: &mut [T],
+        vt: &mut [T],
         weights: &[T],
-        cols: usize,
-        bs: usize,
         lo: usize,
+        bs: usize,
         j0: usize,
         n: usize,
         u_out: &mut [T],
         d_out: &mut [T],
     ) -> Self {
-        let lo8 = lo / 8 * 8;
         let mut block = Block {
             j0,
+            bs,
             inv: [T::zero(); PIVOTS],
             gram: [[T::zero(); PIVOTS]; PIVOTS],
         };
+        let (pt, vt, weights) = (
+            &mut pt[lo * PIVOTS..],
+            &mut vt[lo * PIVOTS..],
+            &weights[lo..],
+        );
+        if bs < PIVOTS {
+            for v in vt.chunks_exact_mut(PIVOTS) {
+                v[bs..].fill(T::zero());
+            }
+        }
         for jj in (0..bs).rev() {
             let j = j0 + jj;
-            let (head, tail) = pivots.split_at_mut(jj * cols);
-            let w_j = &tail[lo8..cols];
-            let vd_j = &mut vd[jj * cols + lo8..(jj + 1) * cols];
-            for ((o, &v), &dk) in vd_j.iter_mut().zip(w_j).zip(&weights[lo8..]) {
-                *o = v * dk;
-            }
-            let sigma = kernels::dot(w_j, vd_j);
+            let dots = lane_dots(pt, |x, k| x[jj] * weights[k]);
+            let sigma = dots[jj];
+            let v_j = vt.chunks_exact_mut(PIVOTS).map(|v| &mut v[jj]);
             // (a non-finite σ from overflow passes on to D̄ and is caught by the caller)
             if sigma.is_finite() && sigma <= T::zero() {
                 // zero weighted norm: D̄_j = 0, column j of Ū stays e_j
                 d_out[j] = T::zero();
-                vd_j.fill(T::zero());
+                v_j.for_each(|v| *v = T::zero());
                 continue;
             }
             d_out[j] = sigma;
             block.inv[jj] = T::one() / sigma;
-            // Ū_aj = w_a D̃ w_jᵀ / σ for the block rows a < j, then w_a ← w_a − Ū_aj w_j
-            for (a, w_a) in head.chunks_exact(cols).enumerate() {
-                u_out[j * n + j0 + a] = kernels::dot(&w_a[lo8..], vd_j) / sigma;
+            for l in jj + 1..bs {
+                block.gram[l][jj] = dots[l];
             }
-            for (a, w_a) in head.chunks_exact_mut(cols).enumerate() {
-                kernels::axpy(&mut w_a[lo8..], -u_out[j * n + j0 + a], w_j);
+            // Ū_aj = w_a D̃ w̃_jᵀ / σ for the block rows a < j, then w_a ← w_a − Ū_aj w̃_j
+            let mut minus_c = [T::zero(); PIVOTS];
+            for a in 0..jj {
+                let c = dots[a] / sigma;
+                u_out[j * n + j0 + a] = c;
+                minus_c[a] = -c;
             }
-            for (l, gram) in block.gram.iter_mut().enumerate().take(bs).skip(jj + 1) {
-                gram[jj] = kernels::dot(&tail[(l - jj) * cols + lo8..(l - jj + 1) * cols], vd_j);
+            for (x, (v, &dk)) in pt.chunks_exact_mut(PIVOTS).zip(v_j.zip(weights)) {
+                let p = x[jj];
+                *v = p * dk;
+                for (o, &c) in x.iter_mut().zip(&minus_c) {
+                    *o = kernels::mul_add(c, p, *o);
+                }
             }
         }
         block
@@ -230,10 +261,10 @@ impl<T: Real> Block<T> {
 
 /// Removes the block's pivots from the rows `0 .. j0` of `w` (column-major, leading
 /// dimension `n`, columns from `lo`), and writes their `Ū_ij` (see [`mwgs_sweep`]).
-/// `pt`, `vt`: the pivots `w̃_j` and `D̃ w̃_jᵀ` interleaved by column (`B` per column).
+/// `pt`, `vt`: the pivots `w̃_j` and `D̃ w̃_jᵀ` by columns (`PIVOTS` lanes per column).
 #[inline(always)]
 #[allow(clippy::too_many_arguments)] // the sweep's state, passed explicitly
-fn project_rows<T: Real, const B: usize>(
+fn project_rows<T: Real>(
     w: &mut [T],
     n: usize,
     lo: usize,
@@ -246,24 +277,24 @@ fn project_rows<T: Real, const B: usize>(
     let w = &mut w[lo * n..];
     let mut i0 = 0;
     while i0 + 8 <= j0 {
-        project_row_block::<T, 8, B>(w, n, i0, pt, vt, block, u_out);
+        project_row_block::<T, 8>(w, n, i0, pt, vt, block, u_out);
         i0 += 8;
     }
     if i0 + 4 <= j0 {
-        project_row_block::<T, 4, B>(w, n, i0, pt, vt, block, u_out);
+        project_row_block::<T, 4>(w, n, i0, pt, vt, block, u_out);
         i0 += 4;
     }
     while i0 < j0 {
-        project_row_block::<T, 1, B>(w, n, i0, pt, vt, block, u_out);
+        project_row_block::<T, 1>(w, n, i0, pt, vt, block, u_out);
         i0 += 1;
     }
 }
 
-/// [`project_rows`] on the `R` rows `i0 .. i0 + R` (all above the block): the `R × B`
-/// inner products accumulated in registers over the columns, the MGS recurrence, then the
-/// rank-`B` update of the rows.
+/// [`project_rows`] on the `R` rows `i0 .. i0 + R` (all above the block): the
+/// `R × PIVOTS` inner products accumulated in registers over the columns, the MGS
+/// recurrence, then the rank-`PIVOTS` update of the rows.
 #[inline(always)]
-fn project_row_block<T: Real, const R: usize, const B: usize>(
+fn project_row_block<T: Real, const R: usize>(
     w: &mut [T],
     n: usize,
     i0: usize,
@@ -272,8 +303,8 @@ fn project_row_block<T: Real, const R: usize, const B: usize>(
     block: &Block<T>,
     u_out: &mut [T],
 ) {
-    let mut acc = [[T::zero(); R]; B];
-    for (column, v) in w.chunks_exact(n).zip(vt.chunks_exact(B)) {
+    let mut acc = [[T::zero(); R]; PIVOTS];
+    for (column, v) in w.chunks_exact(n).zip(vt.chunks_exact(PIVOTS)) {
         let x = &column[i0..i0 + R];
         for (acc_j, &vj) in acc.iter_mut().zip(v) {
             for (s, &xi) in acc_j.iter_mut().zip(x) {
@@ -282,10 +313,10 @@ fn project_row_block<T: Real, const R: usize, const B: usize>(
         }
     }
     // Ū_ij = (w_i D̃ w̃_jᵀ − Σ_{l>j} Ū_il w̃_l D̃ w̃_jᵀ) / d̄_j, the last pivot first
-    let mut c = [[T::zero(); R]; B];
-    for jj in (0..B).rev() {
+    let mut c = [[T::zero(); R]; PIVOTS];
+    for jj in (0..PIVOTS).rev() {
         let mut x = acc[jj];
-        for l in jj + 1..B {
+        for l in jj + 1..PIVOTS {
             let t = -block.gram[l][jj];
             for (s, &cl) in x.iter_mut().zip(&c[l]) {
                 *s = kernels::mul_add(cl, t, *s);
@@ -294,11 +325,13 @@ fn project_row_block<T: Real, const R: usize, const B: usize>(
         for (o, &s) in c[jj].iter_mut().zip(&x) {
             *o = s * block.inv[jj];
         }
-        let o = (block.j0 + jj) * n + i0;
-        u_out[o..o + R].copy_from_slice(&c[jj]);
+        if jj < block.bs {
+            let o = (block.j0 + jj) * n + i0;
+            u_out[o..o + R].copy_from_slice(&c[jj]);
+        }
     }
     // w_i ← w_i − Σ_j Ū_ij w̃_j
-    for (column, p) in w.chunks_exact_mut(n).zip(pt.chunks_exact(B)) {
+    for (column, p) in w.chunks_exact_mut(n).zip(pt.chunks_exact(PIVOTS)) {
         let x = &mut column[i0..i0 + R];
         let mut s = [T::zero(); R];
         s.copy_from_slice(x);
