@@ -292,16 +292,19 @@ where
         q: &OMatrix<T, N, N>,
     ) -> Result<()> {
         self.check_prediction(&x_pred, phi)?;
-        // a Q equal to the cached one (which passed validation) reuses its factors
-        let (q_kept, qf) = match self.q_cache.take() {
-            Some((q_old, qf)) if same_matrix(&q_old, q) => (q_old, qf),
+        // a Q equal to the cached one (which passed validation) reuses its factors, read in
+        // place (moving the cache out and back in would copy three n × n matrices per step)
+        let (u, d) = match &self.q_cache {
+            Some((q_old, qf)) if same_matrix(q_old, q) => {
+                thornton_update(phi, &self.u, &self.d, &qf.u, &qf.d)
+            }
             _ => {
                 validate_covariance("process noise Q", q, self.x.nrows())?;
-                (q.clone(), UdFactors::factor(q, "process noise Q")?)
+                let qf = UdFactors::factor(q, "process noise Q")?;
+                let (_, qf) = self.q_cache.insert((q.clone(), qf));
+                thornton_update(phi, &self.u, &self.d, &qf.u, &qf.d)
             }
         };
-        let (u, d) = thornton_update(phi, &self.u, &self.d, &qf.u, &qf.d);
-        self.q_cache = Some((q_kept, qf));
         self.commit(x_pred, u, d)
     }
 

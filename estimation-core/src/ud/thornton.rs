@@ -22,18 +22,16 @@ use crate::Real;
 use crate::linalg::kernels;
 use nalgebra::{DefaultAllocator, Dim, OMatrix, OVector, allocator::Allocator};
 
-/// Pivot rows per block of the blocked sweep (see [`mwgs_sweep`]).
-const PIVOTS: usize = 4;
-
 /// Returns the UD factors of `Φ U D Uᵀ Φᵀ + G diag(q) Gᵀ`.
 ///
 /// `g` is `G U_q` when the process noise is given in UD form, `G` when it is diagonal; `q`
 /// is the diagonal `D_q` (non-negative, checked by the caller).
 ///
-/// `W = [G  Φ U]` is laid out column-major (nalgebra's order, leading dimension `n`): the
-/// columns of `G` are copied as they are and `Φ U` is written straight behind them by the
-/// triangular kernel (`kernels::gemm_upper_right`), with no temporary and no scatter. The
-/// sweep then works on blocks of pivot rows (the private `mwgs_sweep`).
+/// The rows `w_i = [ (Φ U)_i  G_i ]` of `W` are copied into contiguous, zero-padded
+/// columns of a workspace (stride a multiple of 8), so every weighted inner product
+/// `w_i D̃ w_jᵀ` is one dot product and every Gram–Schmidt step `w_i ← w_i − Ū_ij w_j` one
+/// axpy over whole, equally long rows (the private `mwgs_sweep`): loops that vectorize, instead of the
+/// short, variable-length column pieces of the textbook loop.
 #[must_use]
 pub fn thornton_update<T: Real, N: Dim, P: Dim>(
     phi: &OMatrix<T, N, N>,
@@ -47,301 +45,95 @@ where
 {
     let (nn, _) = phi.shape_generic();
     let (n, p) = (phi.nrows(), g.ncols());
-    let cols = n + p;
-    // one allocation: W (n × cols), the weights D̃ (cols), and the sweep's scratch
-    let mut work = vec![T::zero(); (n + 1 + SCRATCH_ROWS) * cols];
-    let (w, rest) = work.split_at_mut(n * cols);
-    let (weights, scratch) = rest.split_at_mut(cols);
-    w[..n * p].copy_from_slice(g.as_slice());
-    kernels::gemm_upper_right(&mut w[n * p..], phi.as_slice(), u.as_slice(), n);
+    let mut phi_u = OMatrix::<T, N, N>::zeros_generic(nn, nn);
+    kernels::gemm_upper_right(phi_u.as_mut_slice(), phi.as_slice(), u.as_slice(), n);
+    // row i of W stored as [G_i, (Φ U)_i, 0…] (G first: an upper triangular G keeps its
+    // leading zeros, so the sweep can start each row at the first non-zero block of 8);
+    // the stride is p + n rounded up to a multiple of 8
+    let ld = (n + p).div_ceil(8) * 8;
+    let mut rows = vec![T::zero(); n * ld];
+    let mut weights = vec![T::zero(); 2 * ld];
+    let (weights, wd) = weights.split_at_mut(ld);
     weights[..p].copy_from_slice(q.as_slice());
-    weights[p..].copy_from_slice(d.as_slice());
+    weights[p..p + n].copy_from_slice(d.as_slice());
+    scatter_rows(&mut rows, ld, 0, g.as_slice(), n);
+    scatter_rows(&mut rows, ld, p, phi_u.as_slice(), n);
     let mut u_new = OMatrix::<T, N, N>::identity_generic(nn, nn);
     let mut d_new = OVector::<T, N>::zeros_generic(nn, nalgebra::Const::<1>);
+    let mut coef = d.clone();
     mwgs_sweep(
-        w,
-        n,
+        &mut rows,
+        ld,
         weights,
-        scratch,
+        wd,
         u_new.as_mut_slice(),
         d_new.as_mut_slice(),
+        coef.as_mut_slice(),
     );
     (u_new, d_new)
 }
 
-/// Rows of `cols` elements of scratch the sweep needs: the pivot block and its weighted
-/// copy `D̃ w̃ᵀ`, both by columns.
-const SCRATCH_ROWS: usize = 2 * PIVOTS;
+/// Copies the column-major `a` (`n` rows) into `rows` as rows: `a[i, k]` goes to
+/// `rows[i · ld + offset + k]`.
+#[inline(always)]
+fn scatter_rows<T: Real>(rows: &mut [T], ld: usize, offset: usize, a: &[T], n: usize) {
+    if n == 0 {
+        return;
+    }
+    for (k, column) in a.chunks_exact(n).enumerate() {
+        for (row, &v) in rows.chunks_exact_mut(ld).zip(column) {
+            row[offset + k] = v;
+        }
+    }
+}
 
-/// The modified weighted Gram–Schmidt sweep, from the last row to the first, on the rows of
-/// the column-major `n × cols` matrix `w` (overwritten), with the weights `D̃` (`cols`);
-/// `scratch` holds [`SCRATCH_ROWS`] · `cols` elements. Writes `D̄` into `d_out` and the
-/// strict upper triangle of `Ū` into `u_out` (`n × n`, column-major; its diagonal and
-/// lower part are left as they are).
+/// The modified weighted Gram–Schmidt sweep, from the last row to the first, on the `n`
+/// rows stored as the columns (stride `ld`, a multiple of 8) of `rows` (overwritten), with
+/// the weights `D̃` in `weights` (`ld`, zero-padded); `wd` (`ld`) and `coef` (`n`) are
+/// scratch. Writes `D̄` into `d_out` and the strict upper triangle of `Ū` into `u_out`
+/// (`n × n`, column-major; its diagonal and lower part are left as they are).
 ///
-/// ## Blocked MGS
-/// The pivot rows are taken in blocks `J = j0 .. j0 + b` (`b ≤ PIVOTS`, the last rows first;
-/// `j0` a multiple of `PIVOTS`). Within the block the textbook sweep runs on a copy of the
-/// `b` rows (`Block::mgs`): it yields `d̄_j`, the `Ū_ij` with `i, j ∈ J`, and the final
-/// pivots `w̃_j`. For a row `i < j0` the textbook sweep would then take
-///
-/// $$ \bar U_{ij} = w_i^{(j)} \tilde D \tilde w_j^\top / \bar d_j,\qquad
-///    w_i^{(j)} = w_i - \sum_{l \in J,\ l > j} \bar U_{il}\, \tilde w_l , $$
-///
-/// with `w_i` the row as it enters the block. Expanding `w_i^{(j)}` gives the exact identity
-///
-/// $$ \bar U_{ij} = \Big( w_i \tilde D \tilde w_j^\top
-///    - \sum_{l > j} \bar U_{il}\, \tilde w_l \tilde D \tilde w_j^\top \Big) / \bar d_j , $$
-///
-/// so all inner products `w_i D̃ w̃_jᵀ` of the block can be formed first, for every row `i`
-/// and pivot `j` at once — a small matrix product with `b` independent accumulators per
-/// row vector and one load of `W` shared by the `b` pivots — and the MGS coefficients follow
-/// by this `b`-term recurrence with the block's Gram entries `w̃_l D̃ w̃_jᵀ` (`l > j`; zero
-/// in exact arithmetic, since MGS made the block's pivots `D̃`-orthogonal, and kept so that
-/// the result is the MGS one, not the classical Gram–Schmidt one, whatever the rounding).
-/// The rows are then updated at once, `w_i ← w_i − Σ_j Ū_ij w̃_j`, a rank-`b` product held
-/// in registers across the columns. `D̄` is still a weighted sum of squares (`Block::mgs`),
-/// so `D̄ ≥ 0` holds by construction.
-///
-/// Layout: the block's rows are held by columns (`PIVOTS` lanes per column of `W`, one
-/// vector), so the in-block sweep forms all its inner products with one pivot in one pass
-/// (`Block::mgs`), and the rows above read the pivots' values for a column as one vector.
-///
-/// The upper triangular `G U_q` stays upper triangular under the sweep (row `j` is zero
-/// left of column `j`, and is only ever updated with rows below it), so each block starts
-/// at its first non-zero column: the products over the columns skipped are all zero.
-///
-/// Not inlined on purpose: with the sizes unknown here, the loops compile to vector code
-/// over run-time lengths (inlined into a `Const<N>` caller, fully unrolled scalar code is
-/// slower).
+/// Not inlined on purpose: with the sizes unknown here, the dot products and axpys compile to
+/// vector loops (inlined into a `Const<N>` caller, the fully unrolled scalar code is slower).
 #[inline(never)]
 fn mwgs_sweep<T: Real>(
-    w: &mut [T],
-    n: usize,
+    rows: &mut [T],
+    ld: usize,
     weights: &[T],
-    scratch: &mut [T],
+    wd: &mut [T],
     u_out: &mut [T],
     d_out: &mut [T],
+    coef: &mut [T],
 ) {
-    let cols = weights.len();
-    debug_assert!(w.len() == n * cols && scratch.len() >= SCRATCH_ROWS * cols);
-    let (pt, rest) = scratch.split_at_mut(PIVOTS * cols);
-    let vt = &mut rest[..PIVOTS * cols];
-    let mut hi = n;
-    while hi > 0 {
-        let j0 = (hi - 1) / PIVOTS * PIVOTS;
-        let bs = hi - j0;
-        // the block's rows by columns: (k, j) at k · PIVOTS + j, lanes j ≥ bs zero
-        let mut lo = cols;
-        for (k, (lanes, column)) in pt
-            .chunks_exact_mut(PIVOTS)
-            .zip(w.chunks_exact(n))
-            .enumerate()
-        {
-            if bs == PIVOTS {
-                lanes.copy_from_slice(&column[j0..j0 + PIVOTS]);
-            } else {
-                lanes.fill(T::zero());
-                lanes[..bs].copy_from_slice(&column[j0..hi]);
-            }
-            // its first column with a non-zero entry (the leading zeros of a triangular G)
-            if lo == cols && lanes.iter().any(|&v| v != T::zero()) {
-                lo = k;
-            }
+    let n = d_out.len();
+    debug_assert!(rows.len() == n * ld && weights.len() == ld && wd.len() == ld);
+    for j in (0..n).rev() {
+        let (head, tail) = rows.split_at_mut(j * ld);
+        // row j from its first block of 8 with a non-zero entry (the leading zeros of an
+        // upper triangular G): the products over the skipped entries are all zero
+        let lo = tail[..ld].iter().position(|&v| v != T::zero()).unwrap_or(0) / 8 * 8;
+        let w_j = &tail[lo..ld];
+        let wd = &mut wd[lo..];
+        for ((o, &v), &dk) in wd.iter_mut().zip(w_j).zip(&weights[lo..]) {
+            *o = v * dk;
         }
-        let block = Block::mgs(pt, vt, weights, lo, bs, j0, n, u_out, d_out);
-        if j0 > 0 {
-            let (pt, vt) = (&pt[lo * PIVOTS..], &vt[lo * PIVOTS..]);
-            project_rows(w, n, lo, j0, pt, vt, &block, u_out);
+        let sigma = kernels::dot(w_j, wd);
+        // (a non-finite σ from overflow passes on to D̄ and is caught by the caller)
+        if sigma.is_finite() && sigma <= T::zero() {
+            // zero weighted norm: D̄_j = 0, column j of Ū stays e_j
+            d_out[j] = T::zero();
+            continue;
         }
-        hi = j0;
-    }
-}
-
-/// What the rows above a pivot block need from it: `1 / d̄_j` (0 for a zero `d̄_j`, whose
-/// column of `Ū` stays `e_j`) and the Gram entries `gram[l][j] = w̃_l D̃ w̃_jᵀ`, `l > j`.
-struct Block<T> {
-    j0: usize,
-    bs: usize,
-    inv: [T; PIVOTS],
-    gram: [[T; PIVOTS]; PIVOTS],
-}
-
-/// `Σ_k x_k · y_k · s_k` for every lane, the vectors `x_k, y_k` being the `PIVOTS` lanes of
-/// column `k`: four independent accumulators (columns `k mod 4`), summed as a tree.
-#[inline(always)]
-fn lane_dots<T: Real>(lanes: &[T], weighted: impl Fn(&[T], usize) -> T) -> [T; PIVOTS] {
-    let mut acc = [[T::zero(); PIVOTS]; 4];
-    for (k, x) in lanes.chunks_exact(PIVOTS).enumerate() {
-        let s = weighted(x, k);
-        let acc = &mut acc[k % 4];
-        for (o, &v) in acc.iter_mut().zip(x) {
-            *o = kernels::mul_add(v, s, *o);
+        d_out[j] = sigma;
+        // Ū_ij = w_i D̃ w_jᵀ / σ for every i < j (all inner products first: independent)
+        for (c, w_i) in coef[..j].iter_mut().zip(head.chunks_exact(ld)) {
+            *c = kernels::dot(&w_i[lo..], wd) / sigma;
         }
-    }
-    let mut out = [T::zero(); PIVOTS];
-    for (l, o) in out.iter_mut().enumerate() {
-        *o = (acc[0][l] + acc[2][l]) + (acc[1][l] + acc[3][l]);
-    }
-    out
-}
-
-impl<T: Real> Block<T> {
-    /// The textbook sweep within the block, on its rows held by columns in `pt` (from
-    /// column `lo`; lanes `j ≥ bs` are zero): `D̄_j`, the in-block `Ū_aj`, the final pivots
-    /// (in place) and their weighted copies `vt_j = D̃ w̃_jᵀ` (zero for a zero `D̄_j`).
-    ///
-    /// For pivot `j` one pass over the columns forms `w_a D̃ w̃_jᵀ` for all four lanes at
-    /// once: `d̄_j` (lane `j`), the numerators of `Ū_aj` (lanes `a < j`) and the Gram
-    /// entries of the final pivots `l > j`; a second pass removes `w̃_j` from the lanes
-    /// `a < j`.
-    #[allow(clippy::too_many_arguments)] // the sweep's state, passed explicitly
-    fn mgs(
-        pt: &mut [T],
-        vt: &mut [T],
-        weights: &[T],
-        lo: usize,
-        bs: usize,
-        j0: usize,
-        n: usize,
-        u_out: &mut [T],
-        d_out: &mut [T],
-    ) -> Self {
-        let mut block = Block {
-            j0,
-            bs,
-            inv: [T::zero(); PIVOTS],
-            gram: [[T::zero(); PIVOTS]; PIVOTS],
-        };
-        let (pt, vt, weights) = (
-            &mut pt[lo * PIVOTS..],
-            &mut vt[lo * PIVOTS..],
-            &weights[lo..],
-        );
-        if bs < PIVOTS {
-            for v in vt.chunks_exact_mut(PIVOTS) {
-                v[bs..].fill(T::zero());
-            }
+        // modified Gram–Schmidt: w_i ← w_i − Ū_ij w_j
+        for (&c, w_i) in coef[..j].iter().zip(head.chunks_exact_mut(ld)) {
+            kernels::axpy(&mut w_i[lo..], -c, w_j);
         }
-        for jj in (0..bs).rev() {
-            let j = j0 + jj;
-            let dots = lane_dots(pt, |x, k| x[jj] * weights[k]);
-            let sigma = dots[jj];
-            let v_j = vt.chunks_exact_mut(PIVOTS).map(|v| &mut v[jj]);
-            // (a non-finite σ from overflow passes on to D̄ and is caught by the caller)
-            if sigma.is_finite() && sigma <= T::zero() {
-                // zero weighted norm: D̄_j = 0, column j of Ū stays e_j
-                d_out[j] = T::zero();
-                v_j.for_each(|v| *v = T::zero());
-                continue;
-            }
-            d_out[j] = sigma;
-            block.inv[jj] = T::one() / sigma;
-            for l in jj + 1..bs {
-                block.gram[l][jj] = dots[l];
-            }
-            // Ū_aj = w_a D̃ w̃_jᵀ / σ for the block rows a < j, then w_a ← w_a − Ū_aj w̃_j
-            let mut minus_c = [T::zero(); PIVOTS];
-            for a in 0..jj {
-                let c = dots[a] / sigma;
-                u_out[j * n + j0 + a] = c;
-                minus_c[a] = -c;
-            }
-            for (x, (v, &dk)) in pt.chunks_exact_mut(PIVOTS).zip(v_j.zip(weights)) {
-                let p = x[jj];
-                *v = p * dk;
-                for (o, &c) in x.iter_mut().zip(&minus_c) {
-                    *o = kernels::mul_add(c, p, *o);
-                }
-            }
-        }
-        block
-    }
-}
-
-/// Removes the block's pivots from the rows `0 .. j0` of `w` (column-major, leading
-/// dimension `n`, columns from `lo`), and writes their `Ū_ij` (see [`mwgs_sweep`]).
-/// `pt`, `vt`: the pivots `w̃_j` and `D̃ w̃_jᵀ` by columns (`PIVOTS` lanes per column).
-#[inline(always)]
-#[allow(clippy::too_many_arguments)] // the sweep's state, passed explicitly
-fn project_rows<T: Real>(
-    w: &mut [T],
-    n: usize,
-    lo: usize,
-    j0: usize,
-    pt: &[T],
-    vt: &[T],
-    block: &Block<T>,
-    u_out: &mut [T],
-) {
-    let w = &mut w[lo * n..];
-    let mut i0 = 0;
-    while i0 + 8 <= j0 {
-        project_row_block::<T, 8>(w, n, i0, pt, vt, block, u_out);
-        i0 += 8;
-    }
-    if i0 + 4 <= j0 {
-        project_row_block::<T, 4>(w, n, i0, pt, vt, block, u_out);
-        i0 += 4;
-    }
-    while i0 < j0 {
-        project_row_block::<T, 1>(w, n, i0, pt, vt, block, u_out);
-        i0 += 1;
-    }
-}
-
-/// [`project_rows`] on the `R` rows `i0 .. i0 + R` (all above the block): the
-/// `R × PIVOTS` inner products accumulated in registers over the columns, the MGS
-/// recurrence, then the rank-`PIVOTS` update of the rows.
-#[inline(always)]
-fn project_row_block<T: Real, const R: usize>(
-    w: &mut [T],
-    n: usize,
-    i0: usize,
-    pt: &[T],
-    vt: &[T],
-    block: &Block<T>,
-    u_out: &mut [T],
-) {
-    let mut acc = [[T::zero(); R]; PIVOTS];
-    for (column, v) in w.chunks_exact(n).zip(vt.chunks_exact(PIVOTS)) {
-        let x = &column[i0..i0 + R];
-        for (acc_j, &vj) in acc.iter_mut().zip(v) {
-            for (s, &xi) in acc_j.iter_mut().zip(x) {
-                *s = kernels::mul_add(xi, vj, *s);
-            }
-        }
-    }
-    // Ū_ij = (w_i D̃ w̃_jᵀ − Σ_{l>j} Ū_il w̃_l D̃ w̃_jᵀ) / d̄_j, the last pivot first
-    let mut c = [[T::zero(); R]; PIVOTS];
-    for jj in (0..PIVOTS).rev() {
-        let mut x = acc[jj];
-        for l in jj + 1..PIVOTS {
-            let t = -block.gram[l][jj];
-            for (s, &cl) in x.iter_mut().zip(&c[l]) {
-                *s = kernels::mul_add(cl, t, *s);
-            }
-        }
-        for (o, &s) in c[jj].iter_mut().zip(&x) {
-            *o = s * block.inv[jj];
-        }
-        if jj < block.bs {
-            let o = (block.j0 + jj) * n + i0;
-            u_out[o..o + R].copy_from_slice(&c[jj]);
-        }
-    }
-    // w_i ← w_i − Σ_j Ū_ij w̃_j
-    for (column, p) in w.chunks_exact_mut(n).zip(pt.chunks_exact(PIVOTS)) {
-        let x = &mut column[i0..i0 + R];
-        let mut s = [T::zero(); R];
-        s.copy_from_slice(x);
-        for (c_j, &pj) in c.iter().zip(p) {
-            let minus = -pj;
-            for (si, &ci) in s.iter_mut().zip(c_j) {
-                *si = kernels::mul_add(ci, minus, *si);
-            }
-        }
-        x.copy_from_slice(&s);
+        u_out[j * n..j * n + j].copy_from_slice(&coef[..j]);
     }
 }
 
@@ -372,7 +164,8 @@ mod tests {
     }
 
     /// The textbook MWGS (Bierman 1977 §VI.3, one pivot at a time, every row cleaned as soon
-    /// as the pivot is final) on `W = [G  Φ U]`: the oracle for the blocked sweep.
+    /// as the pivot is final, sums in index order) on `W = [G  Φ U]`: the oracle for the
+    /// vectorized sweep.
     fn textbook(
         phi: &DMatrix<f64>,
         u: &DMatrix<f64>,
@@ -451,7 +244,7 @@ mod tests {
     }
 
     #[test]
-    fn blocked_sweep_matches_the_textbook_sweep() {
+    fn sweep_matches_the_textbook_sweep() {
         let mut rng = SplitMix64::new(2026);
         let mut worst = (0.0f64, 0.0f64);
         for n in 1..=23 {
@@ -483,18 +276,15 @@ mod tests {
                 }
             }
         }
-        println!(
-            "blocked vs textbook, worst: D {:e}, U {:e}",
-            worst.0, worst.1
-        );
-        // the two sweeps round differently for n > 4 (they must not agree by accident of
-        // sharing one code path)
+        println!("sweep vs textbook, worst: D {:e}, U {:e}", worst.0, worst.1);
+        // the two sweeps round differently (eight partial sums against one running sum):
+        // they must not agree by accident of sharing one code path
         assert!(worst.0 + worst.1 > 0.0);
     }
 
     #[test]
     fn a_zero_pivot_leaves_its_column_a_unit_vector() {
-        // row 5 of W is zero: D̄_5 = 0 and column 5 of Ū is e_5, in the middle of a block
+        // row 5 of W is zero: D̄_5 = 0 and column 5 of Ū is e_5
         let n = 9;
         let mut rng = SplitMix64::new(7);
         let (mut phi, u, d, mut g, q) = case(&mut rng, n, n, false, 0);

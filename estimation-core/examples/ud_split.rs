@@ -1,0 +1,134 @@
+//! Where the UD filter's time goes on the peers' problem: thread-CPU time per call of each
+//! part of one predict + update step (`Ud<f64, Const<N>>`), medians of 21 batches.
+//!
+//! `RUSTFLAGS="-C target-cpu=native" cargo run --release -p estimation-core --example ud_split`
+
+use estimation_core::filter::{Filter, Gate};
+use estimation_core::problems::{NZ, peer_problem_static};
+use estimation_core::ud::{Ud, UdFactors, bierman_update, thornton_update};
+use nalgebra::{SMatrix, SVector};
+use std::hint::black_box;
+
+/// This thread's on-CPU time in ns (`clock_gettime(CLOCK_THREAD_CPUTIME_ID)`, Linux).
+fn cpu_ns() -> u64 {
+    #[repr(C)]
+    struct Timespec {
+        tv_sec: i64,
+        tv_nsec: i64,
+    }
+    unsafe extern "C" {
+        fn clock_gettime(clock: i32, tp: *mut Timespec) -> i32;
+    }
+    let mut t = Timespec {
+        tv_sec: 0,
+        tv_nsec: 0,
+    };
+    // SAFETY: a valid, writable timespec; the C library is linked by std on Linux.
+    unsafe { clock_gettime(3, &mut t) };
+    t.tv_sec as u64 * 1_000_000_000 + t.tv_nsec as u64
+}
+
+fn median_ns(mut f: impl FnMut(), iters: usize) -> f64 {
+    let mut v: Vec<f64> = (0..61)
+        .map(|_| {
+            let t = cpu_ns();
+            for _ in 0..iters {
+                f();
+            }
+            (cpu_ns() - t) as f64 / iters as f64
+        })
+        .collect();
+    v.sort_by(|a, b| a.total_cmp(b));
+    v[3]
+}
+
+fn split<const N: usize, const M: usize>() {
+    let p = peer_problem_static::<N, M>();
+    let mut kf = Ud::new(SVector::<f64, N>::zeros(), SMatrix::<f64, N, N>::identity()).unwrap();
+    // steady state
+    for k in 0..2000 {
+        let xp = p.phi * kf.state();
+        kf.propagate(xp, &p.phi, &p.q).unwrap();
+        let nu = p.z[k & (NZ - 1)] - p.h * kf.state();
+        kf.correct(&nu, &p.h, &p.r, Gate::None).unwrap();
+    }
+    let qf = UdFactors::factor(&p.q, "Q").unwrap();
+    let (u, d) = (kf.u().clone(), kf.d().clone());
+    let iters = 300;
+    let t_thornton = median_ns(
+        || {
+            black_box(thornton_update(
+                black_box(&p.phi),
+                black_box(&u),
+                black_box(&d),
+                black_box(&qf.u),
+                black_box(&qf.d),
+            ));
+        },
+        iters,
+    );
+    let t_factor = median_ns(
+        || {
+            black_box(UdFactors::factor(black_box(&p.q), "Q").unwrap());
+        },
+        iters,
+    );
+    let xs = *kf.state();
+    let t_matvec = median_ns(
+        || {
+            black_box(black_box(&p.phi) * black_box(&xs));
+        },
+        iters,
+    );
+    println!("factor(Q) {t_factor:.0} ns, Φx {t_matvec:.0} ns");
+    let mut k = 0usize;
+    let mut kf2 = kf.clone();
+    let t_prop = median_ns(
+        || {
+            let xp = p.phi * kf2.state();
+            kf2.propagate(xp, black_box(&p.phi), black_box(&p.q))
+                .unwrap();
+        },
+        iters,
+    );
+    let mut kf3 = kf.clone();
+    let base = kf.clone();
+    let t_corr = median_ns(
+        || {
+            kf3.clone_from(&base);
+            let nu = p.z[k & (NZ - 1)] - p.h * kf3.state();
+            k += 1;
+            black_box(
+                kf3.correct(&nu, black_box(&p.h), black_box(&p.r), Gate::None)
+                    .unwrap(),
+            );
+        },
+        iters,
+    );
+    let t_clone = median_ns(|| kf3.clone_from(black_box(&base)), iters);
+    let h_row = p.h.transpose().column(0).into_owned();
+    let (mut x, mut uu, mut dd) = (SVector::<f64, N>::zeros(), u.clone(), d.clone());
+    let t_bierman = median_ns(
+        || {
+            uu.copy_from(&u);
+            dd.copy_from(&d);
+            black_box(
+                bierman_update(&mut x, &mut uu, &mut dd, black_box(&h_row), 0.01, 0.1).unwrap(),
+            );
+        },
+        iters,
+    );
+    println!(
+        "n {N:2} m {M}: thornton {t_thornton:7.0}  propagate {t_prop:7.0}  correct {:7.0}  (one bierman {t_bierman:6.0})  ns",
+        t_corr - t_clone
+    );
+}
+
+fn main() {
+    split::<9, 3>();
+    split::<9, 6>();
+    split::<15, 3>();
+    split::<15, 6>();
+    split::<21, 3>();
+    split::<21, 6>();
+}
