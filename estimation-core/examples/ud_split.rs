@@ -1,5 +1,9 @@
 //! Where the UD filter's time goes on the peers' problem: thread-CPU time per call of each
-//! part of one predict + update step (`Ud<f64, Const<N>>`), medians of 21 batches.
+//! part of one predict + update step (`Ud<f64, Const<N>>`), in the steady state: the 4th
+//! smallest of 61 batches of 300 calls (a low order statistic, robust on a loaded machine).
+//! `thornton` is `thornton_update` alone, `propagate` the whole `Filter::propagate` (cached
+//! `Q` factors), `correct` the whole `Filter::correct` (m scalar Bierman updates, the
+//! decorrelation of `R`, the report's `S`), `factor(Q)` what a changing `Q` would add.
 //!
 //! `RUSTFLAGS="-C target-cpu=native" cargo run --release -p estimation-core --example ud_split`
 
@@ -53,7 +57,7 @@ fn split<const N: usize, const M: usize>() {
         kf.correct(&nu, &p.h, &p.r, Gate::None).unwrap();
     }
     let qf = UdFactors::factor(&p.q, "Q").unwrap();
-    let (u, d) = (kf.u().clone(), kf.d().clone());
+    let (u, d) = (*kf.u(), *kf.d());
     let iters = 300;
     let t_thornton = median_ns(
         || {
@@ -107,7 +111,7 @@ fn split<const N: usize, const M: usize>() {
     );
     let t_clone = median_ns(|| kf3.clone_from(black_box(&base)), iters);
     let h_row = p.h.transpose().column(0).into_owned();
-    let (mut x, mut uu, mut dd) = (SVector::<f64, N>::zeros(), u.clone(), d.clone());
+    let (mut x, mut uu, mut dd) = (SVector::<f64, N>::zeros(), u, d);
     let t_bierman = median_ns(
         || {
             uu.copy_from(&u);
@@ -119,7 +123,7 @@ fn split<const N: usize, const M: usize>() {
         iters,
     );
     println!(
-        "n {N:2} m {M}: thornton {t_thornton:7.0}  propagate {t_prop:7.0}  correct {:7.0}  (one bierman {t_bierman:6.0})  ns",
+        "n {N:2} m {M}: thornton {t_thornton:6.0}  propagate {t_prop:6.0}  correct {:6.0}  one bierman {t_bierman:5.0}  factor(Q) {t_factor:5.0}  (ns)",
         t_corr - t_clone
     );
 }
