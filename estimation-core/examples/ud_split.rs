@@ -77,14 +77,6 @@ fn split<const N: usize, const M: usize>() {
         },
         iters,
     );
-    let xs = *kf.state();
-    let t_matvec = median_ns(
-        || {
-            black_box(black_box(&p.phi) * black_box(&xs));
-        },
-        iters,
-    );
-    println!("factor(Q) {t_factor:.0} ns, Φx {t_matvec:.0} ns");
     let mut k = 0usize;
     let mut kf2 = kf.clone();
     let t_prop = median_ns(
