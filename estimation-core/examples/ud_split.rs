@@ -3,11 +3,12 @@
 //! smallest of 61 batches of 300 calls (a low order statistic, robust on a loaded machine).
 //! `thornton` is `thornton_update` alone, `propagate` the whole `Filter::propagate` (cached
 //! `Q` factors), `correct` the whole `Filter::correct` (m scalar Bierman updates, the
-//! decorrelation of `R`, the report's `S`), `factor(Q)` what a changing `Q` would add.
+//! decorrelation of `R`, the report's `S`), `factor(Q)` what a changing `Q` would add;
+//! then whole steps of UD and of `Kalman<Joseph>` with the same statistic, in the same run.
 //!
 //! `RUSTFLAGS="-C target-cpu=native" cargo run --release -p estimation-core --example ud_split`
 
-use estimation_core::filter::{Filter, Gate};
+use estimation_core::filter::{Filter, Gate, Joseph, Kalman};
 use estimation_core::problems::{NZ, peer_problem_static};
 use estimation_core::ud::{Ud, UdFactors, bierman_update, thornton_update};
 use nalgebra::{SMatrix, SVector};
@@ -114,9 +115,49 @@ fn split<const N: usize, const M: usize>() {
         },
         iters,
     );
+    // whole steps, UD and Joseph, with the same statistic in the same run
+    let mut joseph = Kalman::new(SVector::<f64, N>::zeros(), SMatrix::identity(), Joseph).unwrap();
+    for j in 0..2000 {
+        let xp = p.phi * joseph.state();
+        joseph.propagate(xp, &p.phi, &p.q).unwrap();
+        let nu = p.z[j & (NZ - 1)] - p.h * joseph.state();
+        joseph.correct(&nu, &p.h, &p.r, Gate::None).unwrap();
+    }
+    let mut kf4 = kf.clone();
+    let t_step_ud = median_ns(
+        || {
+            let xp = p.phi * kf4.state();
+            kf4.propagate(xp, black_box(&p.phi), black_box(&p.q))
+                .unwrap();
+            let nu = p.z[k & (NZ - 1)] - p.h * kf4.state();
+            k += 1;
+            black_box(
+                kf4.correct(&nu, black_box(&p.h), black_box(&p.r), Gate::None)
+                    .unwrap(),
+            );
+        },
+        iters,
+    );
+    let t_step_joseph = median_ns(
+        || {
+            let xp = p.phi * joseph.state();
+            joseph
+                .propagate(xp, black_box(&p.phi), black_box(&p.q))
+                .unwrap();
+            let nu = p.z[k & (NZ - 1)] - p.h * joseph.state();
+            k += 1;
+            black_box(
+                joseph
+                    .correct(&nu, black_box(&p.h), black_box(&p.r), Gate::None)
+                    .unwrap(),
+            );
+        },
+        iters,
+    );
     println!(
-        "n {N:2} m {M}: thornton {t_thornton:6.0}  propagate {t_prop:6.0}  correct {:6.0}  one bierman {t_bierman:5.0}  factor(Q) {t_factor:5.0}  (ns)",
-        t_corr - t_clone
+        "n {N:2} m {M}: thornton {t_thornton:6.0}  propagate {t_prop:6.0}  correct {:6.0}  one bierman {t_bierman:5.0}  factor(Q) {t_factor:5.0}  | step: UD {t_step_ud:6.0}  Joseph {t_step_joseph:6.0}  UD/Joseph {:.2}  (ns)",
+        t_corr - t_clone,
+        t_step_ud / t_step_joseph
     );
 }
 
