@@ -9,9 +9,9 @@
 //! `RUSTFLAGS="-C target-cpu=native" cargo run --release -p estimation-core --example ud_split`
 
 use estimation_core::filter::{Filter, Gate, Joseph, Kalman};
-use estimation_core::problems::{NZ, peer_problem_static};
+use estimation_core::problems::{NZ, PeerProblem, peer_problem_static};
 use estimation_core::ud::{Ud, UdFactors, bierman_update, thornton_update};
-use nalgebra::{SMatrix, SVector};
+use nalgebra::{Const, SMatrix, SVector};
 use std::hint::black_box;
 
 /// This thread's on-CPU time in ns (`clock_gettime(CLOCK_THREAD_CPUTIME_ID)`, Linux).
@@ -47,15 +47,30 @@ fn median_ns(mut f: impl FnMut(), iters: usize) -> f64 {
     v[3]
 }
 
+/// One predict + update of the benchmark's step (`z[k mod NZ]`, then `k += 1`).
+fn step<const N: usize, const M: usize>(
+    kf: &mut impl Filter<f64, Const<N>>,
+    p: &PeerProblem<Const<N>, Const<M>>,
+    k: &mut usize,
+) {
+    let xp = p.phi * kf.state();
+    kf.propagate(xp, black_box(&p.phi), black_box(&p.q))
+        .unwrap();
+    let nu = p.z[*k & (NZ - 1)] - p.h * kf.state();
+    *k += 1;
+    black_box(
+        kf.correct(&nu, black_box(&p.h), black_box(&p.r), Gate::None)
+            .unwrap(),
+    );
+}
+
 fn split<const N: usize, const M: usize>() {
     let p = peer_problem_static::<N, M>();
     let mut kf = Ud::new(SVector::<f64, N>::zeros(), SMatrix::<f64, N, N>::identity()).unwrap();
     // steady state
-    for k in 0..2000 {
-        let xp = p.phi * kf.state();
-        kf.propagate(xp, &p.phi, &p.q).unwrap();
-        let nu = p.z[k & (NZ - 1)] - p.h * kf.state();
-        kf.correct(&nu, &p.h, &p.r, Gate::None).unwrap();
+    let mut k = 0usize;
+    for _ in 0..2000 {
+        step(&mut kf, &p, &mut k);
     }
     let qf = UdFactors::factor(&p.q, "Q").unwrap();
     let (u, d) = (*kf.u(), *kf.d());
@@ -78,7 +93,6 @@ fn split<const N: usize, const M: usize>() {
         },
         iters,
     );
-    let mut k = 0usize;
     let mut kf2 = kf.clone();
     let t_prop = median_ns(
         || {
@@ -117,43 +131,12 @@ fn split<const N: usize, const M: usize>() {
     );
     // whole steps, UD and Joseph, with the same statistic in the same run
     let mut joseph = Kalman::new(SVector::<f64, N>::zeros(), SMatrix::identity(), Joseph).unwrap();
-    for j in 0..2000 {
-        let xp = p.phi * joseph.state();
-        joseph.propagate(xp, &p.phi, &p.q).unwrap();
-        let nu = p.z[j & (NZ - 1)] - p.h * joseph.state();
-        joseph.correct(&nu, &p.h, &p.r, Gate::None).unwrap();
+    for _ in 0..2000 {
+        step(&mut joseph, &p, &mut k);
     }
     let mut kf4 = kf.clone();
-    let t_step_ud = median_ns(
-        || {
-            let xp = p.phi * kf4.state();
-            kf4.propagate(xp, black_box(&p.phi), black_box(&p.q))
-                .unwrap();
-            let nu = p.z[k & (NZ - 1)] - p.h * kf4.state();
-            k += 1;
-            black_box(
-                kf4.correct(&nu, black_box(&p.h), black_box(&p.r), Gate::None)
-                    .unwrap(),
-            );
-        },
-        iters,
-    );
-    let t_step_joseph = median_ns(
-        || {
-            let xp = p.phi * joseph.state();
-            joseph
-                .propagate(xp, black_box(&p.phi), black_box(&p.q))
-                .unwrap();
-            let nu = p.z[k & (NZ - 1)] - p.h * joseph.state();
-            k += 1;
-            black_box(
-                joseph
-                    .correct(&nu, black_box(&p.h), black_box(&p.r), Gate::None)
-                    .unwrap(),
-            );
-        },
-        iters,
-    );
+    let t_step_ud = median_ns(|| step(&mut kf4, &p, &mut k), iters);
+    let t_step_joseph = median_ns(|| step(&mut joseph, &p, &mut k), iters);
     println!(
         "n {N:2} m {M}: thornton {t_thornton:6.0}  propagate {t_prop:6.0}  correct {:6.0}  one bierman {t_bierman:5.0}  factor(Q) {t_factor:5.0}  | step: UD {t_step_ud:6.0}  Joseph {t_step_joseph:6.0}  UD/Joseph {:.2}  (ns)",
         t_corr - t_clone,
