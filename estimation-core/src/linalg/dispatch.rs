@@ -37,8 +37,6 @@ macro_rules! simd_dispatch {
         $($item)*
     };
 }
-#[allow(unused_imports)]
-// for the UD filter's entry points (helper KFUD), not used by path yet
 pub(crate) use simd_dispatch;
 
 simd_dispatch! {
