@@ -5,7 +5,7 @@ use super::validate::{
     validate_initial_covariance,
 };
 use super::{CovarianceUpdate, Filter, Gate, Joseph, UpdateReport};
-use crate::linalg::dispatch::{innovation_terms, simd_dispatch};
+use crate::linalg::dispatch::innovation_terms;
 use crate::linalg::{Cholesky, dispatch, ensure_finite, ensure_shape};
 use crate::{Real, Result};
 use nalgebra::{DefaultAllocator, Dim, OMatrix, OVector, allocator::Allocator};
@@ -29,12 +29,9 @@ where
     q_checked: CheckedNoise<T, N>,
 }
 
-simd_dispatch! {
 /// Checks the inputs of a time update and returns `P(−) = Φ P Φᵀ + Q` (one triangle of the
 /// second product, mirrored: exactly symmetric). Shared by the covariance-form filters;
 /// `q_checked` skips the symmetry check of a `Q` equal to the last one that passed.
-/// Dispatched to the CPU's best SIMD target as a whole, so that the finiteness scans are
-/// vectorized too.
 pub(crate) fn predicted_covariance<T: Real, N: Dim>(
     p: &OMatrix<T, N, N>,
     x_pred: &OVector<T, N>,
@@ -56,7 +53,6 @@ where
     let p_pred = dispatch::congruence_plus(phi, p, q);
     ensure_finite_fast("predicted covariance P(−)", &p_pred)?;
     Ok(p_pred)
-}
 }
 
 impl<T: Real, N: Dim, F: CovarianceUpdate> Kalman<T, N, F>
@@ -154,10 +150,9 @@ where
     pub nis: T,
 }
 
-simd_dispatch! {
 /// The seed's eqs. (1)–(2) and the gain `K = P Hᵀ S⁻¹` by a Cholesky factor of `S` (two
 /// triangular solves, no inverse), with the NIS of `innovation`. Fails when `S` is not
-/// positive definite. Dispatched to the CPU's best SIMD target as a whole.
+/// positive definite.
 pub(crate) fn optimal_gain<T: Real, N: Dim, M: Dim>(
     p: &OMatrix<T, N, N>,
     innovation: &OVector<T, M>,
@@ -178,7 +173,6 @@ where
     // S = L Lᵀ (no explicit inverse)
     let k = dispatch::cholesky_gain(&pht, chol.l());
     Ok(OptimalGain { k, pht, s, nis })
-}
 }
 
 impl<T: Real, N: Dim, F: CovarianceUpdate> Filter<T, N> for Kalman<T, N, F>
