@@ -37,6 +37,7 @@ macro_rules! simd_dispatch {
         $($item)*
     };
 }
+#[allow(unused_imports)] // for the UD entry points (helper KFUD)
 pub(crate) use simd_dispatch;
 
 simd_dispatch! {
