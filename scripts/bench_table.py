@@ -83,8 +83,11 @@ def main(out, crit):
     print("(g++ -O3 -march=native), median thread CPU time (their cpu column); eigen/ours,")
     print("eigen/ud = fastest Eigen variant / ours (> 1: we are faster); ud/ours = UD / Joseph;")
     print("'llt wall' = Eigen llt wall-clock median; limit = kf_flops / (32 flop/cycle x")
-    print("measured clock); '@3.51GHz' = ours / limit at the peers' unloaded clock")
-    print("(results/run1_table.txt), the stricter figure.")
+    print("measured clock); ours/limit is the fair, cycle-based figure: our step, Eigen's and")
+    print("the limit are all timed on this run's clock, so a slower clock slows all three by")
+    print("the same factor (Eigen/ours does not move). '@3.51GHz' = our ns at THIS clock over")
+    print("the limit at the peers' 3.51 GHz reference clock (results/run1_table.txt): it mixes")
+    print("two clocks and overstates the ratio by 3.51 / clock; shown for comparison only.")
     print(hdr)
     print("-" * len(hdr))
     for n, m in SIZES:

@@ -4,8 +4,12 @@
 # Usage: scripts/bench_vs_peers.sh [outdir]
 #   builds and runs ../shared/peers/fma_peak.c (clock, FMA peak) and eigen_kf.cpp
 #   (g++ -O3 -march=native), optionally filterpy (venv at $HOME/.cache/peers/venv), then our
-#   criterion bench `estimation-core/benches/kalman.rs` with RUSTFLAGS="-C target-cpu=native",
-#   and prints one table (Joseph and UD beside Eigen and the flop limit, then every form).
+#   criterion bench `estimation-core/benches/kalman.rs`, and prints one table (Joseph and UD
+#   beside Eigen and the flop limit, then every form).
+#   Our build is a plain `cargo bench` by default: the filter's dense steps are compiled per
+#   SIMD target (multiversion) and the CPU's best (AVX-512 + FMA here, the ISA of the peers'
+#   -march=native) is selected at run time. SEXTANT_RUSTFLAGS="-C target-cpu=native" measures
+#   a native build instead (LLVM's tuning for some AVX-512 CPUs then prefers 256-bit vectors).
 #   SEXTANT_BENCH_FORMS=joseph,ud limits our groups (default: all five).
 # Env: PEERS (peer directory), REPEATS (Eigen/filterpy repeats, default 5),
 #      CXX_TARGET_S (s per C++ repeat, default 0.5), PY_TARGET_S (default 0.5),
@@ -47,13 +51,22 @@ build "$BUILD/eigen_kf" "$PEERS/eigen_kf.cpp" \
   g++ -O3 -march=native -DNDEBUG -std=c++17 -I/usr/include/eigen3 "$PEERS/eigen_kf.cpp" -o "$BUILD/eigen_kf"
 
 # --- our benchmark binary first (so compiling does not overlap the peers' timing)
-export RUSTFLAGS="-C target-cpu=native"
-echo "# ours: RUSTFLAGS=\"$RUSTFLAGS\" (the same ISA as the peers' -march=native)" | tee "$OUT/ours.txt"
+export RUSTFLAGS="${SEXTANT_RUSTFLAGS:-}"
+if [ -z "$RUSTFLAGS" ]; then
+  echo "# ours: plain build (RUSTFLAGS empty), runtime CPU dispatch of the filter steps" \
+       "(multiversion: AVX-512+FMA / AVX2+FMA / baseline clones)" | tee "$OUT/ours.txt"
+else
+  echo "# ours: RUSTFLAGS=\"$RUSTFLAGS\"" | tee "$OUT/ours.txt"
+fi
 (cd "$ROOT" && cargo bench -p estimation-core --bench kalman --no-run) 2>&1 | tail -1 >&2
 
 {
   echo "# host: $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | xargs), $(nproc) cpus," \
        "loadavg at start $(cut -d' ' -f1-3 /proc/loadavg)"
+  f="$(grep -m1 '^flags' /proc/cpuinfo)"
+  has() { case " $f " in *" $1 "*) echo yes;; *) echo no;; esac; }
+  echo "# cpu: avx512f $(has avx512f), avx2 $(has avx2), fma $(has fma)" \
+       "(the dispatch picks AVX-512+FMA, else AVX2+FMA, else the build's baseline)"
 } > "$OUT/env.txt"
 echo "+ fma_peak, eigen_kf" >&2
 "$BUILD/fma_peak" > "$OUT/peak.txt"

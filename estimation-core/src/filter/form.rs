@@ -124,25 +124,9 @@ impl CovarianceUpdate for Joseph {
     where
         DefaultAllocator: Allocator<N, N> + Allocator<N, M> + Allocator<M, N> + Allocator<M, M>,
     {
-        // M = P − K (H P); P(+) = M − (M Hᵀ − K R) Kᵀ, lower triangle mirrored
-        let (nd, md) = k.shape_generic();
-        let (n, m) = (nd.value(), md.value());
-        let mut out = OMatrix::<T, N, N>::zeros_generic(nd, nd);
-        let mut m_buf = OMatrix::<T, N, N>::zeros_generic(nd, nd);
-        let mut w_buf = OMatrix::<T, N, M>::zeros_generic(nd, md);
-        kernels::joseph_stabilized(
-            out.as_mut_slice(),
-            m_buf.as_mut_slice(),
-            w_buf.as_mut_slice(),
-            p.as_slice(),
-            k.as_slice(),
-            pht.as_slice(),
-            h.as_slice(),
-            r.as_slice(),
-            n,
-            m,
-        );
-        out
+        // M = P − K (H P); P(+) = M − (M Hᵀ − K R) Kᵀ, lower triangle mirrored, on the
+        // CPU's best SIMD target
+        crate::linalg::dispatch::joseph_update(p, k, h, r, pht)
     }
 }
 

@@ -5,7 +5,8 @@ use super::validate::{
     validate_initial_covariance,
 };
 use super::{CovarianceUpdate, Filter, Gate, Joseph, UpdateReport};
-use crate::linalg::{Cholesky, ensure_finite, ensure_shape, kernels};
+use crate::linalg::dispatch::innovation_terms;
+use crate::linalg::{Cholesky, dispatch, ensure_finite, ensure_shape};
 use crate::{Real, Result};
 use nalgebra::{DefaultAllocator, Dim, OMatrix, OVector, allocator::Allocator};
 
@@ -47,49 +48,11 @@ where
     ensure_finite_fast("predicted state", x_pred)?;
     ensure_finite_fast("transition matrix Φ", phi)?;
     q_checked.validate("process noise Q", q, n)?;
-    // P(−) = Φ P Φᵀ + Q: one triangle of the second product, mirrored (exactly symmetric)
-    let (nd, _) = p.shape_generic();
-    let mut p_pred = OMatrix::<T, N, N>::zeros_generic(nd, nd);
-    let mut phi_p = OMatrix::<T, N, N>::zeros_generic(nd, nd);
-    kernels::congruence_plus(
-        p_pred.as_mut_slice(),
-        phi_p.as_mut_slice(),
-        phi.as_slice(),
-        p.as_slice(),
-        q.as_slice(),
-        n,
-    );
+    // P(−) = Φ P Φᵀ + Q: one triangle of the second product, mirrored (exactly symmetric),
+    // on the CPU's best SIMD target
+    let p_pred = dispatch::congruence_plus(phi, p, q);
     ensure_finite_fast("predicted covariance P(−)", &p_pred)?;
     Ok(p_pred)
-}
-
-/// The seed's eq. (1) `F = P Hᵀ` and eq. (2) `D = H F + R` (the innovation covariance `S`).
-fn innovation_terms<T: Real, N: Dim, M: Dim>(
-    p: &OMatrix<T, N, N>,
-    h: &OMatrix<T, M, N>,
-    r: &OMatrix<T, M, M>,
-) -> (OMatrix<T, N, M>, OMatrix<T, M, M>)
-where
-    DefaultAllocator: Allocator<N, N> + Allocator<M, N> + Allocator<N, M> + Allocator<M, M>,
-{
-    let (nd, md) = (p.shape_generic().0, h.shape_generic().0);
-    let (n, m) = (nd.value(), md.value());
-    let mut pht = OMatrix::<T, N, M>::zeros_generic(nd, md);
-    // P Hᵀ: column j is Σ_k P[:, k] H[j, k]
-    kernels::gemm_nt_acc(
-        pht.as_mut_slice(),
-        None,
-        T::one(),
-        p.as_slice(),
-        h.as_slice(),
-        n,
-        n,
-        m,
-    );
-    let mut s = r.clone();
-    // S = R + H (P Hᵀ)
-    kernels::gemm_nn_acc(s.as_mut_slice(), h.as_slice(), pht.as_slice(), m, n, m);
-    (pht, s)
 }
 
 impl<T: Real, N: Dim, F: CovarianceUpdate> Kalman<T, N, F>
@@ -208,14 +171,7 @@ where
     let nis = innovation.dot(&s_inv_nu);
     // K = P Hᵀ S⁻¹ = P Hᵀ L⁻ᵀ L⁻¹, by two triangular solves with the Cholesky factor
     // S = L Lᵀ (no explicit inverse)
-    let mut k = pht.clone();
-    let (nd, md) = k.shape_generic();
-    kernels::right_solve_cholesky(
-        k.as_mut_slice(),
-        chol.l().as_slice(),
-        nd.value(),
-        md.value(),
-    );
+    let k = dispatch::cholesky_gain(&pht, chol.l());
     Ok(OptimalGain { k, pht, s, nis })
 }
 

@@ -3,8 +3,12 @@
 
 mod checks;
 mod cholesky;
+pub mod dispatch;
 mod faer_bridge;
 pub mod kernels;
+pub mod tiled;
+#[cfg(test)]
+mod tiled_tests;
 
 pub use checks::{ensure_finite, ensure_shape, max_asymmetry, symmetrize};
 pub use cholesky::Cholesky;

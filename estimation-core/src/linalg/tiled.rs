@@ -1,0 +1,476 @@
+//! Register-tiled products with a separate initial term, `out = init + a · B`, for the
+//! covariance filter's `O(n³)` and `O(n² m)` steps.
+//!
+//! Because the initial term is read from a different slice than the one written, the last
+//! row block (and column block) of a product may **overlap** the previous one instead of
+//! running a short tail: at `n = 21` the row blocks of height 8 start at 0, 8 and 13, so
+//! every block is whole vectors (three 512-bit or six 256-bit vectors per column) and rows
+//! 13–15 are computed twice, to the same bits. Each element is accumulated in the same order
+//! as in [`kernels`](super::kernels) (`init`, then one multiply-add per inner index, in
+//! increasing order), so the result is bit-identical to those kernels for the same
+//! arithmetic.
+//!
+//! The arithmetic is a const parameter `FMA`: fused multiply-adds (`true`) or a multiply
+//! then an add (`false`). The runtime-dispatched entry points in
+//! [`dispatch`](super::dispatch) pick `true` in their FMA clones, whatever the build's
+//! target flags; [`FMA_STATIC`] is the build's own choice.
+//!
+//! A product whose output has fewer rows than one block falls back to the kernels of
+//! [`kernels`](super::kernels) (same arithmetic order), so small filters are unchanged.
+
+use super::kernels;
+use crate::Real;
+
+/// Whether the build target has an FMA instruction (`-C target-cpu=native` on any x86-64
+/// since Haswell): the arithmetic of the statically dispatched kernels.
+pub const FMA_STATIC: bool = cfg!(target_feature = "fma");
+
+/// Rows per tile: one 512-bit or two 256-bit vectors of `f64`.
+pub const TILE_ROWS: usize = 8;
+
+/// `a · b + c`, fused when `FMA`.
+#[inline(always)]
+pub fn fmadd<T: Real, const FMA: bool>(a: T, b: T, c: T) -> T {
+    if FMA { a.mul_add(b, c) } else { a * b + c }
+}
+
+/// One tile: rows `i0 .. i0 + W` of columns `j0 .. j0 + JB` of `out` are
+/// `init + Σ_{k < inner} a[i, k] · coef(j, k)`, accumulated in registers.
+#[inline(always)]
+#[allow(clippy::too_many_arguments)] // operands, sizes and the tile's corner
+fn tile<T: Real, const FMA: bool, const W: usize, const JB: usize>(
+    out: &mut [T],
+    init: Option<&[T]>,
+    a: &[T],
+    rows: usize,
+    inner: usize,
+    i0: usize,
+    j0: usize,
+    coef: &impl Fn(usize, usize) -> T,
+) {
+    let mut acc = [[T::zero(); W]; JB];
+    if let Some(c0) = init {
+        for (jj, acc_col) in acc.iter_mut().enumerate() {
+            let o = i0 + (j0 + jj) * rows;
+            acc_col.copy_from_slice(&c0[o..o + W]);
+        }
+    }
+    for k in 0..inner {
+        let o = i0 + k * rows;
+        let a_seg = &a[o..o + W];
+        for (jj, acc_col) in acc.iter_mut().enumerate() {
+            let b = coef(j0 + jj, k);
+            for (s, &x) in acc_col.iter_mut().zip(a_seg) {
+                *s = fmadd::<T, FMA>(x, b, *s);
+            }
+        }
+    }
+    for (jj, acc_col) in acc.iter().enumerate() {
+        let o = i0 + (j0 + jj) * rows;
+        out[o..o + W].copy_from_slice(acc_col);
+    }
+}
+
+/// The columns `0 .. cols` of one row block of height `W`: tiles of `JB` columns, the last
+/// one moved back to end at `cols` (overlapping its neighbour) when `cols ≥ JB`, or one
+/// narrower tile when `cols < JB`.
+#[inline(always)]
+#[allow(clippy::too_many_arguments)] // operands, sizes and the block's first row
+fn row_block<T: Real, const FMA: bool, const W: usize, const JB: usize>(
+    out: &mut [T],
+    init: Option<&[T]>,
+    a: &[T],
+    rows: usize,
+    inner: usize,
+    cols: usize,
+    i0: usize,
+    coef: &impl Fn(usize, usize) -> T,
+) {
+    if cols >= JB {
+        let mut j0 = 0;
+        while j0 + JB <= cols {
+            tile::<T, FMA, W, JB>(out, init, a, rows, inner, i0, j0, coef);
+            j0 += JB;
+        }
+        if j0 < cols {
+            tile::<T, FMA, W, JB>(out, init, a, rows, inner, i0, cols - JB, coef);
+        }
+        return;
+    }
+    macro_rules! narrow {
+        ($($c:literal)*) => {
+            match cols {
+                $($c => tile::<T, FMA, W, $c>(out, init, a, rows, inner, i0, 0, coef),)*
+                _ => {}
+            }
+        };
+    }
+    narrow!(1 2 3 4 5 6 7);
+}
+
+/// `out[:, j] = init[:, j] + Σ_k a[:, k] · coef(j, k)` for `a` (`rows × inner`), `out` and
+/// `init` (`rows × cols`, `None` for zero). With `lower_only`, the row block starting at row
+/// `i0` stops at column `i0 + 8` (every element on or below the diagonal is computed, the
+/// rest of the upper triangle is left as it was or filled with its exact value).
+///
+/// Requires `rows ≥ TILE_ROWS` (callers fall back to [`kernels`] below that) and
+/// `JB ≤ 8`.
+#[inline(always)]
+#[allow(clippy::too_many_arguments)] // a BLAS-style signature: operands and sizes
+fn product<T: Real, const FMA: bool, const JB: usize>(
+    out: &mut [T],
+    init: Option<&[T]>,
+    a: &[T],
+    rows: usize,
+    inner: usize,
+    cols: usize,
+    lower_only: bool,
+    coef: impl Fn(usize, usize) -> T,
+) {
+    const W: usize = TILE_ROWS;
+    debug_assert!(rows >= W && a.len() == rows * inner && out.len() == rows * cols);
+    debug_assert!(init.is_none_or(|c| c.len() == rows * cols));
+    let width = |i0: usize, w: usize| if lower_only { cols.min(i0 + w) } else { cols };
+    let mut i0 = 0;
+    while i0 + W <= rows {
+        row_block::<T, FMA, W, JB>(out, init, a, rows, inner, width(i0, W), i0, &coef);
+        i0 += W;
+    }
+    // 1–3 remaining rows: one short block; 4–7: a whole block moved back to end at `rows`
+    match rows - i0 {
+        0 => {}
+        1 => row_block::<T, FMA, 1, JB>(out, init, a, rows, inner, width(i0, 1), i0, &coef),
+        2 => row_block::<T, FMA, 2, JB>(out, init, a, rows, inner, width(i0, 2), i0, &coef),
+        3 => row_block::<T, FMA, 3, JB>(out, init, a, rows, inner, width(i0, 3), i0, &coef),
+        _ => {
+            let last = rows - W;
+            row_block::<T, FMA, W, JB>(out, init, a, rows, inner, width(last, W), last, &coef)
+        }
+    }
+}
+
+/// `out = Φ P Φᵀ + Q` (`n × n`, `P` and `Q` symmetric; `tmp` is scratch for `Φ P`), as
+/// [`kernels::congruence_plus`] but on overlapping whole-vector tiles of `JB` columns, with
+/// the arithmetic `FMA`: one triangle of the second product, mirrored (exactly symmetric).
+#[inline(always)]
+pub fn congruence_plus<T: Real, const FMA: bool, const JB: usize>(
+    out: &mut [T],
+    tmp: &mut [T],
+    phi: &[T],
+    p: &[T],
+    q: &[T],
+    n: usize,
+) {
+    if n < TILE_ROWS {
+        // small matrices: the untiled kernels (same per-element order)
+        return if FMA == FMA_STATIC {
+            kernels::congruence_plus(out, tmp, phi, p, q, n)
+        } else {
+            small::congruence_plus::<T, FMA>(out, tmp, phi, p, q, n)
+        };
+    }
+    product::<T, FMA, JB>(tmp, None, phi, n, n, n, false, |j, k| p[j + k * n]);
+    product::<T, FMA, JB>(out, Some(q), tmp, n, n, n, true, |j, k| phi[j + k * n]);
+    kernels::mirror_lower(out, n);
+}
+
+/// The `O(n² m)` Joseph update as [`kernels::joseph_stabilized`] (`M = P − K (P Hᵀ)ᵀ`,
+/// `W = M Hᵀ − K R`, `out = M − W Kᵀ` on one triangle, mirrored) on overlapping tiles, with
+/// the arithmetic `FMA`; `m_buf` (`n × n`), `kr` and `w_buf` (`n × m`) are scratch. Each
+/// element sees the same operations in the same order as in the untiled kernel.
+#[inline(always)]
+#[allow(clippy::too_many_arguments)] // a BLAS-style signature: operands, scratch and sizes
+pub fn joseph_stabilized<T: Real, const FMA: bool, const JB: usize>(
+    out: &mut [T],
+    m_buf: &mut [T],
+    kr: &mut [T],
+    w_buf: &mut [T],
+    p: &[T],
+    k: &[T],
+    pht: &[T],
+    h: &[T],
+    r: &[T],
+    n: usize,
+    m: usize,
+) {
+    if n < TILE_ROWS {
+        return if FMA == FMA_STATIC {
+            kernels::joseph_stabilized(out, m_buf, w_buf, p, k, pht, h, r, n, m)
+        } else {
+            small::joseph_stabilized::<T, FMA>(out, m_buf, w_buf, p, k, pht, h, r, n, m)
+        };
+    }
+    // M = P − K (P Hᵀ)ᵀ
+    product::<T, FMA, JB>(m_buf, Some(p), k, n, m, n, false, |j, l| -pht[j + l * n]);
+    // W = (−K R) + M Hᵀ
+    product::<T, FMA, JB>(kr, None, k, n, m, m, false, |j, l| -r[l + j * m]);
+    product::<T, FMA, JB>(w_buf, Some(kr), m_buf, n, n, m, false, |j, l| h[j + l * m]);
+    // out = M − W Kᵀ, on and below the diagonal, then mirrored
+    product::<T, FMA, JB>(out, Some(m_buf), w_buf, n, m, n, true, |j, l| -k[j + l * n]);
+    kernels::mirror_lower(out, n);
+}
+
+/// `out = init + a bᵀ` for `a` (`r × k`), `b` (`c × k`) (`init` `None` for zero): the
+/// `P Hᵀ` of the gain, on overlapping tiles, with the arithmetic `FMA`.
+#[inline(always)]
+#[allow(clippy::too_many_arguments)] // a BLAS-style signature: operands and sizes
+pub fn gemm_nt<T: Real, const FMA: bool, const JB: usize>(
+    out: &mut [T],
+    init: Option<&[T]>,
+    a: &[T],
+    b: &[T],
+    r: usize,
+    k: usize,
+    c: usize,
+) {
+    if r < TILE_ROWS {
+        if FMA == FMA_STATIC {
+            return kernels::gemm_nt_acc(out, init, T::one(), a, b, r, k, c);
+        }
+        small::copy_init(out, init);
+        return small::axpy_product::<T, FMA>(out, a, r, k, c, |j, l| b[j + l * c]);
+    }
+    product::<T, FMA, JB>(out, init, a, r, k, c, false, |j, l| b[j + l * c]);
+}
+
+/// `out = init + a b` for `a` (`r × k`), `b` (`k × c`), with the arithmetic `FMA`.
+#[inline(always)]
+pub fn gemm_nn<T: Real, const FMA: bool, const JB: usize>(
+    out: &mut [T],
+    init: Option<&[T]>,
+    a: &[T],
+    b: &[T],
+    r: usize,
+    k: usize,
+    c: usize,
+) {
+    if r < TILE_ROWS {
+        small::copy_init(out, init);
+        return if FMA == FMA_STATIC {
+            kernels::gemm_nn_acc(out, a, b, r, k, c)
+        } else {
+            small::axpy_product::<T, FMA>(out, a, r, k, c, |j, l| b[l + j * k])
+        };
+    }
+    product::<T, FMA, JB>(out, init, a, r, k, c, false, |j, l| b[l + j * k]);
+}
+
+/// Most columns [`right_solve_cholesky`] holds in registers; wider right-hand sides use the
+/// column-at-a-time loops.
+pub const SOLVE_MAX_COLS: usize = 8;
+
+/// `out = b (L Lᵀ)⁻¹` for the `n × m` matrix `b` and the lower-triangular `m × m` Cholesky
+/// factor `l` (positive diagonal), out of place: the gain `K = P Hᵀ S⁻¹` from `P Hᵀ`.
+///
+/// The same two triangular solves as [`kernels::right_solve_cholesky`] (`Y Lᵀ = B` by
+/// columns in increasing order, then `X L = Y` in decreasing order), with each element's
+/// multiply-adds in the same order, on blocks of 8 rows held in registers for the whole
+/// solve (rows are independent) instead of one pass over a column per term; the last block
+/// is moved back to end at row `n` (it recomputes a few rows from `b`, to the same bits).
+/// The division by `L_cc` is a multiplication by its reciprocal, computed once per column
+/// (as [`Cholesky`](super::Cholesky) does): a vector division's latency on the solve's
+/// dependency chain cost more than the rest of the solve. This differs from the division by
+/// at most one rounding (half an ulp of the quotient, twice per element). More than
+/// [`SOLVE_MAX_COLS`] columns take the column loops of the untiled kernel (with divisions).
+#[inline(always)]
+pub fn right_solve_cholesky<T: Real, const FMA: bool>(
+    out: &mut [T],
+    b: &[T],
+    l: &[T],
+    n: usize,
+    m: usize,
+) {
+    debug_assert!(out.len() == n * m && b.len() == n * m && l.len() == m * m);
+    if m > SOLVE_MAX_COLS {
+        out.copy_from_slice(b);
+        return small::right_solve_cholesky::<T, FMA>(out, l, n, m);
+    }
+    const W: usize = TILE_ROWS;
+    if n < W {
+        for i0 in 0..n {
+            solve_rows::<T, FMA, 1>(out, b, l, n, m, i0);
+        }
+        return;
+    }
+    let mut i0 = 0;
+    while i0 + W <= n {
+        solve_rows::<T, FMA, W>(out, b, l, n, m, i0);
+        i0 += W;
+    }
+    if i0 < n {
+        solve_rows::<T, FMA, W>(out, b, l, n, m, n - W);
+    }
+}
+
+/// Rows `i0 .. i0 + W` of [`right_solve_cholesky`] (`m ≤ SOLVE_MAX_COLS`).
+#[inline(always)]
+fn solve_rows<T: Real, const FMA: bool, const W: usize>(
+    out: &mut [T],
+    b: &[T],
+    l: &[T],
+    n: usize,
+    m: usize,
+    i0: usize,
+) {
+    let mut inv = [T::zero(); SOLVE_MAX_COLS];
+    for (c, v) in inv[..m].iter_mut().enumerate() {
+        *v = T::one() / l[c + c * m];
+    }
+    let mut acc = [[T::zero(); W]; SOLVE_MAX_COLS];
+    let acc = &mut acc[..m];
+    for (c, col) in acc.iter_mut().enumerate() {
+        col.copy_from_slice(&b[i0 + c * n..i0 + c * n + W]);
+    }
+    // Y[:, c] = (B[:, c] − Σ_{k<c} Y[:, k] L[c, k]) / L[c, c]
+    for c in 0..m {
+        let (done, rest) = acc.split_at_mut(c);
+        let col = &mut rest[0];
+        for (k, y) in done.iter().enumerate() {
+            let coef = -l[c + k * m];
+            for (o, &v) in col.iter_mut().zip(y) {
+                *o = fmadd::<T, FMA>(v, coef, *o);
+            }
+        }
+        let d = inv[c];
+        for o in col.iter_mut() {
+            *o *= d;
+        }
+    }
+    // X[:, c] = (Y[:, c] − Σ_{k>c} X[:, k] L[k, c]) / L[c, c]
+    for c in (0..m).rev() {
+        let (head, done) = acc.split_at_mut(c + 1);
+        let col = &mut head[c];
+        for (j, x) in done.iter().enumerate() {
+            let coef = -l[(c + 1 + j) + c * m];
+            for (o, &v) in col.iter_mut().zip(x) {
+                *o = fmadd::<T, FMA>(v, coef, *o);
+            }
+        }
+        let d = inv[c];
+        for o in col.iter_mut() {
+            *o *= d;
+        }
+    }
+    for (c, col) in acc.iter().enumerate() {
+        out[i0 + c * n..i0 + c * n + W].copy_from_slice(col);
+    }
+}
+
+/// Untiled loops for outputs of fewer than [`TILE_ROWS`] rows, in the untiled kernels'
+/// per-element order, with the arithmetic `FMA`.
+mod small {
+    use super::{Real, fmadd, kernels};
+
+    /// `out = init` (`None`: zero).
+    #[inline(always)]
+    pub(super) fn copy_init<T: Real>(out: &mut [T], init: Option<&[T]>) {
+        match init {
+            Some(c0) => out.copy_from_slice(c0),
+            None => out.fill(T::zero()),
+        }
+    }
+
+    /// `out[:, j] += Σ_k a[:, k] · coef(j, k)`, `k` increasing for each element.
+    #[inline(always)]
+    pub(super) fn axpy_product<T: Real, const FMA: bool>(
+        out: &mut [T],
+        a: &[T],
+        rows: usize,
+        inner: usize,
+        cols: usize,
+        coef: impl Fn(usize, usize) -> T,
+    ) {
+        for j in 0..cols {
+            let o = &mut out[j * rows..(j + 1) * rows];
+            for k in 0..inner {
+                let b = coef(j, k);
+                for (s, &x) in o.iter_mut().zip(&a[k * rows..(k + 1) * rows]) {
+                    *s = fmadd::<T, FMA>(x, b, *s);
+                }
+            }
+        }
+    }
+
+    /// [`super::congruence_plus`] for `n` below one tile.
+    #[inline(always)]
+    pub(super) fn congruence_plus<T: Real, const FMA: bool>(
+        out: &mut [T],
+        tmp: &mut [T],
+        phi: &[T],
+        p: &[T],
+        q: &[T],
+        n: usize,
+    ) {
+        tmp.fill(T::zero());
+        axpy_product::<T, FMA>(tmp, phi, n, n, n, |j, k| p[k + j * n]);
+        out.copy_from_slice(q);
+        axpy_product::<T, FMA>(out, tmp, n, n, n, |j, k| phi[j + k * n]);
+        kernels::mirror_lower(out, n);
+    }
+
+    /// [`super::joseph_stabilized`] for `n` below one tile.
+    #[inline(always)]
+    #[allow(clippy::too_many_arguments)] // a BLAS-style signature
+    pub(super) fn joseph_stabilized<T: Real, const FMA: bool>(
+        out: &mut [T],
+        m_buf: &mut [T],
+        w_buf: &mut [T],
+        p: &[T],
+        k: &[T],
+        pht: &[T],
+        h: &[T],
+        r: &[T],
+        n: usize,
+        m: usize,
+    ) {
+        m_buf.copy_from_slice(p);
+        axpy_product::<T, FMA>(m_buf, k, n, m, n, |j, l| -pht[j + l * n]);
+        w_buf.fill(T::zero());
+        axpy_product::<T, FMA>(w_buf, k, n, m, m, |j, l| -r[l + j * m]);
+        axpy_product::<T, FMA>(w_buf, m_buf, n, n, m, |j, l| h[j + l * m]);
+        out.copy_from_slice(m_buf);
+        axpy_product::<T, FMA>(out, w_buf, n, m, n, |j, l| -k[j + l * n]);
+        kernels::mirror_lower(out, n);
+    }
+
+    /// [`kernels::right_solve_cholesky`] with the arithmetic `FMA`.
+    #[inline(always)]
+    pub(super) fn right_solve_cholesky<T: Real, const FMA: bool>(
+        b: &mut [T],
+        l: &[T],
+        n: usize,
+        m: usize,
+    ) {
+        if FMA == super::FMA_STATIC {
+            return kernels::right_solve_cholesky(b, l, n, m);
+        }
+        for c in 0..m {
+            let (done, rest) = b.split_at_mut(c * n);
+            let col = &mut rest[..n];
+            for (k, y_col) in done.chunks_exact(n).enumerate() {
+                let coef = -l[c + k * m];
+                for (o, &y) in col.iter_mut().zip(y_col) {
+                    *o = fmadd::<T, FMA>(y, coef, *o);
+                }
+            }
+            let d = l[c + c * m];
+            for o in col.iter_mut() {
+                *o /= d;
+            }
+        }
+        for c in (0..m).rev() {
+            let (head, done) = b.split_at_mut((c + 1) * n);
+            let col = &mut head[c * n..];
+            for (j, x_col) in done.chunks_exact(n).enumerate() {
+                let coef = -l[(c + 1 + j) + c * m];
+                for (o, &x) in col.iter_mut().zip(x_col) {
+                    *o = fmadd::<T, FMA>(x, coef, *o);
+                }
+            }
+            let d = l[c + c * m];
+            for o in col.iter_mut() {
+                *o /= d;
+            }
+        }
+    }
+}

@@ -1,0 +1,230 @@
+//! The tiled kernels against the untiled ones (bit for bit: same per-element order) and
+//! against their definition (fused or unfused multiply-adds), and the dispatched entry
+//! points against the clone the CPU should select. Every size from 1 to 26 rows (whole
+//! tiles, overlapping last tiles, short tails, and the untiled fallback) and 1 to 9
+//! columns, on matrices from one seeded splitmix64 stream.
+
+use super::{dispatch, kernels, tiled};
+use crate::problems::SplitMix64;
+use nalgebra::{DMatrix, Dyn};
+
+fn uniform(g: &mut SplitMix64, r: usize, c: usize) -> DMatrix<f64> {
+    g.matrix(Dyn(r), Dyn(c))
+}
+
+fn spd(g: &mut SplitMix64, n: usize) -> DMatrix<f64> {
+    g.spd(n, 0.5)
+}
+
+/// `init + a b` with each element accumulated in increasing `k` by `step(x, b, acc)`.
+fn reference(
+    init: &DMatrix<f64>,
+    a: &DMatrix<f64>,
+    b: &DMatrix<f64>,
+    step: impl Fn(f64, f64, f64) -> f64,
+) -> DMatrix<f64> {
+    let mut out = init.clone();
+    for i in 0..a.nrows() {
+        for j in 0..b.ncols() {
+            let mut acc = init[(i, j)];
+            for k in 0..a.ncols() {
+                acc = step(a[(i, k)], b[(k, j)], acc);
+            }
+            out[(i, j)] = acc;
+        }
+    }
+    out
+}
+
+#[test]
+fn tiled_kernels_match_the_untiled_kernels_bit_for_bit() {
+    const S: bool = tiled::FMA_STATIC;
+    let mut g = SplitMix64::new(2026);
+    for n in 1..=26 {
+        let (phi, p, q) = (uniform(&mut g, n, n), spd(&mut g, n), spd(&mut g, n));
+        let mut old = DMatrix::zeros(n, n);
+        let mut tmp = DMatrix::zeros(n, n);
+        let (phi_s, p_s, q_s) = (phi.as_slice(), p.as_slice(), q.as_slice());
+        kernels::congruence_plus(old.as_mut_slice(), tmp.as_mut_slice(), phi_s, p_s, q_s, n);
+        for jb in [4, 8] {
+            let mut new = DMatrix::zeros(n, n);
+            let o = new.as_mut_slice();
+            match jb {
+                4 => tiled::congruence_plus::<f64, S, 4>(o, tmp.as_mut_slice(), phi_s, p_s, q_s, n),
+                _ => tiled::congruence_plus::<f64, S, 8>(o, tmp.as_mut_slice(), phi_s, p_s, q_s, n),
+            }
+            assert_eq!(new, old, "Φ P Φᵀ + Q, n = {n}, JB = {jb}");
+        }
+        for m in 1..=9 {
+            let (k, h, r) = (uniform(&mut g, n, m), uniform(&mut g, m, n), spd(&mut g, m));
+            let pht = &p * h.transpose();
+            let (mut old, mut mb, mut wb) = (
+                DMatrix::zeros(n, n),
+                DMatrix::zeros(n, n),
+                DMatrix::zeros(n, m),
+            );
+            let (k_s, pht_s, h_s, r_s) = (k.as_slice(), pht.as_slice(), h.as_slice(), r.as_slice());
+            kernels::joseph_stabilized(
+                old.as_mut_slice(),
+                mb.as_mut_slice(),
+                wb.as_mut_slice(),
+                p_s,
+                k_s,
+                pht_s,
+                h_s,
+                r_s,
+                n,
+                m,
+            );
+            let mut new = DMatrix::zeros(n, n);
+            let mut kr = DMatrix::zeros(n, m);
+            tiled::joseph_stabilized::<f64, S, 8>(
+                new.as_mut_slice(),
+                mb.as_mut_slice(),
+                kr.as_mut_slice(),
+                wb.as_mut_slice(),
+                p_s,
+                k_s,
+                pht_s,
+                h_s,
+                r_s,
+                n,
+                m,
+            );
+            assert_eq!(new, old, "Joseph, n = {n}, m = {m}");
+            // P Hᵀ and S = R + H (P Hᵀ)
+            let mut f_old = DMatrix::zeros(n, m);
+            kernels::gemm_nt_acc(f_old.as_mut_slice(), None, 1.0, p_s, h_s, n, n, m);
+            let mut f_new = DMatrix::zeros(n, m);
+            tiled::gemm_nt::<f64, S, 4>(f_new.as_mut_slice(), None, p_s, h_s, n, n, m);
+            assert_eq!(f_new, f_old, "P Hᵀ, n = {n}, m = {m}");
+            let mut s_old = r.clone();
+            kernels::gemm_nn_acc(s_old.as_mut_slice(), h_s, f_old.as_slice(), m, n, m);
+            let mut s_new = DMatrix::zeros(m, m);
+            tiled::gemm_nn::<f64, S, 8>(
+                s_new.as_mut_slice(),
+                Some(r_s),
+                h_s,
+                f_old.as_slice(),
+                m,
+                n,
+                m,
+            );
+            assert_eq!(s_new, s_old, "R + H P Hᵀ, n = {n}, m = {m}");
+            // the gain K = P Hᵀ S⁻¹ from the Cholesky factor of S
+            let l = s_old
+                .clone()
+                .cholesky()
+                .expect("S is positive definite")
+                .l();
+            let mut k_old = f_old.clone();
+            kernels::right_solve_cholesky(k_old.as_mut_slice(), l.as_slice(), n, m);
+            let mut k_new = DMatrix::zeros(n, m);
+            tiled::right_solve_cholesky::<f64, S>(
+                k_new.as_mut_slice(),
+                f_old.as_slice(),
+                l.as_slice(),
+                n,
+                m,
+            );
+            // the reciprocal of L_cc instead of a division: within a few roundings
+            let diff = (&k_new - &k_old).amax() / k_old.amax();
+            assert!(
+                diff < 8.0 * f64::EPSILON,
+                "K = P Hᵀ S⁻¹, n = {n}, m = {m}: {diff:e}"
+            );
+            let residual = (&k_new * &s_old - &f_old).norm() / f_old.norm();
+            assert!(
+                residual < 1e-13,
+                "K S = P Hᵀ: {residual:e}, n = {n}, m = {m}"
+            );
+        }
+    }
+}
+
+#[test]
+fn the_arithmetic_flag_is_fused_or_unfused_as_defined() {
+    let mut g = SplitMix64::new(7);
+    for (r, inner, c) in [(3, 5, 2), (8, 8, 8), (13, 21, 6), (21, 21, 21), (24, 3, 9)] {
+        let (a, b, init) = (
+            uniform(&mut g, r, inner),
+            uniform(&mut g, inner, c),
+            uniform(&mut g, r, c),
+        );
+        let fused = reference(&init, &a, &b, |x, y, acc| x.mul_add(y, acc));
+        let unfused = reference(&init, &a, &b, |x, y, acc| x * y + acc);
+        let mut out = DMatrix::zeros(r, c);
+        let (a_s, b_s, i_s) = (a.as_slice(), b.as_slice(), init.as_slice());
+        tiled::gemm_nn::<f64, true, 8>(out.as_mut_slice(), Some(i_s), a_s, b_s, r, inner, c);
+        assert_eq!(out, fused, "fused {r}×{inner}×{c}");
+        tiled::gemm_nn::<f64, false, 4>(out.as_mut_slice(), Some(i_s), a_s, b_s, r, inner, c);
+        assert_eq!(out, unfused, "unfused {r}×{inner}×{c}");
+        // f32 through the same kernels (8 rows are one 256-bit vector there)
+        let (a32, b32, i32_) = (
+            a.map(|v| v as f32),
+            b.map(|v| v as f32),
+            init.map(|v| v as f32),
+        );
+        let fused32 = {
+            let mut o = i32_.clone();
+            for i in 0..r {
+                for j in 0..c {
+                    let mut acc = i32_[(i, j)];
+                    for k in 0..inner {
+                        acc = a32[(i, k)].mul_add(b32[(k, j)], acc);
+                    }
+                    o[(i, j)] = acc;
+                }
+            }
+            o
+        };
+        let mut out32 = DMatrix::<f32>::zeros(r, c);
+        tiled::gemm_nn::<f32, true, 8>(
+            out32.as_mut_slice(),
+            Some(i32_.as_slice()),
+            a32.as_slice(),
+            b32.as_slice(),
+            r,
+            inner,
+            c,
+        );
+        assert_eq!(out32, fused32, "fused f32 {r}×{inner}×{c}");
+    }
+}
+
+/// Whether this CPU runs one of the FMA clones of the dispatched functions.
+fn cpu_has_fma() -> bool {
+    #[cfg(target_arch = "x86_64")]
+    {
+        std::arch::is_x86_feature_detected!("fma") && std::arch::is_x86_feature_detected!("avx2")
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        tiled::FMA_STATIC
+    }
+}
+
+#[test]
+fn dispatch_selects_the_fused_clone_on_an_fma_cpu() {
+    let mut g = SplitMix64::new(11);
+    let fma = cpu_has_fma();
+    for (n, m) in [(3, 2), (9, 3), (15, 6), (21, 6)] {
+        let (phi, p, q) = (uniform(&mut g, n, n), spd(&mut g, n), spd(&mut g, n));
+        let (h, r) = (uniform(&mut g, m, n), spd(&mut g, m));
+        let mut want = DMatrix::zeros(n, n);
+        let mut tmp = DMatrix::zeros(n, n);
+        let (o, t) = (want.as_mut_slice(), tmp.as_mut_slice());
+        let (phi_s, p_s, q_s) = (phi.as_slice(), p.as_slice(), q.as_slice());
+        if fma {
+            tiled::congruence_plus::<f64, true, 4>(o, t, phi_s, p_s, q_s, n);
+        } else {
+            tiled::congruence_plus::<f64, { tiled::FMA_STATIC }, 4>(o, t, phi_s, p_s, q_s, n);
+        }
+        assert_eq!(dispatch::congruence_plus(&phi, &p, &q), want, "n = {n}");
+        let exact = &phi * &p * phi.transpose() + &q;
+        assert!((&want - &exact).norm() < 1e-13 * exact.norm());
+        let (pht, s) = dispatch::innovation_terms(&p, &h, &r);
+        assert!((&pht - &p * h.transpose()).norm() < 1e-13 * pht.norm());
+        assert!((&s - (&h * &p * h.transpose() + &r)).norm() < 1e-13 * s.norm());
+    }
+}
