@@ -5,7 +5,8 @@
 //! row block (and column block) of a product may **overlap** the previous one instead of
 //! running a short tail: at `n = 21` the row blocks of height 8 start at 0, 8 and 13, so
 //! every block is whole vectors (three 512-bit or six 256-bit vectors per column) and rows
-//! 13–15 are computed twice, to the same bits. Each element is accumulated in the same order
+//! 13–15 are computed twice, to the same bits (at `n = 9`, a half-height block covers rows
+//! 5–8). Each element is accumulated in the same order
 //! as in [`kernels`](super::kernels) (`init`, then one multiply-add per inner index, in
 //! increasing order), so the result is bit-identical to those kernels for the same
 //! arithmetic.
@@ -72,8 +73,14 @@ fn tile<T: Real, const FMA: bool, const W: usize, const JB: usize>(
 }
 
 /// The columns `0 .. cols` of one row block of height `W`: tiles of `JB` columns, the last
-/// one moved back to end at `cols` (overlapping its neighbour) when `cols ≥ JB`, or one
-/// narrower tile when `cols < JB`.
+/// one moved back to end at `cols` (overlapping its neighbour) when `cols ≥ JB`; narrower
+/// outputs take tiles of 4 columns the same way (`4 ≤ cols < JB`), or one tile of 1–3
+/// columns.
+///
+/// Every tile shape has **one** call site (the moved-back tile is the last iteration of the
+/// loop, not a second call): the tiles are inlined, and each call site is a copy of the
+/// unrolled tile in every SIMD clone of [`dispatch`](super::dispatch), so the number of
+/// shapes is what the compile time of the crate grows with.
 #[inline(always)]
 #[allow(clippy::too_many_arguments)] // operands, sizes and the block's first row
 fn row_block<T: Real, const FMA: bool, const W: usize, const JB: usize>(
@@ -87,31 +94,38 @@ fn row_block<T: Real, const FMA: bool, const W: usize, const JB: usize>(
     coef: &impl Fn(usize, usize) -> T,
 ) {
     if cols >= JB {
-        let mut j0 = 0;
-        while j0 + JB <= cols {
+        for j in (0..cols).step_by(JB) {
+            let j0 = j.min(cols - JB);
             tile::<T, FMA, W, JB>(out, init, a, rows, inner, i0, j0, coef);
-            j0 += JB;
-        }
-        if j0 < cols {
-            tile::<T, FMA, W, JB>(out, init, a, rows, inner, i0, cols - JB, coef);
         }
         return;
     }
-    macro_rules! narrow {
-        ($($c:literal)*) => {
-            match cols {
-                $($c => tile::<T, FMA, W, $c>(out, init, a, rows, inner, i0, 0, coef),)*
-                _ => {}
-            }
-        };
+    if JB > NARROW && cols >= NARROW {
+        for j in (0..cols).step_by(NARROW) {
+            let j0 = j.min(cols - NARROW);
+            tile::<T, FMA, W, NARROW>(out, init, a, rows, inner, i0, j0, coef);
+        }
+        return;
     }
-    narrow!(1 2 3 4 5 6 7);
+    match cols {
+        1 => tile::<T, FMA, W, 1>(out, init, a, rows, inner, i0, 0, coef),
+        2 => tile::<T, FMA, W, 2>(out, init, a, rows, inner, i0, 0, coef),
+        3 => tile::<T, FMA, W, 3>(out, init, a, rows, inner, i0, 0, coef),
+        _ => {}
+    }
 }
+
+/// Columns of the narrow tiles of [`row_block`] (outputs narrower than one tile of `JB`).
+const NARROW: usize = 4;
 
 /// `out[:, j] = init[:, j] + Σ_k a[:, k] · coef(j, k)` for `a` (`rows × inner`), `out` and
 /// `init` (`rows × cols`, `None` for zero). With `lower_only`, the row block starting at row
-/// `i0` stops at column `i0 + 8` (every element on or below the diagonal is computed, the
+/// `i0` stops at column `i0 + W` (every element on or below the diagonal is computed, the
 /// rest of the upper triangle is left as it was or filled with its exact value).
+///
+/// Row blocks of [`TILE_ROWS`]; the rows left over after the whole blocks are one more block
+/// moved back to end at `rows` when there are more than half a block of them, else one
+/// half-height block moved back the same way (at `n = 9`: rows 0–7, then 5–8).
 ///
 /// Requires `rows ≥ TILE_ROWS` (callers fall back to [`kernels`] below that) and
 /// `JB ≤ 8`.
@@ -128,24 +142,19 @@ fn product<T: Real, const FMA: bool, const JB: usize>(
     coef: impl Fn(usize, usize) -> T,
 ) {
     const W: usize = TILE_ROWS;
+    const HALF: usize = TILE_ROWS / 2;
     debug_assert!(rows >= W && a.len() == rows * inner && out.len() == rows * cols);
     debug_assert!(init.is_none_or(|c| c.len() == rows * cols));
     let width = |i0: usize, w: usize| if lower_only { cols.min(i0 + w) } else { cols };
-    let mut i0 = 0;
-    while i0 + W <= rows {
+    let left_over = rows % W;
+    let blocks = rows / W + usize::from(left_over > HALF);
+    for b in 0..blocks {
+        let i0 = (b * W).min(rows - W);
         row_block::<T, FMA, W, JB>(out, init, a, rows, inner, width(i0, W), i0, &coef);
-        i0 += W;
     }
-    // 1–3 remaining rows: one short block; 4–7: a whole block moved back to end at `rows`
-    match rows - i0 {
-        0 => {}
-        1 => row_block::<T, FMA, 1, JB>(out, init, a, rows, inner, width(i0, 1), i0, &coef),
-        2 => row_block::<T, FMA, 2, JB>(out, init, a, rows, inner, width(i0, 2), i0, &coef),
-        3 => row_block::<T, FMA, 3, JB>(out, init, a, rows, inner, width(i0, 3), i0, &coef),
-        _ => {
-            let last = rows - W;
-            row_block::<T, FMA, W, JB>(out, init, a, rows, inner, width(last, W), last, &coef)
-        }
+    if left_over > 0 && left_over <= HALF {
+        let i0 = rows - HALF;
+        row_block::<T, FMA, HALF, JB>(out, init, a, rows, inner, width(i0, HALF), i0, &coef);
     }
 }
 
@@ -292,13 +301,8 @@ pub fn right_solve_cholesky<T: Real, const FMA: bool>(
         }
         return;
     }
-    let mut i0 = 0;
-    while i0 + W <= n {
-        solve_rows::<T, FMA, W>(out, b, l, n, m, i0);
-        i0 += W;
-    }
-    if i0 < n {
-        solve_rows::<T, FMA, W>(out, b, l, n, m, n - W);
+    for i in (0..n).step_by(W) {
+        solve_rows::<T, FMA, W>(out, b, l, n, m, i.min(n - W));
     }
 }
 

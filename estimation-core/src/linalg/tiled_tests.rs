@@ -4,9 +4,88 @@
 //! tiles, overlapping last tiles, short tails, and the untiled fallback) and 1 to 9
 //! columns, on matrices from one seeded splitmix64 stream.
 
-use super::{dispatch, kernels, tiled};
+use super::{dispatch, kernels};
 use crate::problems::SplitMix64;
 use nalgebra::{DMatrix, Dyn};
+
+/// The kernels of [`super::tiled`] behind generic wrappers that are never inlined. The
+/// kernels are `#[inline(always)]` (so that they compile into each SIMD clone of
+/// [`dispatch`]); called directly, every variant under test was inlined into one test
+/// function, which then took minutes to compile. Here each variant is one function.
+mod tiled {
+    use crate::Real;
+    use crate::linalg::tiled as kernel;
+    pub use kernel::FMA_STATIC;
+
+    #[inline(never)]
+    pub fn congruence_plus<T: Real, const FMA: bool, const JB: usize>(
+        out: &mut [T],
+        tmp: &mut [T],
+        phi: &[T],
+        p: &[T],
+        q: &[T],
+        n: usize,
+    ) {
+        kernel::congruence_plus::<T, FMA, JB>(out, tmp, phi, p, q, n)
+    }
+
+    #[inline(never)]
+    #[allow(clippy::too_many_arguments)]
+    pub fn joseph_stabilized<T: Real, const FMA: bool, const JB: usize>(
+        out: &mut [T],
+        m_buf: &mut [T],
+        kr: &mut [T],
+        w_buf: &mut [T],
+        p: &[T],
+        k: &[T],
+        pht: &[T],
+        h: &[T],
+        r: &[T],
+        n: usize,
+        m: usize,
+    ) {
+        kernel::joseph_stabilized::<T, FMA, JB>(out, m_buf, kr, w_buf, p, k, pht, h, r, n, m)
+    }
+
+    #[inline(never)]
+    #[allow(clippy::too_many_arguments)]
+    pub fn gemm_nt<T: Real, const FMA: bool, const JB: usize>(
+        out: &mut [T],
+        init: Option<&[T]>,
+        a: &[T],
+        b: &[T],
+        r: usize,
+        k: usize,
+        c: usize,
+    ) {
+        kernel::gemm_nt::<T, FMA, JB>(out, init, a, b, r, k, c)
+    }
+
+    #[inline(never)]
+    #[allow(clippy::too_many_arguments)]
+    pub fn gemm_nn<T: Real, const FMA: bool, const JB: usize>(
+        out: &mut [T],
+        init: Option<&[T]>,
+        a: &[T],
+        b: &[T],
+        r: usize,
+        k: usize,
+        c: usize,
+    ) {
+        kernel::gemm_nn::<T, FMA, JB>(out, init, a, b, r, k, c)
+    }
+
+    #[inline(never)]
+    pub fn right_solve_cholesky<T: Real, const FMA: bool>(
+        out: &mut [T],
+        b: &[T],
+        l: &[T],
+        n: usize,
+        m: usize,
+    ) {
+        kernel::right_solve_cholesky::<T, FMA>(out, b, l, n, m)
+    }
+}
 
 fn uniform(g: &mut SplitMix64, r: usize, c: usize) -> DMatrix<f64> {
     g.matrix(Dyn(r), Dyn(c))
