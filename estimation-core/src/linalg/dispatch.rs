@@ -7,21 +7,27 @@
 //! coarse: one call is a whole `O(n³)` time update or an `O(n² m)` measurement update, never
 //! one dot product; the selection is cached, a call costs one atomic load.
 //!
-//! The dispatched functions are **not generic**: one set per float type (`f32`, `f64`,
-//! through the sealed [`DenseKernels`], a supertrait of [`Real`]), on column-major slices.
-//! The matrix-level functions of this module are thin wrappers generic over the size, so a
-//! filter of a new size (a `Const<N>` in a downstream crate or a test) does not compile the
-//! tiled code and its three SIMD clones again: that code is built once, in this crate.
+//! Two compilations of the same kernels, chosen by the build profile:
+//! - [`by_size`], generic over the nalgebra dimensions: in each SIMD clone the sizes of a
+//!   `Const<N>` filter are constants (loops over the measurement dimension unroll, no index
+//!   is checked at run time). Optimized builds (no `debug_assertions`) use it; each size a
+//!   program uses compiles the tiled code and its three clones once more.
+//! - [`by_type`], compiled once per float type (`f32`, `f64`, through the sealed
+//!   [`DenseKernels`], a supertrait of [`Real`](crate::Real)) on slices with run-time sizes:
+//!   the test profile (`debug_assertions`) uses it, because there the compile time of
+//!   hundreds of filter instantiations matters and their speed does not (about 1.5× slower
+//!   at n = 21, 4× faster to compile for this crate's tests).
+//!
+//! Both run the same operations in the same order: they give the same bits (tested in
+//! `tiled_tests`).
 //!
 //! The arithmetic follows the clone: the AVX-512 and AVX2 clones use fused multiply-adds,
 //! the baseline clone the build's own choice ([`FMA_STATIC`](super::tiled::FMA_STATIC)). So
 //! a generic and a native build on the same FMA machine give the same bits.
 //!
 //! The crate-private macro `simd_dispatch!` applies the same target list to any function
-//! item (`crate::linalg::dispatch::simd_dispatch! { fn … }`); inside it, `multiversion::target::match_target!` picks per-clone constants.
-
-use crate::Real;
-use nalgebra::{DefaultAllocator, Dim, OMatrix, allocator::Allocator};
+//! item (`crate::linalg::dispatch::simd_dispatch! { fn … }`); inside it,
+//! `multiversion::target::match_target!` picks per-clone constants.
 
 /// Compiles a function item once per SIMD target of this crate's dispatch (x86-64 AVX-512
 /// with FMA, x86-64 AVX2 with FMA, and the build's baseline) and selects the best one the
@@ -41,277 +47,17 @@ macro_rules! simd_dispatch {
         $($item)*
     };
 }
-#[allow(unused_imports)] // for the UD entry points (helper KFUD)
+#[allow(unused_imports)] // for the UD entry points
 pub(crate) use simd_dispatch;
 
-/// The dense kernels of the covariance filter on column-major slices, compiled **once per
-/// float type** in this crate (not generic over the matrix size, so a downstream crate or a
-/// test that uses a new `Const<N>` only instantiates the thin matrix wrappers of this module,
-/// never the tiled code and its three SIMD clones again). Implemented for `f32` and `f64`;
-/// sealed (a supertrait of [`Real`]).
-#[doc(hidden)]
-pub trait DenseKernels: Copy + sealed::Sealed {
-    /// `out = Φ P Φᵀ + Q` (`n × n`; `tmp` is `n × n` scratch).
-    fn congruence_plus(
-        out: &mut [Self],
-        tmp: &mut [Self],
-        phi: &[Self],
-        p: &[Self],
-        q: &[Self],
-        n: usize,
-    );
-    /// `pht = P Hᵀ` (`n × m`) and `s = H P Hᵀ + R` (`m × m`).
-    #[allow(clippy::too_many_arguments)] // operands, outputs and sizes
-    fn innovation_terms(
-        pht: &mut [Self],
-        s: &mut [Self],
-        p: &[Self],
-        h: &[Self],
-        r: &[Self],
-        n: usize,
-        m: usize,
-    );
-    /// The Joseph update into `out` (`n × n`); `m_buf` (`n × n`), `kr` and `w_buf`
-    /// (`n × m`) are scratch.
-    #[allow(clippy::too_many_arguments)] // operands, scratch and sizes
-    fn joseph_update(
-        out: &mut [Self],
-        m_buf: &mut [Self],
-        kr: &mut [Self],
-        w_buf: &mut [Self],
-        operands: JosephOperands<'_, Self>,
-        n: usize,
-        m: usize,
-    );
-    /// `out = b (L Lᵀ)⁻¹` (`n × m`) for the lower-triangular Cholesky factor `l` (`m × m`).
-    fn cholesky_gain(out: &mut [Self], b: &[Self], l: &[Self], n: usize, m: usize);
-}
+pub mod by_size;
+pub mod by_type;
 
-/// The inputs of the Joseph update `P(+) = (I − K H) P (I − K H)ᵀ + K R Kᵀ` as column-major
-/// slices (`pht = P Hᵀ`).
-#[doc(hidden)]
-#[derive(Clone, Copy, Debug)]
-pub struct JosephOperands<'a, T> {
-    /// `P` (`n × n`).
-    pub p: &'a [T],
-    /// The gain `K` (`n × m`).
-    pub k: &'a [T],
-    /// `P Hᵀ` (`n × m`).
-    pub pht: &'a [T],
-    /// `H` (`m × n`).
-    pub h: &'a [T],
-    /// `R` (`m × m`).
-    pub r: &'a [T],
-}
+pub use by_type::{DenseKernels, JosephOperands};
 
-mod sealed {
-    pub trait Sealed {}
-    impl Sealed for f32 {}
-    impl Sealed for f64 {}
-}
-
-/// The dispatched, non-generic kernels of one float type (a module per type).
-macro_rules! dense_kernels {
-    ($t:ty, $module:ident) => {
-        mod $module {
-            use super::super::tiled::{self, FMA_STATIC};
-            use super::JosephOperands;
-            use multiversion::target::match_target;
-
-            simd_dispatch! {
-            #[inline(never)]
-            pub(super) fn congruence_plus(
-                o: &mut [$t], t: &mut [$t], phi: &[$t], p: &[$t], q: &[$t], n: usize,
-            ) {
-                match_target! {
-                    "x86_64+avx512f" => tiled::congruence_plus::<$t, true, 8>(o, t, phi, p, q, n),
-                    "x86_64+fma" => tiled::congruence_plus::<$t, true, 4>(o, t, phi, p, q, n),
-                    _ => tiled::congruence_plus::<$t, FMA_STATIC, 4>(o, t, phi, p, q, n),
-                }
-            }
-            }
-
-            simd_dispatch! {
-            #[inline(never)]
-            pub(super) fn innovation_terms(
-                f: &mut [$t], d: &mut [$t], p: &[$t], h: &[$t], r: &[$t], n: usize, m: usize,
-            ) {
-                // P Hᵀ: column j is Σ_k P[:, k] H[j, k]; then S = R + H (P Hᵀ)
-                macro_rules! terms {
-                    ($fma:expr, $jb:literal) => {{
-                        tiled::gemm_nt::<$t, { $fma }, $jb>(f, None, p, h, n, n, m);
-                        tiled::gemm_nn::<$t, { $fma }, $jb>(d, Some(r), h, f, m, n, m);
-                    }};
-                }
-                match_target! {
-                    "x86_64+avx512f" => terms!(true, 8),
-                    "x86_64+fma" => terms!(true, 4),
-                    _ => terms!(FMA_STATIC, 4),
-                }
-            }
-            }
-
-            simd_dispatch! {
-            #[inline(never)]
-            pub(super) fn joseph_update(
-                o: &mut [$t], mb: &mut [$t], kr: &mut [$t], wb: &mut [$t],
-                x: JosephOperands<'_, $t>, n: usize, m: usize,
-            ) {
-                let JosephOperands { p, k, pht, h, r } = x;
-                match_target! {
-                    "x86_64+avx512f" => tiled::joseph_stabilized::<$t, true, 8>(o, mb, kr, wb, p, k, pht, h, r, n, m),
-                    "x86_64+fma" => tiled::joseph_stabilized::<$t, true, 4>(o, mb, kr, wb, p, k, pht, h, r, n, m),
-                    _ => tiled::joseph_stabilized::<$t, FMA_STATIC, 4>(o, mb, kr, wb, p, k, pht, h, r, n, m),
-                }
-            }
-            }
-
-            simd_dispatch! {
-            #[inline(never)]
-            pub(super) fn cholesky_gain(o: &mut [$t], b: &[$t], l: &[$t], n: usize, m: usize) {
-                match_target! {
-                    "x86_64+fma" => tiled::right_solve_cholesky::<$t, true>(o, b, l, n, m),
-                    _ => tiled::right_solve_cholesky::<$t, FMA_STATIC>(o, b, l, n, m),
-                }
-            }
-            }
-        }
-
-        impl DenseKernels for $t {
-            #[inline]
-            fn congruence_plus(out: &mut [Self], tmp: &mut [Self], phi: &[Self], p: &[Self], q: &[Self], n: usize) {
-                $module::congruence_plus(out, tmp, phi, p, q, n)
-            }
-            #[inline]
-            fn innovation_terms(pht: &mut [Self], s: &mut [Self], p: &[Self], h: &[Self], r: &[Self], n: usize, m: usize) {
-                $module::innovation_terms(pht, s, p, h, r, n, m)
-            }
-            #[inline]
-            fn joseph_update(
-                out: &mut [Self],
-                m_buf: &mut [Self],
-                kr: &mut [Self],
-                w_buf: &mut [Self],
-                operands: JosephOperands<'_, Self>,
-                n: usize,
-                m: usize,
-            ) {
-                $module::joseph_update(out, m_buf, kr, w_buf, operands, n, m)
-            }
-            #[inline]
-            fn cholesky_gain(out: &mut [Self], b: &[Self], l: &[Self], n: usize, m: usize) {
-                $module::cholesky_gain(out, b, l, n, m)
-            }
-        }
-    };
-}
-
-dense_kernels!(f64, kernels_f64);
-dense_kernels!(f32, kernels_f32);
-
-/// `Φ P Φᵀ + Q` for symmetric `P`, `Q` (one triangle of the second product, mirrored:
-/// exactly symmetric), on the best SIMD target of the CPU.
-pub fn congruence_plus<T: Real, N: Dim>(
-    phi: &OMatrix<T, N, N>,
-    p: &OMatrix<T, N, N>,
-    q: &OMatrix<T, N, N>,
-) -> OMatrix<T, N, N>
-where
-    DefaultAllocator: Allocator<N, N>,
-{
-    let (nd, _) = p.shape_generic();
-    let mut out = OMatrix::<T, N, N>::zeros_generic(nd, nd);
-    let mut tmp = OMatrix::<T, N, N>::zeros_generic(nd, nd);
-    T::congruence_plus(
-        out.as_mut_slice(),
-        tmp.as_mut_slice(),
-        phi.as_slice(),
-        p.as_slice(),
-        q.as_slice(),
-        nd.value(),
-    );
-    out
-}
-
-/// The seed's eq. (1) `F = P Hᵀ` and eq. (2) `D = H F + R` (the innovation covariance
-/// `S`), on the best SIMD target of the CPU.
-pub fn innovation_terms<T: Real, N: Dim, M: Dim>(
-    p: &OMatrix<T, N, N>,
-    h: &OMatrix<T, M, N>,
-    r: &OMatrix<T, M, M>,
-) -> (OMatrix<T, N, M>, OMatrix<T, M, M>)
-where
-    DefaultAllocator: Allocator<N, N> + Allocator<M, N> + Allocator<N, M> + Allocator<M, M>,
-{
-    let (nd, md) = (p.shape_generic().0, h.shape_generic().0);
-    let mut pht = OMatrix::<T, N, M>::zeros_generic(nd, md);
-    let mut s = OMatrix::<T, M, M>::zeros_generic(md, md);
-    T::innovation_terms(
-        pht.as_mut_slice(),
-        s.as_mut_slice(),
-        p.as_slice(),
-        h.as_slice(),
-        r.as_slice(),
-        nd.value(),
-        md.value(),
-    );
-    (pht, s)
-}
-
-/// The `O(n² m)` Joseph update `P(+) = (I − K H) P (I − K H)ᵀ + K R Kᵀ` for any gain `K`
-/// (as [`tiled::joseph_stabilized`](super::tiled::joseph_stabilized); `pht = P Hᵀ`), on the best SIMD target of the CPU.
-pub fn joseph_update<T: Real, N: Dim, M: Dim>(
-    p: &OMatrix<T, N, N>,
-    k: &OMatrix<T, N, M>,
-    h: &OMatrix<T, M, N>,
-    r: &OMatrix<T, M, M>,
-    pht: &OMatrix<T, N, M>,
-) -> OMatrix<T, N, N>
-where
-    DefaultAllocator: Allocator<N, N> + Allocator<N, M> + Allocator<M, N> + Allocator<M, M>,
-{
-    let (nd, md) = k.shape_generic();
-    let mut out = OMatrix::<T, N, N>::zeros_generic(nd, nd);
-    let mut m_buf = OMatrix::<T, N, N>::zeros_generic(nd, nd);
-    let mut kr = OMatrix::<T, N, M>::zeros_generic(nd, md);
-    let mut w_buf = OMatrix::<T, N, M>::zeros_generic(nd, md);
-    let operands = JosephOperands {
-        p: p.as_slice(),
-        k: k.as_slice(),
-        pht: pht.as_slice(),
-        h: h.as_slice(),
-        r: r.as_slice(),
-    };
-    T::joseph_update(
-        out.as_mut_slice(),
-        m_buf.as_mut_slice(),
-        kr.as_mut_slice(),
-        w_buf.as_mut_slice(),
-        operands,
-        nd.value(),
-        md.value(),
-    );
-    out
-}
-
-/// The gain `K = P Hᵀ S⁻¹` from `pht = P Hᵀ` and the Cholesky factor `l` of `S = L Lᵀ`, by
-/// two triangular solves (no inverse; [`tiled::right_solve_cholesky`](super::tiled::right_solve_cholesky)), on the best SIMD
-/// target of the CPU. `l` must have a positive diagonal.
-pub fn cholesky_gain<T: Real, N: Dim, M: Dim>(
-    pht: &OMatrix<T, N, M>,
-    l: &OMatrix<T, M, M>,
-) -> OMatrix<T, N, M>
-where
-    DefaultAllocator: Allocator<N, M> + Allocator<M, M>,
-{
-    let (nd, md) = pht.shape_generic();
-    let mut k = OMatrix::<T, N, M>::zeros_generic(nd, md);
-    T::cholesky_gain(
-        k.as_mut_slice(),
-        pht.as_slice(),
-        l.as_slice(),
-        nd.value(),
-        md.value(),
-    );
-    k
-}
+// The test profile compiles the kernels once per float type, optimized builds once per size:
+// the same source, the same operations in the same order, the same bits (`tiled_tests`).
+#[cfg(not(debug_assertions))]
+pub use by_size::{cholesky_gain, congruence_plus, innovation_terms, joseph_update};
+#[cfg(debug_assertions)]
+pub use by_type::{cholesky_gain, congruence_plus, innovation_terms, joseph_update};

@@ -35,6 +35,36 @@ pub fn fmadd<T: Real, const FMA: bool>(a: T, b: T, c: T) -> T {
     if FMA { a.mul_add(b, c) } else { a * b + c }
 }
 
+/// A column-major `rows × cols` operand read without a bounds check per element: the
+/// coefficient closures of [`product`] read one element per multiply-add, and with the sizes
+/// known only at run time (the kernels are compiled once per float type, not per size) the
+/// checks cost more than the arithmetic. The extent is checked once, in [`Unchecked::new`].
+#[derive(Clone, Copy)]
+struct Unchecked<'a, T> {
+    data: &'a [T],
+    rows: usize,
+}
+
+impl<'a, T: Copy> Unchecked<'a, T> {
+    /// Panics unless `data` holds `rows × cols` elements.
+    #[inline(always)]
+    fn new(data: &'a [T], rows: usize, cols: usize) -> Self {
+        assert_eq!(data.len(), rows * cols, "operand of {rows} × {cols}");
+        Self { data, rows }
+    }
+
+    /// The element `(i, j)`.
+    ///
+    /// # Safety
+    /// `i < rows` and `j < cols` of [`Unchecked::new`].
+    #[inline(always)]
+    unsafe fn at(self, i: usize, j: usize) -> T {
+        debug_assert!(i < self.rows && i + j * self.rows < self.data.len());
+        // SAFETY: i + j · rows < rows · cols = data.len() by the caller's contract
+        unsafe { *self.data.get_unchecked(i + j * self.rows) }
+    }
+}
+
 /// One tile: rows `i0 .. i0 + W` of columns `j0 .. j0 + JB` of `out` are
 /// `init + Σ_{k < inner} a[i, k] · coef(j, k)`, accumulated in registers.
 #[inline(always)]
@@ -58,7 +88,8 @@ fn tile<T: Real, const FMA: bool, const W: usize, const JB: usize>(
     }
     for k in 0..inner {
         let o = i0 + k * rows;
-        let a_seg = &a[o..o + W];
+        // SAFETY: `product` checked a.len() = rows · inner; k < inner, i0 + W ≤ rows
+        let a_seg = unsafe { a.get_unchecked(o..o + W) };
         for (jj, acc_col) in acc.iter_mut().enumerate() {
             let b = coef(j0 + jj, k);
             for (s, &x) in acc_col.iter_mut().zip(a_seg) {
@@ -143,7 +174,8 @@ fn product<T: Real, const FMA: bool, const JB: usize>(
 ) {
     const W: usize = TILE_ROWS;
     const HALF: usize = TILE_ROWS / 2;
-    debug_assert!(rows >= W && a.len() == rows * inner && out.len() == rows * cols);
+    // the bounds every tile relies on (it reads `a` without a check per element)
+    assert!(rows >= W && a.len() == rows * inner && out.len() == rows * cols);
     debug_assert!(init.is_none_or(|c| c.len() == rows * cols));
     let width = |i0: usize, w: usize| if lower_only { cols.min(i0 + w) } else { cols };
     let left_over = rows % W;
@@ -178,8 +210,14 @@ pub fn congruence_plus<T: Real, const FMA: bool, const JB: usize>(
             small::congruence_plus::<T, FMA>(out, tmp, phi, p, q, n)
         };
     }
-    product::<T, FMA, JB>(tmp, None, phi, n, n, n, false, |j, k| p[j + k * n]);
-    product::<T, FMA, JB>(out, Some(q), tmp, n, n, n, true, |j, k| phi[j + k * n]);
+    let (p_at, phi_at) = (Unchecked::new(p, n, n), Unchecked::new(phi, n, n));
+    // SAFETY: `product` reads coef(j, k) only for j < cols = n, k < inner = n
+    product::<T, FMA, JB>(tmp, None, phi, n, n, n, false, |j, k| unsafe {
+        p_at.at(j, k)
+    });
+    product::<T, FMA, JB>(out, Some(q), tmp, n, n, n, true, |j, k| unsafe {
+        phi_at.at(j, k)
+    });
     kernels::mirror_lower(out, n);
 }
 
@@ -209,13 +247,25 @@ pub fn joseph_stabilized<T: Real, const FMA: bool, const JB: usize>(
             small::joseph_stabilized::<T, FMA>(out, m_buf, w_buf, p, k, pht, h, r, n, m)
         };
     }
+    let (pht_at, k_at) = (Unchecked::new(pht, n, m), Unchecked::new(k, n, m));
+    let (h_at, r_at) = (Unchecked::new(h, m, n), Unchecked::new(r, m, m));
+    // SAFETY (each closure below): `product` reads coef(j, l) only for j < cols and
+    // l < inner, which are the bounds of the operand each closure reads
     // M = P − K (P Hᵀ)ᵀ
-    product::<T, FMA, JB>(m_buf, Some(p), k, n, m, n, false, |j, l| -pht[j + l * n]);
+    product::<T, FMA, JB>(m_buf, Some(p), k, n, m, n, false, |j, l| unsafe {
+        -pht_at.at(j, l)
+    });
     // W = (−K R) + M Hᵀ
-    product::<T, FMA, JB>(kr, None, k, n, m, m, false, |j, l| -r[l + j * m]);
-    product::<T, FMA, JB>(w_buf, Some(kr), m_buf, n, n, m, false, |j, l| h[j + l * m]);
+    product::<T, FMA, JB>(kr, None, k, n, m, m, false, |j, l| unsafe {
+        -r_at.at(l, j)
+    });
+    product::<T, FMA, JB>(w_buf, Some(kr), m_buf, n, n, m, false, |j, l| unsafe {
+        h_at.at(j, l)
+    });
     // out = M − W Kᵀ, on and below the diagonal, then mirrored
-    product::<T, FMA, JB>(out, Some(m_buf), w_buf, n, m, n, true, |j, l| -k[j + l * n]);
+    product::<T, FMA, JB>(out, Some(m_buf), w_buf, n, m, n, true, |j, l| unsafe {
+        -k_at.at(j, l)
+    });
     kernels::mirror_lower(out, n);
 }
 
@@ -239,7 +289,11 @@ pub fn gemm_nt<T: Real, const FMA: bool, const JB: usize>(
         small::copy_init(out, init);
         return small::axpy_product::<T, FMA>(out, a, r, k, c, |j, l| b[j + l * c]);
     }
-    product::<T, FMA, JB>(out, init, a, r, k, c, false, |j, l| b[j + l * c]);
+    let b_at = Unchecked::new(b, c, k);
+    // SAFETY: `product` reads coef(j, l) only for j < c, l < k
+    product::<T, FMA, JB>(out, init, a, r, k, c, false, |j, l| unsafe {
+        b_at.at(j, l)
+    });
 }
 
 /// `out = init + a b` for `a` (`r × k`), `b` (`k × c`), with the arithmetic `FMA`.
@@ -261,7 +315,11 @@ pub fn gemm_nn<T: Real, const FMA: bool, const JB: usize>(
             small::axpy_product::<T, FMA>(out, a, r, k, c, |j, l| b[l + j * k])
         };
     }
-    product::<T, FMA, JB>(out, init, a, r, k, c, false, |j, l| b[l + j * k]);
+    let b_at = Unchecked::new(b, k, c);
+    // SAFETY: `product` reads coef(j, l) only for j < c, l < k
+    product::<T, FMA, JB>(out, init, a, r, k, c, false, |j, l| unsafe {
+        b_at.at(l, j)
+    });
 }
 
 /// Most columns [`right_solve_cholesky`] holds in registers; wider right-hand sides use the

@@ -307,3 +307,27 @@ fn dispatch_selects_the_fused_clone_on_an_fma_cpu() {
         assert!((&s - (&h * &p * h.transpose() + &r)).norm() < 1e-13 * s.norm());
     }
 }
+
+/// The two compilations of the dispatched kernels on the same inputs. `by_size` is
+/// instantiated here for `Dyn` only: a `Const` size would compile the fully unrolled tiles
+/// once more (minutes in the test profile), and Rust never reassociates or contracts float
+/// operations, so constant sizes change the machine code, not the operations.
+#[test]
+fn the_per_size_and_the_per_type_compilations_give_the_same_bits() {
+    use dispatch::{by_size, by_type};
+    let mut g = SplitMix64::new(13);
+    for (n, m) in [(5, 2), (9, 3), (21, 6), (26, 9)] {
+        let (phi, p, q) = (uniform(&mut g, n, n), spd(&mut g, n), spd(&mut g, n));
+        let (h, r) = (uniform(&mut g, m, n), spd(&mut g, m));
+        let sized = by_size::congruence_plus(&phi, &p, &q);
+        assert_eq!(sized, by_type::congruence_plus(&phi, &p, &q), "n = {n}");
+        let (pht, s) = by_size::innovation_terms(&p, &h, &r);
+        let (pht_t, s_t) = by_type::innovation_terms(&p, &h, &r);
+        assert_eq!((&pht, &s), (&pht_t, &s_t), "n = {n}, m = {m}");
+        let l = s.clone().cholesky().expect("S is positive definite").l();
+        let k = by_size::cholesky_gain(&pht, &l);
+        assert_eq!(k, by_type::cholesky_gain(&pht, &l), "n = {n}, m = {m}");
+        let joseph = by_size::joseph_update(&p, &k, &h, &r, &pht);
+        assert_eq!(joseph, by_type::joseph_update(&p, &k, &h, &r, &pht));
+    }
+}
