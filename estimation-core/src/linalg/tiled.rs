@@ -7,7 +7,7 @@
 //! every block is whole vectors (three 512-bit or six 256-bit vectors per column) and rows
 //! 13–15 are computed twice, to the same bits (at `n = 9`, a half-height block covers rows
 //! 5–8). Each element is accumulated in the same order
-//! as in [`kernels`](super::kernels) (`init`, then one multiply-add per inner index, in
+//! as in [`kernels`] (`init`, then one multiply-add per inner index, in
 //! increasing order), so the result is bit-identical to those kernels for the same
 //! arithmetic.
 //!
@@ -17,7 +17,7 @@
 //! target flags; [`FMA_STATIC`] is the build's own choice.
 //!
 //! A product whose output has fewer rows than one block falls back to the kernels of
-//! [`kernels`](super::kernels) (same arithmetic order), so small filters are unchanged.
+//! [`kernels`] (same arithmetic order), so small filters are unchanged.
 
 use super::kernels;
 use crate::Real;
