@@ -21,9 +21,11 @@
 //! Both run the same operations in the same order: they give the same bits (tested in
 //! `tiled_tests`).
 //!
-//! The arithmetic follows the clone: the AVX-512 and AVX2 clones use fused multiply-adds,
-//! the baseline clone the build's own choice ([`FMA_STATIC`](super::tiled::FMA_STATIC)). So
-//! a generic and a native build on the same FMA machine give the same bits.
+//! The clones differ in vector width only, never in arithmetic: every clone multiplies and
+//! adds as the build does ([`FMA_STATIC`](super::tiled::FMA_STATIC): unfused in a plain
+//! build, fused with `-C target-cpu=native` on an FMA machine), in the untiled kernels'
+//! order. So one build gives the same bits on every x86-64 CPU, and the recorded round-off
+//! outcomes of the ill-conditioned tests do not depend on the machine that runs them.
 //!
 //! The crate-private macro `simd_dispatch!` applies the same target list to any function
 //! item (`crate::linalg::dispatch::simd_dispatch! { fn … }`); inside it,

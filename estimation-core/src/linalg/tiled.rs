@@ -13,8 +13,8 @@
 //!
 //! The arithmetic is a const parameter `FMA`: fused multiply-adds (`true`) or a multiply
 //! then an add (`false`). The runtime-dispatched entry points in
-//! [`dispatch`](super::dispatch) pick `true` in their FMA clones, whatever the build's
-//! target flags; [`FMA_STATIC`] is the build's own choice.
+//! [`dispatch`](super::dispatch) pass the build's own choice, [`FMA_STATIC`], in every SIMD
+//! clone (the clones differ in vector width, not in arithmetic).
 //!
 //! A product whose output has fewer rows than one block falls back to the kernels of
 //! [`kernels`] (same arithmetic order), so small filters are unchanged.

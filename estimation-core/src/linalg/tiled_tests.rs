@@ -271,22 +271,12 @@ fn the_arithmetic_flag_is_fused_or_unfused_as_defined() {
     }
 }
 
-/// Whether this CPU runs one of the FMA clones of the dispatched functions.
-fn cpu_has_fma() -> bool {
-    #[cfg(target_arch = "x86_64")]
-    {
-        std::arch::is_x86_feature_detected!("fma") && std::arch::is_x86_feature_detected!("avx2")
-    }
-    #[cfg(not(target_arch = "x86_64"))]
-    {
-        tiled::FMA_STATIC
-    }
-}
-
+/// Whichever clone the CPU selects (AVX-512, AVX2 or baseline), the dispatched functions
+/// compute with the build's arithmetic ([`tiled::FMA_STATIC`]) in the untiled kernels'
+/// order: the same bits as [`kernels`] on every x86-64 CPU.
 #[test]
-fn dispatch_selects_the_fused_clone_on_an_fma_cpu() {
+fn dispatch_gives_the_untiled_kernels_bits_on_any_cpu() {
     let mut g = SplitMix64::new(11);
-    let fma = cpu_has_fma();
     for (n, m) in [(3, 2), (9, 3), (15, 6), (21, 6)] {
         let (phi, p, q) = (uniform(&mut g, n, n), spd(&mut g, n), spd(&mut g, n));
         let (h, r) = (uniform(&mut g, m, n), spd(&mut g, m));
@@ -294,11 +284,7 @@ fn dispatch_selects_the_fused_clone_on_an_fma_cpu() {
         let mut tmp = DMatrix::zeros(n, n);
         let (o, t) = (want.as_mut_slice(), tmp.as_mut_slice());
         let (phi_s, p_s, q_s) = (phi.as_slice(), p.as_slice(), q.as_slice());
-        if fma {
-            tiled::congruence_plus::<f64, true, 4>(o, t, phi_s, p_s, q_s, n);
-        } else {
-            tiled::congruence_plus::<f64, { tiled::FMA_STATIC }, 4>(o, t, phi_s, p_s, q_s, n);
-        }
+        kernels::congruence_plus(o, t, phi_s, p_s, q_s, n);
         assert_eq!(dispatch::congruence_plus(&phi, &p, &q), want, "n = {n}");
         let exact = &phi * &p * phi.transpose() + &q;
         assert!((&want - &exact).norm() < 1e-13 * exact.norm());

@@ -28,8 +28,8 @@ where
     let (o, t) = (out.as_mut_slice(), tmp.as_mut_slice());
     let (phi, p, q) = (phi.as_slice(), p.as_slice(), q.as_slice());
     match_target! {
-        "x86_64+avx512f" => tiled::congruence_plus::<T, true, 8>(o, t, phi, p, q, n),
-        "x86_64+fma" => tiled::congruence_plus::<T, true, 4>(o, t, phi, p, q, n),
+        "x86_64+avx512f" => tiled::congruence_plus::<T, FMA_STATIC, 8>(o, t, phi, p, q, n),
+        "x86_64+fma" => tiled::congruence_plus::<T, FMA_STATIC, 4>(o, t, phi, p, q, n),
         _ => tiled::congruence_plus::<T, FMA_STATIC, 4>(o, t, phi, p, q, n),
     }
     out
@@ -61,8 +61,8 @@ where
         }};
     }
     match_target! {
-        "x86_64+avx512f" => terms!(true, 8),
-        "x86_64+fma" => terms!(true, 4),
+        "x86_64+avx512f" => terms!(FMA_STATIC, 8),
+        "x86_64+fma" => terms!(FMA_STATIC, 4),
         _ => terms!(FMA_STATIC, 4),
     }
     (pht, s)
@@ -96,8 +96,8 @@ where
     );
     let (p, k, pht, h, r) = (p.as_slice(), k.as_slice(), pht.as_slice(), h.as_slice(), r.as_slice());
     match_target! {
-        "x86_64+avx512f" => tiled::joseph_stabilized::<T, true, 8>(o, mb, krb, wb, p, k, pht, h, r, n, m),
-        "x86_64+fma" => tiled::joseph_stabilized::<T, true, 4>(o, mb, krb, wb, p, k, pht, h, r, n, m),
+        "x86_64+avx512f" => tiled::joseph_stabilized::<T, FMA_STATIC, 8>(o, mb, krb, wb, p, k, pht, h, r, n, m),
+        "x86_64+fma" => tiled::joseph_stabilized::<T, FMA_STATIC, 4>(o, mb, krb, wb, p, k, pht, h, r, n, m),
         _ => tiled::joseph_stabilized::<T, FMA_STATIC, 4>(o, mb, krb, wb, p, k, pht, h, r, n, m),
     }
     out
@@ -120,8 +120,8 @@ where
     let mut k = OMatrix::<T, N, M>::zeros_generic(nd, md);
     let (o, b, l) = (k.as_mut_slice(), pht.as_slice(), l.as_slice());
     match_target! {
-        "x86_64+avx512f" => tiled::right_solve_cholesky::<T, true>(o, b, l, n, m),
-        "x86_64+fma" => tiled::right_solve_cholesky::<T, true>(o, b, l, n, m),
+        "x86_64+avx512f" => tiled::right_solve_cholesky::<T, FMA_STATIC>(o, b, l, n, m),
+        "x86_64+fma" => tiled::right_solve_cholesky::<T, FMA_STATIC>(o, b, l, n, m),
         _ => tiled::right_solve_cholesky::<T, FMA_STATIC>(o, b, l, n, m),
     }
     k

@@ -85,8 +85,8 @@ macro_rules! dense_kernels {
                 o: &mut [$t], t: &mut [$t], phi: &[$t], p: &[$t], q: &[$t], n: usize,
             ) {
                 match_target! {
-                    "x86_64+avx512f" => tiled::congruence_plus::<$t, true, 8>(o, t, phi, p, q, n),
-                    "x86_64+fma" => tiled::congruence_plus::<$t, true, 4>(o, t, phi, p, q, n),
+                    "x86_64+avx512f" => tiled::congruence_plus::<$t, FMA_STATIC, 8>(o, t, phi, p, q, n),
+                    "x86_64+fma" => tiled::congruence_plus::<$t, FMA_STATIC, 4>(o, t, phi, p, q, n),
                     _ => tiled::congruence_plus::<$t, FMA_STATIC, 4>(o, t, phi, p, q, n),
                 }
             }
@@ -105,8 +105,8 @@ macro_rules! dense_kernels {
                     }};
                 }
                 match_target! {
-                    "x86_64+avx512f" => terms!(true, 8),
-                    "x86_64+fma" => terms!(true, 4),
+                    "x86_64+avx512f" => terms!(FMA_STATIC, 8),
+                    "x86_64+fma" => terms!(FMA_STATIC, 4),
                     _ => terms!(FMA_STATIC, 4),
                 }
             }
@@ -120,8 +120,8 @@ macro_rules! dense_kernels {
             ) {
                 let JosephOperands { p, k, pht, h, r } = x;
                 match_target! {
-                    "x86_64+avx512f" => tiled::joseph_stabilized::<$t, true, 8>(o, mb, kr, wb, p, k, pht, h, r, n, m),
-                    "x86_64+fma" => tiled::joseph_stabilized::<$t, true, 4>(o, mb, kr, wb, p, k, pht, h, r, n, m),
+                    "x86_64+avx512f" => tiled::joseph_stabilized::<$t, FMA_STATIC, 8>(o, mb, kr, wb, p, k, pht, h, r, n, m),
+                    "x86_64+fma" => tiled::joseph_stabilized::<$t, FMA_STATIC, 4>(o, mb, kr, wb, p, k, pht, h, r, n, m),
                     _ => tiled::joseph_stabilized::<$t, FMA_STATIC, 4>(o, mb, kr, wb, p, k, pht, h, r, n, m),
                 }
             }
@@ -131,7 +131,7 @@ macro_rules! dense_kernels {
             #[inline(never)]
             pub(super) fn cholesky_gain(o: &mut [$t], b: &[$t], l: &[$t], n: usize, m: usize) {
                 match_target! {
-                    "x86_64+fma" => tiled::right_solve_cholesky::<$t, true>(o, b, l, n, m),
+                    "x86_64+fma" => tiled::right_solve_cholesky::<$t, FMA_STATIC>(o, b, l, n, m),
                     _ => tiled::right_solve_cholesky::<$t, FMA_STATIC>(o, b, l, n, m),
                 }
             }
