@@ -16,8 +16,9 @@
 //! `\bar d_j` is a product of non-negative numbers, `D` stays non-negative whatever the
 //! round-off: this is the property the covariance forms lack.
 
-use crate::linalg::kernels;
+use crate::linalg::tiled::{FMA_STATIC, fmadd};
 use crate::{EstimationError, Real, Result};
+use multiversion::target::match_target;
 use nalgebra::{DefaultAllocator, Dim, OMatrix, OVector, allocator::Allocator};
 
 /// Applies one scalar update in place to the estimate `x` and the factors `(u, d)`.
@@ -43,39 +44,92 @@ where
             pivot: r.to_f64_lossless(),
         });
     }
-    let n = d.nrows();
-    // f = Uᵀ hᵀ (U unit upper triangular): f_j = h_j + U[0..j, j] · h[0..j]
-    let mut f = h.clone();
-    let (u_s, h_s) = (u.as_mut_slice(), h.as_slice());
-    for (j, fj) in f.iter_mut().enumerate() {
-        let column = &u_s[j * n..j * n + j];
-        *fj = h_s[j] + kernels::dot(column, &h_s[..j]);
+    Ok(scalar_update(
+        x.as_mut_slice(),
+        u.as_mut_slice(),
+        d.as_mut_slice(),
+        h.as_slice(),
+        r,
+        nu,
+    ))
+}
+
+crate::linalg::dispatch::simd_dispatch! {
+/// The body of [`bierman_update`] on slices (`u` column-major `n × n`), on the best SIMD
+/// target of the CPU. Returns `α`.
+fn scalar_update<T: Real>(x: &mut [T], u: &mut [T], d: &mut [T], h: &[T], r: T, nu: T) -> T {
+    match_target! {
+        "x86_64+avx512f" => update_body::<T, true>(x, u, d, h, r, nu),
+        "x86_64+fma" => update_body::<T, true>(x, u, d, h, r, nu),
+        _ => update_body::<T, FMA_STATIC>(x, u, d, h, r, nu),
     }
-    let mut b = f.clone();
-    let (b_s, d_s) = (b.as_mut_slice(), d.as_mut_slice());
+}
+}
+
+/// [`scalar_update`] for one arithmetic (`FMA`: fused multiply-adds).
+#[inline(always)]
+fn update_body<T: Real, const FMA: bool>(
+    x: &mut [T],
+    u: &mut [T],
+    d: &mut [T],
+    h: &[T],
+    r: T,
+    nu: T,
+) -> T {
+    let n = d.len();
+    // scratch: f, b, λ
+    let mut buf = vec![T::zero(); 3 * n];
+    let (f, rest) = buf.split_at_mut(n);
+    let (b, lambda) = rest.split_at_mut(n);
+    // f = Uᵀ hᵀ (U unit upper triangular): f_j = h_j + U[0..j, j] · h[0..j]
+    for (j, fj) in f.iter_mut().enumerate() {
+        *fj = h[j] + dot::<T, FMA>(&u[j * n..j * n + j], &h[..j]);
+    }
+    // the scalar recursion first (α is a running sum; the divisions are independent of
+    // one another and pipeline): D̄, λ and b_j = v_j
     let mut alpha = r;
     for j in 0..n {
-        let fj = f[j];
-        let vj = d_s[j] * fj;
+        let vj = d[j] * f[j];
         let alpha_prev = alpha;
-        alpha += fj * vj;
-        d_s[j] *= alpha_prev / alpha;
-        let lambda = -fj / alpha_prev;
-        // Ū[0..j, j] = U[0..j, j] + λ b[0..j];  b[0..j] += U[0..j, j] v_j (old U)
-        let column = &mut u_s[j * n..j * n + j];
-        for (uij, bi) in column.iter_mut().zip(b_s[..j].iter_mut()) {
+        alpha = fmadd::<T, FMA>(f[j], vj, alpha);
+        d[j] *= alpha_prev / alpha;
+        lambda[j] = -f[j] / alpha_prev;
+        b[j] = vj;
+    }
+    // the columns: Ū[0..j, j] = U[0..j, j] + λ_j b[0..j];  b[0..j] += U[0..j, j] v_j (old U)
+    for j in 1..n {
+        let (lj, vj) = (lambda[j], b[j]);
+        let column = &mut u[j * n..j * n + j];
+        for (uij, bi) in column.iter_mut().zip(b[..j].iter_mut()) {
             let old = *uij;
-            *uij = kernels::mul_add(*bi, lambda, old);
-            *bi = kernels::mul_add(old, vj, *bi);
+            *uij = fmadd::<T, FMA>(*bi, lj, old);
+            *bi = fmadd::<T, FMA>(old, vj, *bi);
         }
-        b_s[j] = vj;
     }
     // K = b / α, x̂(+) = x̂(−) + K ν
     let scale = nu / alpha;
-    for (xi, &bi) in x.iter_mut().zip(b_s.iter()) {
-        *xi = kernels::mul_add(bi, scale, *xi);
+    for (xi, &bi) in x.iter_mut().zip(b.iter()) {
+        *xi = fmadd::<T, FMA>(bi, scale, *xi);
     }
-    Ok(alpha)
+    alpha
+}
+
+/// `Σ a_i b_i` with eight partial sums (as [`kernels::dot`](crate::linalg::kernels::dot),
+/// with the arithmetic a const parameter).
+#[inline(always)]
+fn dot<T: Real, const FMA: bool>(a: &[T], b: &[T]) -> T {
+    let mut acc = [T::zero(); 8];
+    let (ca, cb) = (a.chunks_exact(8), b.chunks_exact(8));
+    let (ra, rb) = (ca.remainder(), cb.remainder());
+    for (x, y) in ca.zip(cb) {
+        for l in 0..8 {
+            acc[l] = fmadd::<T, FMA>(x[l], y[l], acc[l]);
+        }
+    }
+    for (l, (&x, &y)) in ra.iter().zip(rb).enumerate() {
+        acc[l] = fmadd::<T, FMA>(x, y, acc[l]);
+    }
+    ((acc[0] + acc[4]) + (acc[1] + acc[5])) + ((acc[2] + acc[6]) + (acc[3] + acc[7]))
 }
 
 #[cfg(test)]

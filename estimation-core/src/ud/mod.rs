@@ -19,6 +19,7 @@ mod agee_turner;
 mod bierman;
 pub(crate) mod factor;
 mod filter;
+mod mwgs;
 mod thornton;
 
 pub use agee_turner::agee_turner_update;

@@ -18,8 +18,8 @@
 //! negative. A row with `\bar d_j = 0` (semi-definite `P(−)`) leaves column `j` of `Ū` as
 //! the unit vector.
 
+use super::mwgs::thornton_sweep;
 use crate::Real;
-use crate::linalg::kernels;
 use nalgebra::{DefaultAllocator, Dim, OMatrix, OVector, allocator::Allocator};
 
 /// Returns the UD factors of `Φ U D Uᵀ Φᵀ + G diag(q) Gᵀ`.
@@ -27,11 +27,10 @@ use nalgebra::{DefaultAllocator, Dim, OMatrix, OVector, allocator::Allocator};
 /// `g` is `G U_q` when the process noise is given in UD form, `G` when it is diagonal; `q`
 /// is the diagonal `D_q` (non-negative, checked by the caller).
 ///
-/// The rows `w_i = [ (Φ U)_i  G_i ]` of `W` are copied into contiguous, zero-padded
-/// columns of a workspace (stride a multiple of 8), so every weighted inner product
-/// `w_i D̃ w_jᵀ` is one dot product and every Gram–Schmidt step `w_i ← w_i − Ū_ij w_j` one
-/// axpy over whole, equally long rows (the private `mwgs_sweep`): loops that vectorize, instead of the
-/// short, variable-length column pieces of the textbook loop.
+/// `W = [G  Φ U]` is built column-major (rows padded to a multiple of 8) and swept by the
+/// fused pass of the private `mwgs` module: per pivot, one pass over the columns does the
+/// Gram–Schmidt step and the next pivot's inner products, as vector operations along the
+/// state index, on the best SIMD target of the CPU (runtime dispatch).
 #[must_use]
 pub fn thornton_update<T: Real, N: Dim, P: Dim>(
     phi: &OMatrix<T, N, N>,
@@ -44,97 +43,18 @@ where
     DefaultAllocator: Allocator<N, N> + Allocator<N> + Allocator<N, P> + Allocator<P>,
 {
     let (nn, _) = phi.shape_generic();
-    let (n, p) = (phi.nrows(), g.ncols());
-    let mut phi_u = OMatrix::<T, N, N>::zeros_generic(nn, nn);
-    kernels::gemm_upper_right(phi_u.as_mut_slice(), phi.as_slice(), u.as_slice(), n);
-    // row i of W stored as [G_i, (Φ U)_i, 0…] (G first: an upper triangular G keeps its
-    // leading zeros, so the sweep can start each row at the first non-zero block of 8);
-    // the stride is p + n rounded up to a multiple of 8
-    let ld = (n + p).div_ceil(8) * 8;
-    let mut rows = vec![T::zero(); n * ld];
-    let mut weights = vec![T::zero(); 2 * ld];
-    let (weights, wd) = weights.split_at_mut(ld);
-    weights[..p].copy_from_slice(q.as_slice());
-    weights[p..p + n].copy_from_slice(d.as_slice());
-    scatter_rows(&mut rows, ld, 0, g.as_slice(), n);
-    scatter_rows(&mut rows, ld, p, phi_u.as_slice(), n);
     let mut u_new = OMatrix::<T, N, N>::identity_generic(nn, nn);
     let mut d_new = OVector::<T, N>::zeros_generic(nn, nalgebra::Const::<1>);
-    let mut coef = d.clone();
-    mwgs_sweep(
-        &mut rows,
-        ld,
-        weights,
-        wd,
+    thornton_sweep(
+        phi.as_slice(),
+        u.as_slice(),
+        d.as_slice(),
+        g.as_slice(),
+        q.as_slice(),
         u_new.as_mut_slice(),
         d_new.as_mut_slice(),
-        coef.as_mut_slice(),
     );
     (u_new, d_new)
-}
-
-/// Copies the column-major `a` (`n` rows) into `rows` as rows: `a[i, k]` goes to
-/// `rows[i · ld + offset + k]`.
-#[inline(always)]
-fn scatter_rows<T: Real>(rows: &mut [T], ld: usize, offset: usize, a: &[T], n: usize) {
-    if n == 0 {
-        return;
-    }
-    for (k, column) in a.chunks_exact(n).enumerate() {
-        for (row, &v) in rows.chunks_exact_mut(ld).zip(column) {
-            row[offset + k] = v;
-        }
-    }
-}
-
-/// The modified weighted Gram–Schmidt sweep, from the last row to the first, on the `n`
-/// rows stored as the columns (stride `ld`, a multiple of 8) of `rows` (overwritten), with
-/// the weights `D̃` in `weights` (`ld`, zero-padded); `wd` (`ld`) and `coef` (`n`) are
-/// scratch. Writes `D̄` into `d_out` and the strict upper triangle of `Ū` into `u_out`
-/// (`n × n`, column-major; its diagonal and lower part are left as they are).
-///
-/// Not inlined on purpose: with the sizes unknown here, the dot products and axpys compile to
-/// vector loops (inlined into a `Const<N>` caller, the fully unrolled scalar code is slower).
-#[inline(never)]
-fn mwgs_sweep<T: Real>(
-    rows: &mut [T],
-    ld: usize,
-    weights: &[T],
-    wd: &mut [T],
-    u_out: &mut [T],
-    d_out: &mut [T],
-    coef: &mut [T],
-) {
-    let n = d_out.len();
-    debug_assert!(rows.len() == n * ld && weights.len() == ld && wd.len() == ld);
-    for j in (0..n).rev() {
-        let (head, tail) = rows.split_at_mut(j * ld);
-        // row j from its first block of 8 with a non-zero entry (the leading zeros of an
-        // upper triangular G): the products over the skipped entries are all zero
-        let lo = tail[..ld].iter().position(|&v| v != T::zero()).unwrap_or(0) / 8 * 8;
-        let w_j = &tail[lo..ld];
-        let wd = &mut wd[lo..];
-        for ((o, &v), &dk) in wd.iter_mut().zip(w_j).zip(&weights[lo..]) {
-            *o = v * dk;
-        }
-        let sigma = kernels::dot(w_j, wd);
-        // (a non-finite σ from overflow passes on to D̄ and is caught by the caller)
-        if sigma.is_finite() && sigma <= T::zero() {
-            // zero weighted norm: D̄_j = 0, column j of Ū stays e_j
-            d_out[j] = T::zero();
-            continue;
-        }
-        d_out[j] = sigma;
-        // Ū_ij = w_i D̃ w_jᵀ / σ for every i < j (all inner products first: independent)
-        for (c, w_i) in coef[..j].iter_mut().zip(head.chunks_exact(ld)) {
-            *c = kernels::dot(&w_i[lo..], wd) / sigma;
-        }
-        // modified Gram–Schmidt: w_i ← w_i − Ū_ij w_j
-        for (&c, w_i) in coef[..j].iter().zip(head.chunks_exact_mut(ld)) {
-            kernels::axpy(&mut w_i[lo..], -c, w_j);
-        }
-        u_out[j * n..j * n + j].copy_from_slice(&coef[..j]);
-    }
 }
 
 #[cfg(test)]

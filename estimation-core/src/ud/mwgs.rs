@@ -1,0 +1,232 @@
+//! The fused column-major MWGS sweep behind [`thornton_update`](super::thornton_update).
+//!
+//! ## Layout
+//! `W = [G U_q  Φ U]` (`n × L`, `L = p + n`) is stored **column-major** with the row stride
+//! `ldr` = `n` rounded up to a multiple of [`LANES`]: `W[i + k·ldr]`, padding rows zero. A
+//! column of `Φ U` is written straight into its column of `W` (no scatter into rows).
+//!
+//! ## One pass per pivot
+//! The sweep takes the pivots `j = n−1, …, 0`. For pivot `j` it needs the weighted inner
+//! products `a_i = Σ_k W_ik D̃_k W_jk` for `i ≤ j` (`a_j = σ_j = D̄_j`, `Ū_ij = a_i / σ_j`),
+//! then the modified Gram–Schmidt step `W_ik ← W_ik − Ū_ij W_jk` (`i < j`). Both are
+//! vector operations **along `i`** (a column of `W`), with no horizontal reduction:
+//! `a[0..=j] += W[0..=j, k] · (D̃_k W_jk)` is a gemv with a broadcast scalar per column.
+//!
+//! The pass over column `k` for pivot `j` updates `W[0..j, k]` and, in the same pass,
+//! accumulates the inner products of the **next** pivot `j−1` from the updated values:
+//!
+//! $$ x_{ik} = W_{ik} - \bar U_{ij} W_{jk},\qquad
+//!    a'_i \mathrel{+}= x_{ik}\,\big(\tilde D_k\, x_{j-1,k}\big) \quad (i < j). $$
+//!
+//! *Why this is MGS exactly.* In the textbook order (Bierman 1977 §VI.3) the inner products
+//! of pivot `j−1` are taken on the rows after every step of pivots `n−1, …, j`, i.e. on
+//! `x_{·k}`; pivot `j−1` reads nothing else, and no later step of pivot `j` changes `x`
+//! (each entry `W_ik`, `i < j`, is updated once by pivot `j`). So `a'` holds the same sums
+//! as the textbook's, of the same terms; only the order of the additions differs (two
+//! partial sums over `k`), i.e. the result agrees to round-off. The first pivot's products
+//! come from a pass with `Ū_{·,n} = 0`.
+//!
+//! *Skipped columns.* A column `k` with `W_jk = 0` and `W_{j−1,k} = 0` changes nothing in
+//! the pass (the update subtracts `Ū_ij · 0`, the product adds `x · 0`): the pass starts at
+//! the first column where either row may be non-zero. That column is tracked as a bound per
+//! row: found once on the initial `W`, and after pivot `j` lowered for the rows `i < j` to
+//! `min(first_i, first_j)` (the zeros `w_i` and `w_j` share survive `w_i − c w_j`). With `G U_q` upper triangular (the
+//! factored `Q`), row `i` of that block is zero left of column `i` and stays so
+//! (`w_i − c w_j`, `j > i`, has zeros where both rows do), so pivot `j` skips the first
+//! `j − 1` columns.
+//!
+//! Rows `≥ j` of a pass are left as they are by a zero coefficient (`x − 0 · y = x`), so the
+//! vector blocks run over whole `LANES`-row chunks.
+
+use crate::Real;
+use crate::linalg::tiled::{FMA_STATIC, fmadd};
+use multiversion::target::match_target;
+
+/// Rows per vector block (one 512-bit or two 256-bit vectors of `f64`).
+pub(super) const LANES: usize = 8;
+
+crate::linalg::dispatch::simd_dispatch! {
+/// Writes the UD factors of `Φ U D Uᵀ Φᵀ + G diag(q) Gᵀ` into `u_out` (strict upper
+/// triangle; the rest must already be the identity's) and `d_out`, on the best SIMD target
+/// of the CPU. All matrices column-major: `phi`, `u` (`n × n`), `g` (`n × p`).
+pub(super) fn thornton_sweep<T: Real>(
+    phi: &[T],
+    u: &[T],
+    d: &[T],
+    g: &[T],
+    q: &[T],
+    u_out: &mut [T],
+    d_out: &mut [T],
+) {
+    match_target! {
+        "x86_64+avx512f" => run::<T, true>(phi, u, d, g, q, u_out, d_out),
+        "x86_64+fma" => run::<T, true>(phi, u, d, g, q, u_out, d_out),
+        _ => run::<T, FMA_STATIC>(phi, u, d, g, q, u_out, d_out),
+    }
+}
+}
+
+/// The body of [`thornton_sweep`] for one arithmetic (`FMA`: fused multiply-adds).
+#[inline(always)]
+fn run<T: Real, const FMA: bool>(
+    phi: &[T],
+    u: &[T],
+    d: &[T],
+    g: &[T],
+    q: &[T],
+    u_out: &mut [T],
+    d_out: &mut [T],
+) {
+    let (n, p) = (d.len(), q.len());
+    if n == 0 {
+        return;
+    }
+    let ldr = n.div_ceil(LANES) * LANES;
+    let cols = p + n;
+    // one allocation: W, then Φ padded to the stride ldr, then the per-pass vectors
+    let mut buf = vec![T::zero(); ldr * cols + ldr * n + 2 * ldr + 3 * cols];
+    let (w, rest) = buf.split_at_mut(ldr * cols);
+    let (phi_p, rest) = rest.split_at_mut(ldr * n);
+    let (acc, rest) = rest.split_at_mut(ldr);
+    let (coef, rest) = rest.split_at_mut(ldr);
+    let (weights, rest) = rest.split_at_mut(cols);
+    let (piv, s) = rest.split_at_mut(cols);
+    weights[..p].copy_from_slice(q);
+    weights[p..].copy_from_slice(d);
+    // W = [G  Φ U]
+    for (dst, src) in w.chunks_exact_mut(ldr).zip(g.chunks_exact(n)) {
+        dst[..n].copy_from_slice(src);
+    }
+    for (dst, src) in phi_p.chunks_exact_mut(ldr).zip(phi.chunks_exact(n)) {
+        dst[..n].copy_from_slice(src);
+    }
+    phi_times_upper::<T, FMA>(&mut w[p * ldr..], phi_p, u, n, ldr);
+    // the first pivot's inner products: a pass with zero coefficients
+    // a lower bound on the first non-zero column of each row (exact here; the Gram–Schmidt
+    // step w_i ← w_i − c w_j keeps it a bound when lowered to min(first_i, first_j))
+    let mut first: Vec<usize> = (0..n)
+        .map(|i| (0..cols).find(|&k| w[i + k * ldr] != T::zero()).unwrap_or(cols))
+        .collect();
+    pass::<T, FMA>(w, ldr, weights, coef, piv, s, acc, n, None, n - 1, first[n - 1]);
+    for j in (0..n).rev() {
+        let sigma = acc[j];
+        coef.fill(T::zero());
+        // (a non-finite σ from overflow passes on to D̄ and is caught by the caller)
+        if sigma.is_finite() && sigma <= T::zero() {
+            // zero weighted norm: D̄_j = 0, column j of Ū stays e_j, no update
+            d_out[j] = T::zero();
+        } else {
+            d_out[j] = sigma;
+            let column = &mut u_out[j * n..j * n + j];
+            for ((o, c), &a) in column.iter_mut().zip(coef.iter_mut()).zip(&acc[..j]) {
+                let uij = a / sigma;
+                *o = uij;
+                *c = -uij;
+            }
+        }
+        if j == 0 {
+            break;
+        }
+        let lo = first[j].min(first[j - 1]);
+        pass::<T, FMA>(w, ldr, weights, coef, piv, s, acc, j, Some(j), j - 1, lo);
+        let fj = first[j];
+        for f in &mut first[..j] {
+            *f = (*f).min(fj);
+        }
+    }
+}
+
+/// One pass over the columns of `W`: rows `0..rows` get `x = W + coef · W[pivot, ·]`
+/// (`coef` is `−Ū_{·,pivot}`, zero from row `pivot` on; no update without a pivot), and
+/// `acc[0..rows] = Σ_k x_{·k} D̃_k x_{target,k}` (the next pivot's inner products), over the
+/// columns from `lo` on (the pivot and target rows must be zero before it).
+#[inline(always)]
+#[allow(clippy::too_many_arguments)] // the sweep's workspace, passed apart to borrow apart
+fn pass<T: Real, const FMA: bool>(
+    w: &mut [T],
+    ldr: usize,
+    weights: &[T],
+    coef: &[T],
+    piv: &mut [T],
+    s: &mut [T],
+    acc: &mut [T],
+    rows: usize,
+    pivot: Option<usize>,
+    target: usize,
+    lo: usize,
+) {
+    let cols = weights.len();
+    // the pivot row and the target row's new values (scalar, strided), from the first
+    // column where either may be non-zero (`lo`: before it both rows are zero)
+    let c_t = coef[target];
+    for k in lo..cols {
+        let pk = pivot.map_or(T::zero(), |j| w[j + k * ldr]);
+        piv[k] = pk;
+        s[k] = weights[k] * fmadd::<T, FMA>(c_t, pk, w[target + k * ldr]);
+    }
+    let (w, piv, s) = (&mut w[lo * ldr..], &piv[lo..], &s[lo..]);
+    for b in 0..rows.div_ceil(LANES) {
+        let i0 = b * LANES;
+        let mut c = [T::zero(); LANES];
+        c.copy_from_slice(&coef[i0..i0 + LANES]);
+        // two partial sums over k: two independent multiply-add chains per lane
+        let mut a0 = [T::zero(); LANES];
+        let mut a1 = [T::zero(); LANES];
+        let mut columns = w.chunks_exact_mut(ldr).zip(piv.iter().zip(s));
+        loop {
+            let Some((col, (&pk, &sk))) = columns.next() else {
+                break;
+            };
+            update::<T, FMA>(&mut col[i0..i0 + LANES], &c, pk, sk, &mut a0);
+            let Some((col, (&pk, &sk))) = columns.next() else {
+                break;
+            };
+            update::<T, FMA>(&mut col[i0..i0 + LANES], &c, pk, sk, &mut a1);
+        }
+        for ((o, &x), &y) in acc[i0..i0 + LANES].iter_mut().zip(&a0).zip(&a1) {
+            *o = x + y;
+        }
+    }
+}
+
+/// One block of one column: `x = col + c · pk` (stored), `a += x · sk`.
+#[inline(always)]
+fn update<T: Real, const FMA: bool>(
+    col: &mut [T],
+    c: &[T; LANES],
+    pk: T,
+    sk: T,
+    a: &mut [T; LANES],
+) {
+    for l in 0..LANES {
+        let x = fmadd::<T, FMA>(c[l], pk, col[l]);
+        col[l] = x;
+        a[l] = fmadd::<T, FMA>(x, sk, a[l]);
+    }
+}
+
+/// `out = Φ U` (`U` upper triangular: only `U_lk`, `l ≤ k`, is read), with `Φ` padded to
+/// the stride `ldr` and `out` of stride `ldr`: column `k` is `Σ_{l ≤ k} Φ[:, l] U_lk`, in
+/// increasing `l`, one vector block of rows at a time.
+#[inline(always)]
+fn phi_times_upper<T: Real, const FMA: bool>(
+    out: &mut [T],
+    phi_p: &[T],
+    u: &[T],
+    n: usize,
+    ldr: usize,
+) {
+    for (k, col) in out.chunks_exact_mut(ldr).take(n).enumerate() {
+        let u_k = &u[k * n..k * n + k + 1];
+        for (b, o) in col.chunks_exact_mut(LANES).enumerate() {
+            let mut a = [T::zero(); LANES];
+            for (l, &ulk) in u_k.iter().enumerate() {
+                let src = &phi_p[l * ldr + b * LANES..l * ldr + (b + 1) * LANES];
+                for (s, &x) in a.iter_mut().zip(src) {
+                    *s = fmadd::<T, FMA>(x, ulk, *s);
+                }
+            }
+            o.copy_from_slice(&a);
+        }
+    }
+}
