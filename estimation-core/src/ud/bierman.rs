@@ -44,6 +44,7 @@ where
             pivot: r.to_f64_lossless(),
         });
     }
+    let mut scratch = vec![T::zero(); 3 * d.nrows()];
     Ok(scalar_update(
         x.as_mut_slice(),
         u.as_mut_slice(),
@@ -51,17 +52,27 @@ where
         h.as_slice(),
         r,
         nu,
+        &mut scratch,
     ))
 }
 
 crate::linalg::dispatch::simd_dispatch! {
-/// The body of [`bierman_update`] on slices (`u` column-major `n × n`), on the best SIMD
-/// target of the CPU. Returns `α`.
-fn scalar_update<T: Real>(x: &mut [T], u: &mut [T], d: &mut [T], h: &[T], r: T, nu: T) -> T {
+/// The body of [`bierman_update`] on slices (`u` column-major `n × n`; `r > 0` checked by
+/// the caller; `scratch` at least `3n` long, overwritten), on the best SIMD target of the
+/// CPU. Returns `α`.
+pub(super) fn scalar_update<T: Real>(
+    x: &mut [T],
+    u: &mut [T],
+    d: &mut [T],
+    h: &[T],
+    r: T,
+    nu: T,
+    scratch: &mut [T],
+) -> T {
     match_target! {
-        "x86_64+avx512f" => update_body::<T, true>(x, u, d, h, r, nu),
-        "x86_64+fma" => update_body::<T, true>(x, u, d, h, r, nu),
-        _ => update_body::<T, FMA_STATIC>(x, u, d, h, r, nu),
+        "x86_64+avx512f" => update_body::<T, true>(x, u, d, h, r, nu, scratch),
+        "x86_64+fma" => update_body::<T, true>(x, u, d, h, r, nu, scratch),
+        _ => update_body::<T, FMA_STATIC>(x, u, d, h, r, nu, scratch),
     }
 }
 }
@@ -75,12 +86,13 @@ fn update_body<T: Real, const FMA: bool>(
     h: &[T],
     r: T,
     nu: T,
+    scratch: &mut [T],
 ) -> T {
     let n = d.len();
-    // scratch: f, b, λ
-    let mut buf = vec![T::zero(); 3 * n];
-    let (f, rest) = buf.split_at_mut(n);
-    let (b, lambda) = rest.split_at_mut(n);
+    // scratch: f, b, λ (every entry written before it is read)
+    let (f, rest) = scratch.split_at_mut(n);
+    let (b, rest) = rest.split_at_mut(n);
+    let lambda = &mut rest[..n];
     // f = Uᵀ hᵀ (U unit upper triangular): f_j = h_j + U[0..j, j] · h[0..j]
     for (j, fj) in f.iter_mut().enumerate() {
         *fj = h[j] + dot::<T, FMA>(&u[j * n..j * n + j], &h[..j]);

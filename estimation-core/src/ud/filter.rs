@@ -1,6 +1,7 @@
 //! The UD filter: Bierman measurement update, Thornton time update, one `Filter` trait.
 
-use super::{UdFactors, agee_turner_update, bierman_update, factor::reconstruct, thornton_update};
+use super::bierman::scalar_update;
+use super::{UdFactors, agee_turner_update, factor::reconstruct, thornton_update};
 use crate::filter::validate::{
     ensure_finite_fast, is_diagonal, same_matrix, validate_correct_inputs, validate_covariance,
 };
@@ -12,7 +13,7 @@ use nalgebra::{DefaultAllocator, Dim, OMatrix, OVector, U1, allocator::Allocator
 /// The Kalman filter in UD form (Bierman–Thornton): the estimate `x̂` and the factors of
 /// `P = U D Uᵀ` (U unit upper triangular, D diagonal and non-negative).
 ///
-/// - Measurement update: [`bierman_update`] on each scalar measurement; a vector
+/// - Measurement update: [`bierman_update`](super::bierman_update) on each scalar measurement; a vector
 ///   measurement with correlated `R = L Lᵀ` is first decorrelated (`L⁻¹ z`, `L⁻¹ H`, unit
 ///   noise) by triangular solves with [`Cholesky`]. No matrix is inverted.
 /// - Time update: [`thornton_update`] (MWGS) of `Φ U D Uᵀ Φᵀ + G Q Gᵀ`; through the
@@ -212,8 +213,8 @@ where
     }
 }
 
-/// `S = H U D Uᵀ Hᵀ + R` (for the report): `F = Uᵀ Hᵀ` by the triangular kernel, then
-/// `R + Fᵀ D F`.
+/// `S = H U D Uᵀ Hᵀ + R` (for the report), by the dispatched kernel of the private
+/// `innovation` module.
 fn innovation_covariance<T: Real, N: Dim, M: Dim>(
     u: &OMatrix<T, N, N>,
     d: &OVector<T, N>,
@@ -221,47 +222,15 @@ fn innovation_covariance<T: Real, N: Dim, M: Dim>(
     r: &OMatrix<T, M, M>,
 ) -> OMatrix<T, M, M>
 where
-    DefaultAllocator:
-        Allocator<N, N> + Allocator<N> + Allocator<M, N> + Allocator<N, M> + Allocator<M, M>,
+    DefaultAllocator: Allocator<N, N> + Allocator<N> + Allocator<M, N> + Allocator<M, M>,
 {
-    let (md, nd) = h.shape_generic();
-    let (m, n) = (md.value(), nd.value());
-    // H U (m × n), then S = R + (H U) D (H U)ᵀ
-    let mut hu = OMatrix::<T, M, N>::zeros_generic(md, nd);
-    for (j, col) in hu
-        .as_mut_slice()
-        .chunks_exact_mut(m.max(1))
-        .enumerate()
-        .take(n)
-    {
-        for k in 0..=j {
-            let c = u[(k, j)];
-            for (o, &x) in col.iter_mut().zip(h.column(k).iter()) {
-                *o = kernels::mul_add(x, c, *o);
-            }
-        }
-    }
-    let mut hud = hu.clone();
-    for (j, col) in hud
-        .as_mut_slice()
-        .chunks_exact_mut(m.max(1))
-        .enumerate()
-        .take(n)
-    {
-        for o in col.iter_mut() {
-            *o *= d[j];
-        }
-    }
     let mut s = r.clone();
-    kernels::gemm_nt_acc(
+    super::innovation::innovation_covariance(
+        u.as_slice(),
+        d.as_slice(),
+        h.as_slice(),
+        r.as_slice(),
         s.as_mut_slice(),
-        Some(r.as_slice()),
-        T::one(),
-        hud.as_slice(),
-        hu.as_slice(),
-        m,
-        n,
-        m,
     );
     s
 }
@@ -342,22 +311,29 @@ where
         // catastrophically when |x̂| ≫ |δx|)
         let (mut dx, mut u, mut d) = (self.x.map(|_| T::zero()), self.u.clone(), self.d.clone());
         let mut nis = T::zero();
+        let mut scratch = vec![T::zero(); 3 * n];
         for i in 0..m {
-            let h_row = h_t.column(i).into_owned();
+            let h_row = &h_t.as_slice()[i * n..(i + 1) * n];
             // innovation of the i-th decorrelated scalar given the updates so far
-            let nu_i = nu_w[i] - h_row.dot(&dx);
-            let alpha = bierman_update(&mut dx, &mut u, &mut d, &h_row, r_w[i], nu_i).map_err(
-                |e| match e {
-                    EstimationError::NotPositiveDefinite {
-                        index: _, pivot, ..
-                    } => EstimationError::NotPositiveDefinite {
-                        what: "measurement noise R",
-                        index: i,
-                        pivot,
-                    },
-                    other => other,
-                },
-            )?;
+            let nu_i = nu_w[i] - kernels::dot(h_row, dx.as_slice());
+            let r_i = r_w[i];
+            if !r_i.is_finite() || r_i <= T::zero() {
+                return Err(EstimationError::NotPositiveDefinite {
+                    what: "measurement noise R",
+                    index: i,
+                    pivot: r_i.to_f64_lossless(),
+                });
+            }
+            // the body of `bierman_update`, with one scratch for all m scalars
+            let alpha = scalar_update(
+                dx.as_mut_slice(),
+                u.as_mut_slice(),
+                d.as_mut_slice(),
+                h_row,
+                r_i,
+                nu_i,
+                &mut scratch,
+            );
             // νᵀ S⁻¹ ν = Σ ν_i² / α_i (the decorrelated sequential innovations are independent)
             nis += nu_i * nu_i / alpha;
         }

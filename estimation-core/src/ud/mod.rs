@@ -19,6 +19,7 @@ mod agee_turner;
 mod bierman;
 pub(crate) mod factor;
 mod filter;
+mod innovation;
 mod mwgs;
 mod thornton;
 

@@ -24,7 +24,7 @@
 //! (each entry `W_ik`, `i < j`, is updated once by pivot `j`). So `a'` holds the same sums
 //! as the textbook's, of the same terms; only the order of the additions differs (two
 //! partial sums over `k`), i.e. the result agrees to round-off. The first pivot's products
-//! come from a pass with `Ū_{·,n} = 0`.
+//! come from a pass with zero coefficients (`x = W` exactly: `W + 0 · y = W` for finite `y`).
 //!
 //! *Skipped columns.* A column `k` with `W_jk = 0` and `W_{j−1,k} = 0` changes nothing in
 //! the pass (the update subtracts `Ū_ij · 0`, the product adds `x · 0`): the pass starts at
@@ -101,13 +101,35 @@ fn run<T: Real, const FMA: bool>(
         dst[..n].copy_from_slice(src);
     }
     phi_times_upper::<T, FMA>(&mut w[p * ldr..], phi_p, u, n, ldr);
-    // the first pivot's inner products: a pass with zero coefficients
     // a lower bound on the first non-zero column of each row (exact here; the Gram–Schmidt
     // step w_i ← w_i − c w_j keeps it a bound when lowered to min(first_i, first_j))
-    let mut first: Vec<usize> = (0..n)
-        .map(|i| (0..cols).find(|&k| w[i + k * ldr] != T::zero()).unwrap_or(cols))
-        .collect();
-    pass::<T, FMA>(w, ldr, weights, coef, piv, s, acc, n, None, n - 1, first[n - 1]);
+    let mut first_stack = [0usize; 64];
+    let mut first_heap = Vec::new();
+    let first: &mut [usize] = if n <= first_stack.len() {
+        &mut first_stack[..n]
+    } else {
+        first_heap.resize(n, 0);
+        &mut first_heap
+    };
+    for (i, f) in first.iter_mut().enumerate() {
+        *f = (0..cols)
+            .find(|&k| w[i + k * ldr] != T::zero())
+            .unwrap_or(cols);
+    }
+    // the first pivot's inner products: a pass with zero coefficients (x = W)
+    pass::<T, FMA>(
+        w,
+        ldr,
+        weights,
+        coef,
+        piv,
+        s,
+        acc,
+        n,
+        n - 1,
+        n - 1,
+        first[n - 1],
+    );
     for j in (0..n).rev() {
         let sigma = acc[j];
         coef.fill(T::zero());
@@ -128,7 +150,7 @@ fn run<T: Real, const FMA: bool>(
             break;
         }
         let lo = first[j].min(first[j - 1]);
-        pass::<T, FMA>(w, ldr, weights, coef, piv, s, acc, j, Some(j), j - 1, lo);
+        pass::<T, FMA>(w, ldr, weights, coef, piv, s, acc, j, j, j - 1, lo);
         let fj = first[j];
         for f in &mut first[..j] {
             *f = (*f).min(fj);
@@ -137,9 +159,10 @@ fn run<T: Real, const FMA: bool>(
 }
 
 /// One pass over the columns of `W`: rows `0..rows` get `x = W + coef · W[pivot, ·]`
-/// (`coef` is `−Ū_{·,pivot}`, zero from row `pivot` on; no update without a pivot), and
-/// `acc[0..rows] = Σ_k x_{·k} D̃_k x_{target,k}` (the next pivot's inner products), over the
-/// columns from `lo` on (the pivot and target rows must be zero before it).
+/// (`coef` is `−Ū_{·,pivot}`, zero from row `pivot` on; all zero for the first pass, whose
+/// `pivot` is then any row), and `acc[0..rows] = Σ_k x_{·k} D̃_k x_{target,k}` (the next
+/// pivot's inner products), over the columns from `lo` on (the pivot and target rows must
+/// be zero before it).
 #[inline(always)]
 #[allow(clippy::too_many_arguments)] // the sweep's workspace, passed apart to borrow apart
 fn pass<T: Real, const FMA: bool>(
@@ -151,63 +174,89 @@ fn pass<T: Real, const FMA: bool>(
     s: &mut [T],
     acc: &mut [T],
     rows: usize,
-    pivot: Option<usize>,
+    pivot: usize,
     target: usize,
     lo: usize,
 ) {
-    let cols = weights.len();
     // the pivot row and the target row's new values (scalar, strided), from the first
     // column where either may be non-zero (`lo`: before it both rows are zero)
     let c_t = coef[target];
-    for k in lo..cols {
-        let pk = pivot.map_or(T::zero(), |j| w[j + k * ldr]);
-        piv[k] = pk;
-        s[k] = weights[k] * fmadd::<T, FMA>(c_t, pk, w[target + k * ldr]);
+    let w = &mut w[lo * ldr..];
+    let (piv, s) = (&mut piv[lo..], &mut s[lo..]);
+    debug_assert!(pivot < ldr && target < ldr);
+    for (((col, pk), sk), &dk) in w
+        .chunks_exact(ldr)
+        .zip(piv.iter_mut())
+        .zip(s.iter_mut())
+        .zip(&weights[lo..])
+    {
+        *pk = col[pivot];
+        *sk = dk * fmadd::<T, FMA>(c_t, *pk, col[target]);
     }
-    let (w, piv, s) = (&mut w[lo * ldr..], &piv[lo..], &s[lo..]);
-    for b in 0..rows.div_ceil(LANES) {
-        let i0 = b * LANES;
-        let mut c = [T::zero(); LANES];
-        c.copy_from_slice(&coef[i0..i0 + LANES]);
-        // two partial sums over k: two independent multiply-add chains per lane
-        let mut a0 = [T::zero(); LANES];
-        let mut a1 = [T::zero(); LANES];
-        let mut columns = w.chunks_exact_mut(ldr).zip(piv.iter().zip(s));
-        loop {
-            let Some((col, (&pk, &sk))) = columns.next() else {
-                break;
-            };
-            update::<T, FMA>(&mut col[i0..i0 + LANES], &c, pk, sk, &mut a0);
-            let Some((col, (&pk, &sk))) = columns.next() else {
-                break;
-            };
-            update::<T, FMA>(&mut col[i0..i0 + LANES], &c, pk, sk, &mut a1);
+    // blocks of up to three vectors of rows share the loads of the pivot row and of s
+    let blocks = rows.div_ceil(LANES);
+    let mut b = 0;
+    while b < blocks {
+        match blocks - b {
+            1 => tile::<T, FMA, LANES>(w, ldr, coef, piv, s, acc, b * LANES),
+            2 => tile::<T, FMA, { 2 * LANES }>(w, ldr, coef, piv, s, acc, b * LANES),
+            _ => tile::<T, FMA, { 3 * LANES }>(w, ldr, coef, piv, s, acc, b * LANES),
         }
-        for ((o, &x), &y) in acc[i0..i0 + LANES].iter_mut().zip(&a0).zip(&a1) {
-            *o = x + y;
-        }
+        b += 3;
+    }
+}
+
+/// Rows `i0 .. i0 + R` of one pass (see [`pass`]), with two accumulators of `R` rows held
+/// in registers across the columns (two partial sums over `k`).
+#[inline(always)]
+fn tile<T: Real, const FMA: bool, const R: usize>(
+    w: &mut [T],
+    ldr: usize,
+    coef: &[T],
+    piv: &[T],
+    s: &[T],
+    acc: &mut [T],
+    i0: usize,
+) {
+    let mut c = [T::zero(); R];
+    c.copy_from_slice(&coef[i0..i0 + R]);
+    let mut a0 = [T::zero(); R];
+    let mut a1 = [T::zero(); R];
+    let mut columns = w.chunks_exact_mut(ldr).zip(piv.iter().zip(s));
+    loop {
+        let Some((col, (&pk, &sk))) = columns.next() else {
+            break;
+        };
+        update::<T, FMA, R>(&mut col[i0..i0 + R], &c, pk, sk, &mut a0);
+        let Some((col, (&pk, &sk))) = columns.next() else {
+            break;
+        };
+        update::<T, FMA, R>(&mut col[i0..i0 + R], &c, pk, sk, &mut a1);
+    }
+    for ((out, &x), &y) in acc[i0..i0 + R].iter_mut().zip(&a0).zip(&a1) {
+        *out = x + y;
     }
 }
 
 /// One block of one column: `x = col + c · pk` (stored), `a += x · sk`.
 #[inline(always)]
-fn update<T: Real, const FMA: bool>(
+fn update<T: Real, const FMA: bool, const R: usize>(
     col: &mut [T],
-    c: &[T; LANES],
+    c: &[T; R],
     pk: T,
     sk: T,
-    a: &mut [T; LANES],
+    a: &mut [T; R],
 ) {
-    for l in 0..LANES {
-        let x = fmadd::<T, FMA>(c[l], pk, col[l]);
-        col[l] = x;
-        a[l] = fmadd::<T, FMA>(x, sk, a[l]);
+    for ((wl, &cl), al) in col.iter_mut().zip(c).zip(a.iter_mut()) {
+        let x = fmadd::<T, FMA>(cl, pk, *wl);
+        *wl = x;
+        *al = fmadd::<T, FMA>(x, sk, *al);
     }
 }
 
 /// `out = Φ U` (`U` upper triangular: only `U_lk`, `l ≤ k`, is read), with `Φ` padded to
 /// the stride `ldr` and `out` of stride `ldr`: column `k` is `Σ_{l ≤ k} Φ[:, l] U_lk`, in
-/// increasing `l`, one vector block of rows at a time.
+/// increasing `l`, up to three vector blocks of rows at a time (independent chains).
 #[inline(always)]
 fn phi_times_upper<T: Real, const FMA: bool>(
     out: &mut [T],
@@ -216,17 +265,41 @@ fn phi_times_upper<T: Real, const FMA: bool>(
     n: usize,
     ldr: usize,
 ) {
+    let blocks = ldr / LANES;
+    let mut b = 0;
+    while b < blocks {
+        match blocks - b {
+            1 => product_tile::<T, FMA, 1>(out, phi_p, u, n, ldr, b * LANES),
+            2 => product_tile::<T, FMA, 2>(out, phi_p, u, n, ldr, b * LANES),
+            _ => product_tile::<T, FMA, 3>(out, phi_p, u, n, ldr, b * LANES),
+        }
+        b += 3;
+    }
+}
+
+/// Rows `i0 .. i0 + B·LANES` of [`phi_times_upper`].
+#[inline(always)]
+fn product_tile<T: Real, const FMA: bool, const B: usize>(
+    out: &mut [T],
+    phi_p: &[T],
+    u: &[T],
+    n: usize,
+    ldr: usize,
+    i0: usize,
+) {
     for (k, col) in out.chunks_exact_mut(ldr).take(n).enumerate() {
-        let u_k = &u[k * n..k * n + k + 1];
-        for (b, o) in col.chunks_exact_mut(LANES).enumerate() {
-            let mut a = [T::zero(); LANES];
-            for (l, &ulk) in u_k.iter().enumerate() {
-                let src = &phi_p[l * ldr + b * LANES..l * ldr + (b + 1) * LANES];
-                for (s, &x) in a.iter_mut().zip(src) {
+        let mut a = [[T::zero(); LANES]; B];
+        for (src, &ulk) in phi_p.chunks_exact(ldr).zip(&u[k * n..k * n + k + 1]) {
+            for (bb, ab) in a.iter_mut().enumerate() {
+                let o = i0 + bb * LANES;
+                for (s, &x) in ab.iter_mut().zip(&src[o..o + LANES]) {
                     *s = fmadd::<T, FMA>(x, ulk, *s);
                 }
             }
-            o.copy_from_slice(&a);
+        }
+        for (bb, ab) in a.iter().enumerate() {
+            let o = i0 + bb * LANES;
+            col[o..o + LANES].copy_from_slice(ab);
         }
     }
 }

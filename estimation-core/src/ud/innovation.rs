@@ -1,0 +1,82 @@
+//! The innovation covariance `S = H U D Uᵀ Hᵀ + R` from the UD factors (for the report).
+//!
+//! `F = H U` (`m × n`) is formed a column at a time, `F[:, j] = H[:, j] + Σ_{l<j} H[:, l]
+//! U_lj` (`U` unit upper triangular), then `S = R + F D Fᵀ`. With `m ≤ 8` (the usual
+//! measurement) a column of `F` is one vector of 8 lanes (the rows of `H` padded with
+//! zeros), so both products are vector multiply-adds with a broadcast scalar, on the best
+//! SIMD target of the CPU; a larger `m` runs the same sums with run-time lengths.
+
+use crate::Real;
+use crate::linalg::tiled::{FMA_STATIC, fmadd};
+use multiversion::target::match_target;
+
+/// Lanes of one padded column of `F` (the `m ≤ LANES` fast path).
+const LANES: usize = 8;
+
+crate::linalg::dispatch::simd_dispatch! {
+/// Writes `S = R + H U D Uᵀ Hᵀ` into `s` (`m × m`, column-major, exactly symmetric: the
+/// upper triangle mirrored); `u` is `n × n`, `h` and `r` column-major.
+pub(super) fn innovation_covariance<T: Real>(u: &[T], d: &[T], h: &[T], r: &[T], s: &mut [T]) {
+    match_target! {
+        "x86_64+avx512f" => body::<T, true>(u, d, h, r, s),
+        "x86_64+fma" => body::<T, true>(u, d, h, r, s),
+        _ => body::<T, FMA_STATIC>(u, d, h, r, s),
+    }
+}
+}
+
+/// [`innovation_covariance`] for one arithmetic (`FMA`: fused multiply-adds).
+#[inline(always)]
+fn body<T: Real, const FMA: bool>(u: &[T], d: &[T], h: &[T], r: &[T], s: &mut [T]) {
+    let m = r.len().isqrt();
+    if m <= LANES {
+        products::<T, FMA, LANES>(u, d, h, r, s, m);
+    } else {
+        products::<T, FMA, 0>(u, d, h, r, s, m);
+    }
+}
+
+/// The two products with the columns of `F` padded to `L` rows (`L = 0`: to `m`, a
+/// run-time length).
+#[inline(always)]
+fn products<T: Real, const FMA: bool, const L: usize>(
+    u: &[T],
+    d: &[T],
+    h: &[T],
+    r: &[T],
+    s: &mut [T],
+    m: usize,
+) {
+    let n = d.len();
+    let ld = if L > 0 { L } else { m };
+    // H padded to the stride ld, and F = H U: F[:, j] = H[:, j] + Σ_{l<j} H[:, l] U_lj
+    let mut buf = vec![T::zero(); 2 * ld * n + ld];
+    let (hp, rest) = buf.split_at_mut(ld * n);
+    let (f, a) = rest.split_at_mut(ld * n);
+    for (j, col) in hp.chunks_exact_mut(ld).enumerate() {
+        col[..m].copy_from_slice(&h[j * m..(j + 1) * m]);
+    }
+    f.copy_from_slice(hp);
+    for (j, col) in f.chunks_exact_mut(ld).enumerate() {
+        for (src, &ulj) in hp.chunks_exact(ld).zip(&u[j * n..j * n + j]) {
+            for (o, &x) in col.iter_mut().zip(src) {
+                *o = fmadd::<T, FMA>(x, ulj, *o);
+            }
+        }
+    }
+    // S = R + F D Fᵀ, column k: Σ_j F[:, j] (d_j F[k, j]); the upper triangle, mirrored
+    for k in 0..m {
+        a.fill(T::zero());
+        for (col, &dj) in f.chunks_exact(ld).zip(d) {
+            let c = dj * col[k];
+            for (o, &x) in a.iter_mut().zip(col) {
+                *o = fmadd::<T, FMA>(x, c, *o);
+            }
+        }
+        for i in 0..=k {
+            let v = r[i + k * m] + a[i];
+            s[i + k * m] = v;
+            s[k + i * m] = v;
+        }
+    }
+}
