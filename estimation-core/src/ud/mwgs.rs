@@ -223,10 +223,7 @@ fn tile<T: Real, const FMA: bool, const R: usize>(
     let mut a0 = [T::zero(); R];
     let mut a1 = [T::zero(); R];
     let mut columns = w.chunks_exact_mut(ldr).zip(piv.iter().zip(s));
-    loop {
-        let Some((col, (&pk, &sk))) = columns.next() else {
-            break;
-        };
+    while let Some((col, (&pk, &sk))) = columns.next() {
         update::<T, FMA, R>(&mut col[i0..i0 + R], &c, pk, sk, &mut a0);
         let Some((col, (&pk, &sk))) = columns.next() else {
             break;
