@@ -19,6 +19,8 @@ mod agee_turner;
 mod bierman;
 pub(crate) mod factor;
 mod filter;
+mod innovation;
+mod mwgs;
 mod thornton;
 
 pub use agee_turner::agee_turner_update;
