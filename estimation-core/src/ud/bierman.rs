@@ -18,7 +18,6 @@
 
 use crate::linalg::tiled::{FMA_STATIC, fmadd};
 use crate::{EstimationError, Real, Result};
-use multiversion::target::match_target;
 use nalgebra::{DefaultAllocator, Dim, OMatrix, OVector, allocator::Allocator};
 
 /// Applies one scalar update in place to the estimate `x` and the factors `(u, d)`.
@@ -69,11 +68,8 @@ pub(super) fn scalar_update<T: Real>(
     nu: T,
     scratch: &mut [T],
 ) -> T {
-    match_target! {
-        "x86_64+avx512f" => update_body::<T, true>(x, u, d, h, r, nu, scratch),
-        "x86_64+fma" => update_body::<T, true>(x, u, d, h, r, nu, scratch),
-        _ => update_body::<T, FMA_STATIC>(x, u, d, h, r, nu, scratch),
-    }
+    // the build's arithmetic in every clone (the clones differ in vector width only)
+    update_body::<T, FMA_STATIC>(x, u, d, h, r, nu, scratch)
 }
 }
 

@@ -8,7 +8,6 @@
 
 use crate::Real;
 use crate::linalg::tiled::{FMA_STATIC, fmadd};
-use multiversion::target::match_target;
 
 /// Lanes of one padded column of `F` (the `m ≤ LANES` fast path).
 const LANES: usize = 8;
@@ -17,11 +16,8 @@ crate::linalg::dispatch::simd_dispatch! {
 /// Writes `S = R + H U D Uᵀ Hᵀ` into `s` (`m × m`, column-major, exactly symmetric: the
 /// upper triangle mirrored); `u` is `n × n`, `h` and `r` column-major.
 pub(super) fn innovation_covariance<T: Real>(u: &[T], d: &[T], h: &[T], r: &[T], s: &mut [T]) {
-    match_target! {
-        "x86_64+avx512f" => body::<T, true>(u, d, h, r, s),
-        "x86_64+fma" => body::<T, true>(u, d, h, r, s),
-        _ => body::<T, FMA_STATIC>(u, d, h, r, s),
-    }
+    // the build's arithmetic in every clone (the clones differ in vector width only)
+    body::<T, FMA_STATIC>(u, d, h, r, s)
 }
 }
 

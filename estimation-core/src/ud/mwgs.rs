@@ -40,7 +40,6 @@
 
 use crate::Real;
 use crate::linalg::tiled::{FMA_STATIC, fmadd};
-use multiversion::target::match_target;
 
 /// Rows per vector block (one 512-bit or two 256-bit vectors of `f64`).
 pub(super) const LANES: usize = 8;
@@ -58,11 +57,8 @@ pub(super) fn thornton_sweep<T: Real>(
     u_out: &mut [T],
     d_out: &mut [T],
 ) {
-    match_target! {
-        "x86_64+avx512f" => run::<T, true>(phi, u, d, g, q, u_out, d_out),
-        "x86_64+fma" => run::<T, true>(phi, u, d, g, q, u_out, d_out),
-        _ => run::<T, FMA_STATIC>(phi, u, d, g, q, u_out, d_out),
-    }
+    // the build's arithmetic in every clone (the clones differ in vector width only)
+    run::<T, FMA_STATIC>(phi, u, d, g, q, u_out, d_out)
 }
 }
 
