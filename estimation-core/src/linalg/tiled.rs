@@ -334,10 +334,9 @@ pub const SOLVE_MAX_COLS: usize = 8;
 /// multiply-adds in the same order, on blocks of 8 rows held in registers for the whole
 /// solve (rows are independent) instead of one pass over a column per term; the last block
 /// is moved back to end at row `n` (it recomputes a few rows from `b`, to the same bits).
-/// The division by `L_cc` is a multiplication by its reciprocal, computed once per column
-/// (as [`Cholesky`](super::Cholesky) does): a vector division's latency on the solve's
-/// dependency chain cost more than the rest of the solve. This differs from the division by
-/// at most one rounding (half an ulp of the quotient, twice per element). More than
+/// Each division by `L_cc` is a division, as in the untiled kernel, so the gain has the
+/// same bits: the outcomes recorded on the ill-conditioned problem (whose f32 sequential rows
+/// change with one rounding of the gain) do not depend on the kernel. More than
 /// [`SOLVE_MAX_COLS`] columns take the column loops of the untiled kernel (with divisions).
 #[inline(always)]
 pub fn right_solve_cholesky<T: Real, const FMA: bool>(
@@ -374,10 +373,6 @@ fn solve_rows<T: Real, const FMA: bool, const W: usize>(
     m: usize,
     i0: usize,
 ) {
-    let mut inv = [T::zero(); SOLVE_MAX_COLS];
-    for (c, v) in inv[..m].iter_mut().enumerate() {
-        *v = T::one() / l[c + c * m];
-    }
     let mut acc = [[T::zero(); W]; SOLVE_MAX_COLS];
     let acc = &mut acc[..m];
     for (c, col) in acc.iter_mut().enumerate() {
@@ -393,9 +388,9 @@ fn solve_rows<T: Real, const FMA: bool, const W: usize>(
                 *o = fmadd::<T, FMA>(v, coef, *o);
             }
         }
-        let d = inv[c];
+        let d = l[c + c * m];
         for o in col.iter_mut() {
-            *o *= d;
+            *o /= d;
         }
     }
     // X[:, c] = (Y[:, c] − Σ_{k>c} X[:, k] L[k, c]) / L[c, c]
@@ -408,9 +403,9 @@ fn solve_rows<T: Real, const FMA: bool, const W: usize>(
                 *o = fmadd::<T, FMA>(v, coef, *o);
             }
         }
-        let d = inv[c];
+        let d = l[c + c * m];
         for o in col.iter_mut() {
-            *o *= d;
+            *o /= d;
         }
     }
     for (c, col) in acc.iter().enumerate() {

@@ -206,12 +206,7 @@ fn tiled_kernels_match_the_untiled_kernels_bit_for_bit() {
                 n,
                 m,
             );
-            // the reciprocal of L_cc instead of a division: within a few roundings
-            let diff = (&k_new - &k_old).amax() / k_old.amax();
-            assert!(
-                diff < 8.0 * f64::EPSILON,
-                "K = P Hᵀ S⁻¹, n = {n}, m = {m}: {diff:e}"
-            );
+            assert_eq!(k_new, k_old, "K = P Hᵀ S⁻¹, n = {n}, m = {m}");
             let residual = (&k_new * &s_old - &f_old).norm() / f_old.norm();
             assert!(
                 residual < 1e-13,
