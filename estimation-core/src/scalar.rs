@@ -204,7 +204,7 @@ impl_scalar_dual!([F: DualNumFloat + DualNum<Primitive = F> + nalgebra::Scalar +
 ///
 /// `Real` is nalgebra's [`RealField`] plus the conversions a filter needs to talk to f64
 /// model parameters and reports. It is implemented for `f32` and `f64` only.
-pub trait Real: RealField + Copy + crate::linalg::dispatch::DenseKernels {
+pub trait Real: RealField + Copy + crate::linalg::wide::WideTile {
     /// Converts from `f64` (rounding for `f32`).
     fn of(value: f64) -> Self;
     /// Converts to `f64`.

@@ -9,6 +9,7 @@ pub mod kernels;
 pub mod tiled;
 #[cfg(test)]
 mod tiled_tests;
+pub mod wide;
 
 pub use checks::{ensure_finite, ensure_shape, max_asymmetry, symmetrize};
 pub use cholesky::Cholesky;

@@ -65,11 +65,12 @@ impl<'a, T: Copy> Unchecked<'a, T> {
     }
 }
 
-/// One tile: rows `i0 .. i0 + W` of columns `j0 .. j0 + JB` of `out` are
-/// `init + Σ_{k < inner} a[i, k] · coef(j, k)`, accumulated in registers.
+/// The portable tile (arrays of `W` elements, vectorized by LLVM): rows `i0 .. i0 + W` of
+/// columns `j0 .. j0 + JB` of `out` are `init + Σ_{k < inner} a[i, k] · coef(j, k)`,
+/// accumulated in registers.
 #[inline(always)]
 #[allow(clippy::too_many_arguments)] // operands, sizes and the tile's corner
-fn tile<T: Real, const FMA: bool, const W: usize, const JB: usize>(
+pub(crate) fn portable_tile<T: Real, const FMA: bool, const W: usize, const JB: usize>(
     out: &mut [T],
     init: Option<&[T]>,
     a: &[T],
@@ -103,6 +104,32 @@ fn tile<T: Real, const FMA: bool, const W: usize, const JB: usize>(
     }
 }
 
+/// One tile: [`portable_tile`], or with `WIDE` (the AVX-512 clone) and whole-height tiles
+/// the float type's [`WideTile`] (explicit 512-bit vectors for `f64`), to the same bits.
+///
+/// # Safety
+/// As [`product`]: with `WIDE`, the CPU supports AVX-512F.
+#[inline(always)]
+#[allow(clippy::too_many_arguments)] // operands, sizes and the tile's corner
+unsafe fn tile<T: Real, const FMA: bool, const WIDE: bool, const W: usize, const JB: usize>(
+    out: &mut [T],
+    init: Option<&[T]>,
+    a: &[T],
+    rows: usize,
+    inner: usize,
+    i0: usize,
+    j0: usize,
+    coef: &impl Fn(usize, usize) -> T,
+) {
+    if WIDE && W == TILE_ROWS {
+        // SAFETY: with `WIDE` the CPU supports AVX-512F (this function's contract);
+        // `product` checked the operands' extents and keeps the tile inside them
+        unsafe { T::wide_tile::<FMA, JB>(out, init, a, rows, inner, i0, j0, coef) }
+    } else {
+        portable_tile::<T, FMA, W, JB>(out, init, a, rows, inner, i0, j0, coef)
+    }
+}
+
 /// The columns `0 .. cols` of one row block of height `W`: tiles of `JB` columns, the last
 /// one moved back to end at `cols` (overlapping its neighbour) when `cols ≥ JB`; narrower
 /// outputs take tiles of 4 columns the same way (`4 ≤ cols < JB`), or one tile of 1–3
@@ -112,9 +139,12 @@ fn tile<T: Real, const FMA: bool, const W: usize, const JB: usize>(
 /// loop, not a second call): the tiles are inlined, and each call site is a copy of the
 /// unrolled tile in every SIMD clone of [`dispatch`](super::dispatch), so the number of
 /// shapes is what the compile time of the crate grows with.
+///
+/// # Safety
+/// As [`product`]: with `WIDE`, the CPU supports AVX-512F.
 #[inline(always)]
 #[allow(clippy::too_many_arguments)] // operands, sizes and the block's first row
-fn row_block<T: Real, const FMA: bool, const W: usize, const JB: usize>(
+unsafe fn row_block<T: Real, const FMA: bool, const WIDE: bool, const W: usize, const JB: usize>(
     out: &mut [T],
     init: Option<&[T]>,
     a: &[T],
@@ -127,21 +157,21 @@ fn row_block<T: Real, const FMA: bool, const W: usize, const JB: usize>(
     if cols >= JB {
         for j in (0..cols).step_by(JB) {
             let j0 = j.min(cols - JB);
-            tile::<T, FMA, W, JB>(out, init, a, rows, inner, i0, j0, coef);
+            unsafe { tile::<T, FMA, WIDE, W, JB>(out, init, a, rows, inner, i0, j0, coef) };
         }
         return;
     }
     if JB > NARROW && cols >= NARROW {
         for j in (0..cols).step_by(NARROW) {
             let j0 = j.min(cols - NARROW);
-            tile::<T, FMA, W, NARROW>(out, init, a, rows, inner, i0, j0, coef);
+            unsafe { tile::<T, FMA, WIDE, W, NARROW>(out, init, a, rows, inner, i0, j0, coef) };
         }
         return;
     }
     match cols {
-        1 => tile::<T, FMA, W, 1>(out, init, a, rows, inner, i0, 0, coef),
-        2 => tile::<T, FMA, W, 2>(out, init, a, rows, inner, i0, 0, coef),
-        3 => tile::<T, FMA, W, 3>(out, init, a, rows, inner, i0, 0, coef),
+        1 => unsafe { tile::<T, FMA, WIDE, W, 1>(out, init, a, rows, inner, i0, 0, coef) },
+        2 => unsafe { tile::<T, FMA, WIDE, W, 2>(out, init, a, rows, inner, i0, 0, coef) },
+        3 => unsafe { tile::<T, FMA, WIDE, W, 3>(out, init, a, rows, inner, i0, 0, coef) },
         _ => {}
     }
 }
@@ -160,9 +190,12 @@ const NARROW: usize = 4;
 ///
 /// Requires `rows ≥ TILE_ROWS` (callers fall back to [`kernels`] below that) and
 /// `JB ≤ 8`.
+///
+/// # Safety
+/// With `WIDE`, the CPU supports AVX-512F (the contract of the public entry points).
 #[inline(always)]
 #[allow(clippy::too_many_arguments)] // a BLAS-style signature: operands and sizes
-fn product<T: Real, const FMA: bool, const JB: usize>(
+unsafe fn product<T: Real, const FMA: bool, const WIDE: bool, const JB: usize>(
     out: &mut [T],
     init: Option<&[T]>,
     a: &[T],
@@ -182,19 +215,37 @@ fn product<T: Real, const FMA: bool, const JB: usize>(
     let blocks = rows / W + usize::from(left_over > HALF);
     for b in 0..blocks {
         let i0 = (b * W).min(rows - W);
-        row_block::<T, FMA, W, JB>(out, init, a, rows, inner, width(i0, W), i0, &coef);
+        unsafe {
+            row_block::<T, FMA, WIDE, W, JB>(out, init, a, rows, inner, width(i0, W), i0, &coef)
+        };
     }
     if left_over > 0 && left_over <= HALF {
         let i0 = rows - HALF;
-        row_block::<T, FMA, HALF, JB>(out, init, a, rows, inner, width(i0, HALF), i0, &coef);
+        unsafe {
+            row_block::<T, FMA, WIDE, HALF, JB>(
+                out,
+                init,
+                a,
+                rows,
+                inner,
+                width(i0, HALF),
+                i0,
+                &coef,
+            )
+        };
     }
 }
 
 /// `out = Φ P Φᵀ + Q` (`n × n`, `P` and `Q` symmetric; `tmp` is scratch for `Φ P`), as
 /// [`kernels::congruence_plus`] but on overlapping whole-vector tiles of `JB` columns, with
 /// the arithmetic `FMA`: one triangle of the second product, mirrored (exactly symmetric).
+///
+/// # Safety
+/// With `WIDE` (the f64 tiles on 512-bit vectors of [`wide`](super::wide)) the CPU must
+/// support AVX-512F: the dispatch sets it in its AVX-512 clones only. Without `WIDE` the
+/// function is safe to call.
 #[inline(always)]
-pub fn congruence_plus<T: Real, const FMA: bool, const JB: usize>(
+pub unsafe fn congruence_plus<T: Real, const FMA: bool, const WIDE: bool, const JB: usize>(
     out: &mut [T],
     tmp: &mut [T],
     phi: &[T],
@@ -211,13 +262,14 @@ pub fn congruence_plus<T: Real, const FMA: bool, const JB: usize>(
         };
     }
     let (p_at, phi_at) = (Unchecked::new(p, n, n), Unchecked::new(phi, n, n));
-    // SAFETY: `product` reads coef(j, k) only for j < cols = n, k < inner = n
-    product::<T, FMA, JB>(tmp, None, phi, n, n, n, false, |j, k| unsafe {
-        p_at.at(j, k)
-    });
-    product::<T, FMA, JB>(out, Some(q), tmp, n, n, n, true, |j, k| unsafe {
-        phi_at.at(j, k)
-    });
+    // the closures read `p` and `phi` inside their bounds: `product` asks for coef(j, k)
+    // only with j < cols = n, k < inner = n
+    // SAFETY: AVX-512F with `WIDE` (this function's contract)
+    unsafe { product::<T, FMA, WIDE, JB>(tmp, None, phi, n, n, n, false, |j, k| p_at.at(j, k)) };
+    // SAFETY: AVX-512F with `WIDE` (this function's contract)
+    unsafe {
+        product::<T, FMA, WIDE, JB>(out, Some(q), tmp, n, n, n, true, |j, k| phi_at.at(j, k))
+    };
     kernels::mirror_lower(out, n);
 }
 
@@ -225,9 +277,14 @@ pub fn congruence_plus<T: Real, const FMA: bool, const JB: usize>(
 /// `W = M Hᵀ − K R`, `out = M − W Kᵀ` on one triangle, mirrored) on overlapping tiles, with
 /// the arithmetic `FMA`; `m_buf` (`n × n`), `kr` and `w_buf` (`n × m`) are scratch. Each
 /// element sees the same operations in the same order as in the untiled kernel.
+///
+/// # Safety
+/// With `WIDE` (the f64 tiles on 512-bit vectors of [`wide`](super::wide)) the CPU must
+/// support AVX-512F: the dispatch sets it in its AVX-512 clones only. Without `WIDE` the
+/// function is safe to call.
 #[inline(always)]
 #[allow(clippy::too_many_arguments)] // a BLAS-style signature: operands, scratch and sizes
-pub fn joseph_stabilized<T: Real, const FMA: bool, const JB: usize>(
+pub unsafe fn joseph_stabilized<T: Real, const FMA: bool, const WIDE: bool, const JB: usize>(
     out: &mut [T],
     m_buf: &mut [T],
     kr: &mut [T],
@@ -249,31 +306,40 @@ pub fn joseph_stabilized<T: Real, const FMA: bool, const JB: usize>(
     }
     let (pht_at, k_at) = (Unchecked::new(pht, n, m), Unchecked::new(k, n, m));
     let (h_at, r_at) = (Unchecked::new(h, m, n), Unchecked::new(r, m, m));
-    // SAFETY (each closure below): `product` reads coef(j, l) only for j < cols and
-    // l < inner, which are the bounds of the operand each closure reads
+    // each closure reads its operand inside its bounds: `product` asks for coef(j, l)
+    // only with j < cols and l < inner
     // M = P − K (P Hᵀ)ᵀ
-    product::<T, FMA, JB>(m_buf, Some(p), k, n, m, n, false, |j, l| unsafe {
-        -pht_at.at(j, l)
-    });
+    // SAFETY: AVX-512F with `WIDE` (this function's contract)
+    unsafe {
+        product::<T, FMA, WIDE, JB>(m_buf, Some(p), k, n, m, n, false, |j, l| -pht_at.at(j, l))
+    };
     // W = (−K R) + M Hᵀ
-    product::<T, FMA, JB>(kr, None, k, n, m, m, false, |j, l| unsafe {
-        -r_at.at(l, j)
-    });
-    product::<T, FMA, JB>(w_buf, Some(kr), m_buf, n, n, m, false, |j, l| unsafe {
-        h_at.at(j, l)
-    });
+    // SAFETY: AVX-512F with `WIDE` (this function's contract)
+    unsafe { product::<T, FMA, WIDE, JB>(kr, None, k, n, m, m, false, |j, l| -r_at.at(l, j)) };
+    // SAFETY: AVX-512F with `WIDE` (this function's contract)
+    unsafe {
+        product::<T, FMA, WIDE, JB>(w_buf, Some(kr), m_buf, n, n, m, false, |j, l| h_at.at(j, l))
+    };
     // out = M − W Kᵀ, on and below the diagonal, then mirrored
-    product::<T, FMA, JB>(out, Some(m_buf), w_buf, n, m, n, true, |j, l| unsafe {
-        -k_at.at(j, l)
-    });
+    // SAFETY: AVX-512F with `WIDE` (this function's contract)
+    unsafe {
+        product::<T, FMA, WIDE, JB>(out, Some(m_buf), w_buf, n, m, n, true, |j, l| {
+            -k_at.at(j, l)
+        })
+    };
     kernels::mirror_lower(out, n);
 }
 
 /// `out = init + a bᵀ` for `a` (`r × k`), `b` (`c × k`) (`init` `None` for zero): the
 /// `P Hᵀ` of the gain, on overlapping tiles, with the arithmetic `FMA`.
+///
+/// # Safety
+/// With `WIDE` (the f64 tiles on 512-bit vectors of [`wide`](super::wide)) the CPU must
+/// support AVX-512F: the dispatch sets it in its AVX-512 clones only. Without `WIDE` the
+/// function is safe to call.
 #[inline(always)]
 #[allow(clippy::too_many_arguments)] // a BLAS-style signature: operands and sizes
-pub fn gemm_nt<T: Real, const FMA: bool, const JB: usize>(
+pub unsafe fn gemm_nt<T: Real, const FMA: bool, const WIDE: bool, const JB: usize>(
     out: &mut [T],
     init: Option<&[T]>,
     a: &[T],
@@ -290,15 +356,20 @@ pub fn gemm_nt<T: Real, const FMA: bool, const JB: usize>(
         return small::axpy_product::<T, FMA>(out, a, r, k, c, |j, l| b[j + l * c]);
     }
     let b_at = Unchecked::new(b, c, k);
-    // SAFETY: `product` reads coef(j, l) only for j < c, l < k
-    product::<T, FMA, JB>(out, init, a, r, k, c, false, |j, l| unsafe {
-        b_at.at(j, l)
-    });
+    // the closure reads `b` inside its bounds: `product` asks for coef(j, l) only with
+    // j < c, l < k
+    // SAFETY: AVX-512F with `WIDE` (this function's contract)
+    unsafe { product::<T, FMA, WIDE, JB>(out, init, a, r, k, c, false, |j, l| b_at.at(j, l)) };
 }
 
 /// `out = init + a b` for `a` (`r × k`), `b` (`k × c`), with the arithmetic `FMA`.
+///
+/// # Safety
+/// With `WIDE` (the f64 tiles on 512-bit vectors of [`wide`](super::wide)) the CPU must
+/// support AVX-512F: the dispatch sets it in its AVX-512 clones only. Without `WIDE` the
+/// function is safe to call.
 #[inline(always)]
-pub fn gemm_nn<T: Real, const FMA: bool, const JB: usize>(
+pub unsafe fn gemm_nn<T: Real, const FMA: bool, const WIDE: bool, const JB: usize>(
     out: &mut [T],
     init: Option<&[T]>,
     a: &[T],
@@ -316,10 +387,10 @@ pub fn gemm_nn<T: Real, const FMA: bool, const JB: usize>(
         };
     }
     let b_at = Unchecked::new(b, k, c);
-    // SAFETY: `product` reads coef(j, l) only for j < c, l < k
-    product::<T, FMA, JB>(out, init, a, r, k, c, false, |j, l| unsafe {
-        b_at.at(l, j)
-    });
+    // the closure reads `b` inside its bounds: `product` asks for coef(j, l) only with
+    // j < c, l < k
+    // SAFETY: AVX-512F with `WIDE` (this function's contract)
+    unsafe { product::<T, FMA, WIDE, JB>(out, init, a, r, k, c, false, |j, l| b_at.at(l, j)) };
 }
 
 /// Most columns [`right_solve_cholesky`] holds in registers; wider right-hand sides use the
@@ -374,17 +445,17 @@ fn solve_rows<T: Real, const FMA: bool, const W: usize>(
     i0: usize,
 ) {
     let mut acc = [[T::zero(); W]; SOLVE_MAX_COLS];
-    let acc = &mut acc[..m];
-    for (c, col) in acc.iter_mut().enumerate() {
+    for (c, col) in acc.iter_mut().take(m).enumerate() {
         col.copy_from_slice(&b[i0 + c * n..i0 + c * n + W]);
     }
+    // Each column is updated in a local copy (`col`), read from and written back to `acc`
+    // by value: the loops then vectorize along the rows and keep the block in registers.
     // Y[:, c] = (B[:, c] − Σ_{k<c} Y[:, k] L[c, k]) / L[c, c]
     for c in 0..m {
-        let (done, rest) = acc.split_at_mut(c);
-        let col = &mut rest[0];
-        for (k, y) in done.iter().enumerate() {
-            let coef = -l[c + k * m];
-            for (o, &v) in col.iter_mut().zip(y) {
+        let mut col = acc[c];
+        for k in 0..c {
+            let (coef, y) = (-l[c + k * m], acc[k]);
+            for (o, v) in col.iter_mut().zip(y) {
                 *o = fmadd::<T, FMA>(v, coef, *o);
             }
         }
@@ -392,14 +463,14 @@ fn solve_rows<T: Real, const FMA: bool, const W: usize>(
         for o in col.iter_mut() {
             *o /= d;
         }
+        acc[c] = col;
     }
     // X[:, c] = (Y[:, c] − Σ_{k>c} X[:, k] L[k, c]) / L[c, c]
     for c in (0..m).rev() {
-        let (head, done) = acc.split_at_mut(c + 1);
-        let col = &mut head[c];
-        for (j, x) in done.iter().enumerate() {
-            let coef = -l[(c + 1 + j) + c * m];
-            for (o, &v) in col.iter_mut().zip(x) {
+        let mut col = acc[c];
+        for k in c + 1..m {
+            let (coef, x) = (-l[k + c * m], acc[k]);
+            for (o, v) in col.iter_mut().zip(x) {
                 *o = fmadd::<T, FMA>(v, coef, *o);
             }
         }
@@ -407,8 +478,9 @@ fn solve_rows<T: Real, const FMA: bool, const W: usize>(
         for o in col.iter_mut() {
             *o /= d;
         }
+        acc[c] = col;
     }
-    for (c, col) in acc.iter().enumerate() {
+    for (c, col) in acc.iter().take(m).enumerate() {
         out[i0 + c * n..i0 + c * n + W].copy_from_slice(col);
     }
 }

@@ -18,7 +18,7 @@ mod tiled {
     pub use kernel::FMA_STATIC;
 
     #[inline(never)]
-    pub fn congruence_plus<T: Real, const FMA: bool, const JB: usize>(
+    pub fn congruence_plus<T: Real, const FMA: bool, const WIDE: bool, const JB: usize>(
         out: &mut [T],
         tmp: &mut [T],
         phi: &[T],
@@ -26,12 +26,17 @@ mod tiled {
         q: &[T],
         n: usize,
     ) {
-        kernel::congruence_plus::<T, FMA, JB>(out, tmp, phi, p, q, n)
+        assert!(
+            !WIDE || super::has_avx512f(),
+            "the wide tiles need AVX-512F"
+        );
+        // SAFETY: AVX-512F is present when `WIDE` (asserted above)
+        unsafe { kernel::congruence_plus::<T, FMA, WIDE, JB>(out, tmp, phi, p, q, n) }
     }
 
     #[inline(never)]
     #[allow(clippy::too_many_arguments)]
-    pub fn joseph_stabilized<T: Real, const FMA: bool, const JB: usize>(
+    pub fn joseph_stabilized<T: Real, const FMA: bool, const WIDE: bool, const JB: usize>(
         out: &mut [T],
         m_buf: &mut [T],
         kr: &mut [T],
@@ -44,12 +49,21 @@ mod tiled {
         n: usize,
         m: usize,
     ) {
-        kernel::joseph_stabilized::<T, FMA, JB>(out, m_buf, kr, w_buf, p, k, pht, h, r, n, m)
+        assert!(
+            !WIDE || super::has_avx512f(),
+            "the wide tiles need AVX-512F"
+        );
+        // SAFETY: AVX-512F is present when `WIDE` (asserted above)
+        unsafe {
+            kernel::joseph_stabilized::<T, FMA, WIDE, JB>(
+                out, m_buf, kr, w_buf, p, k, pht, h, r, n, m,
+            )
+        }
     }
 
     #[inline(never)]
     #[allow(clippy::too_many_arguments)]
-    pub fn gemm_nt<T: Real, const FMA: bool, const JB: usize>(
+    pub fn gemm_nt<T: Real, const FMA: bool, const WIDE: bool, const JB: usize>(
         out: &mut [T],
         init: Option<&[T]>,
         a: &[T],
@@ -58,12 +72,17 @@ mod tiled {
         k: usize,
         c: usize,
     ) {
-        kernel::gemm_nt::<T, FMA, JB>(out, init, a, b, r, k, c)
+        assert!(
+            !WIDE || super::has_avx512f(),
+            "the wide tiles need AVX-512F"
+        );
+        // SAFETY: AVX-512F is present when `WIDE` (asserted above)
+        unsafe { kernel::gemm_nt::<T, FMA, WIDE, JB>(out, init, a, b, r, k, c) }
     }
 
     #[inline(never)]
     #[allow(clippy::too_many_arguments)]
-    pub fn gemm_nn<T: Real, const FMA: bool, const JB: usize>(
+    pub fn gemm_nn<T: Real, const FMA: bool, const WIDE: bool, const JB: usize>(
         out: &mut [T],
         init: Option<&[T]>,
         a: &[T],
@@ -72,7 +91,12 @@ mod tiled {
         k: usize,
         c: usize,
     ) {
-        kernel::gemm_nn::<T, FMA, JB>(out, init, a, b, r, k, c)
+        assert!(
+            !WIDE || super::has_avx512f(),
+            "the wide tiles need AVX-512F"
+        );
+        // SAFETY: AVX-512F is present when `WIDE` (asserted above)
+        unsafe { kernel::gemm_nn::<T, FMA, WIDE, JB>(out, init, a, b, r, k, c) }
     }
 
     #[inline(never)]
@@ -85,6 +109,14 @@ mod tiled {
     ) {
         kernel::right_solve_cholesky::<T, FMA>(out, b, l, n, m)
     }
+}
+
+/// Whether this CPU runs the 512-bit tiles of [`super::wide`] (the `WIDE` variants).
+fn has_avx512f() -> bool {
+    #[cfg(target_arch = "x86_64")]
+    return std::arch::is_x86_feature_detected!("avx512f");
+    #[cfg(not(target_arch = "x86_64"))]
+    false
 }
 
 fn uniform(g: &mut SplitMix64, r: usize, c: usize) -> DMatrix<f64> {
@@ -129,8 +161,22 @@ fn tiled_kernels_match_the_untiled_kernels_bit_for_bit() {
             let mut new = DMatrix::zeros(n, n);
             let o = new.as_mut_slice();
             match jb {
-                4 => tiled::congruence_plus::<f64, S, 4>(o, tmp.as_mut_slice(), phi_s, p_s, q_s, n),
-                _ => tiled::congruence_plus::<f64, S, 8>(o, tmp.as_mut_slice(), phi_s, p_s, q_s, n),
+                4 => tiled::congruence_plus::<f64, S, false, 4>(
+                    o,
+                    tmp.as_mut_slice(),
+                    phi_s,
+                    p_s,
+                    q_s,
+                    n,
+                ),
+                _ => tiled::congruence_plus::<f64, S, false, 8>(
+                    o,
+                    tmp.as_mut_slice(),
+                    phi_s,
+                    p_s,
+                    q_s,
+                    n,
+                ),
             }
             assert_eq!(new, old, "Φ P Φᵀ + Q, n = {n}, JB = {jb}");
         }
@@ -157,7 +203,7 @@ fn tiled_kernels_match_the_untiled_kernels_bit_for_bit() {
             );
             let mut new = DMatrix::zeros(n, n);
             let mut kr = DMatrix::zeros(n, m);
-            tiled::joseph_stabilized::<f64, S, 8>(
+            tiled::joseph_stabilized::<f64, S, false, 8>(
                 new.as_mut_slice(),
                 mb.as_mut_slice(),
                 kr.as_mut_slice(),
@@ -175,12 +221,12 @@ fn tiled_kernels_match_the_untiled_kernels_bit_for_bit() {
             let mut f_old = DMatrix::zeros(n, m);
             kernels::gemm_nt_acc(f_old.as_mut_slice(), None, 1.0, p_s, h_s, n, n, m);
             let mut f_new = DMatrix::zeros(n, m);
-            tiled::gemm_nt::<f64, S, 4>(f_new.as_mut_slice(), None, p_s, h_s, n, n, m);
+            tiled::gemm_nt::<f64, S, false, 4>(f_new.as_mut_slice(), None, p_s, h_s, n, n, m);
             assert_eq!(f_new, f_old, "P Hᵀ, n = {n}, m = {m}");
             let mut s_old = r.clone();
             kernels::gemm_nn_acc(s_old.as_mut_slice(), h_s, f_old.as_slice(), m, n, m);
             let mut s_new = DMatrix::zeros(m, m);
-            tiled::gemm_nn::<f64, S, 8>(
+            tiled::gemm_nn::<f64, S, false, 8>(
                 s_new.as_mut_slice(),
                 Some(r_s),
                 h_s,
@@ -229,9 +275,17 @@ fn the_arithmetic_flag_is_fused_or_unfused_as_defined() {
         let unfused = reference(&init, &a, &b, |x, y, acc| x * y + acc);
         let mut out = DMatrix::zeros(r, c);
         let (a_s, b_s, i_s) = (a.as_slice(), b.as_slice(), init.as_slice());
-        tiled::gemm_nn::<f64, true, 8>(out.as_mut_slice(), Some(i_s), a_s, b_s, r, inner, c);
+        tiled::gemm_nn::<f64, true, false, 8>(out.as_mut_slice(), Some(i_s), a_s, b_s, r, inner, c);
         assert_eq!(out, fused, "fused {r}×{inner}×{c}");
-        tiled::gemm_nn::<f64, false, 4>(out.as_mut_slice(), Some(i_s), a_s, b_s, r, inner, c);
+        tiled::gemm_nn::<f64, false, false, 4>(
+            out.as_mut_slice(),
+            Some(i_s),
+            a_s,
+            b_s,
+            r,
+            inner,
+            c,
+        );
         assert_eq!(out, unfused, "unfused {r}×{inner}×{c}");
         // f32 through the same kernels (8 rows are one 256-bit vector there)
         let (a32, b32, i32_) = (
@@ -253,7 +307,7 @@ fn the_arithmetic_flag_is_fused_or_unfused_as_defined() {
             o
         };
         let mut out32 = DMatrix::<f32>::zeros(r, c);
-        tiled::gemm_nn::<f32, true, 8>(
+        tiled::gemm_nn::<f32, true, false, 8>(
             out32.as_mut_slice(),
             Some(i32_.as_slice()),
             a32.as_slice(),
@@ -263,6 +317,100 @@ fn the_arithmetic_flag_is_fused_or_unfused_as_defined() {
             c,
         );
         assert_eq!(out32, fused32, "fused f32 {r}×{inner}×{c}");
+        // the 512-bit f64 tiles, each arithmetic (on a CPU with AVX-512F)
+        if has_avx512f() {
+            tiled::gemm_nn::<f64, true, true, 8>(
+                out.as_mut_slice(),
+                Some(i_s),
+                a_s,
+                b_s,
+                r,
+                inner,
+                c,
+            );
+            assert_eq!(out, fused, "wide fused {r}×{inner}×{c}");
+            tiled::gemm_nn::<f64, false, true, 8>(
+                out.as_mut_slice(),
+                Some(i_s),
+                a_s,
+                b_s,
+                r,
+                inner,
+                c,
+            );
+            assert_eq!(out, unfused, "wide unfused {r}×{inner}×{c}");
+        }
+    }
+}
+
+/// The 512-bit `f64` tiles of [`super::wide`] against the portable ones, bit for bit, in
+/// both products of the time update and the four of the Joseph update, for every size with
+/// whole tiles (n = 8…26: overlapping last blocks, narrow outputs of 1–7 columns). Needs a
+/// CPU with AVX-512F; elsewhere the wide tiles are never selected and the test says so.
+#[test]
+fn wide_tiles_give_the_portable_tiles_bits() {
+    if !has_avx512f() {
+        eprintln!("no AVX-512F on this CPU: the wide tiles are not selected here");
+        return;
+    }
+    const S: bool = tiled::FMA_STATIC;
+    let mut g = SplitMix64::new(2027);
+    for n in 8..=26 {
+        let (phi, p, q) = (uniform(&mut g, n, n), spd(&mut g, n), spd(&mut g, n));
+        let (phi_s, p_s, q_s) = (phi.as_slice(), p.as_slice(), q.as_slice());
+        let mut tmp = DMatrix::zeros(n, n);
+        let (mut portable, mut wide) = (DMatrix::zeros(n, n), DMatrix::zeros(n, n));
+        tiled::congruence_plus::<f64, S, false, 8>(
+            portable.as_mut_slice(),
+            tmp.as_mut_slice(),
+            phi_s,
+            p_s,
+            q_s,
+            n,
+        );
+        tiled::congruence_plus::<f64, S, true, 8>(
+            wide.as_mut_slice(),
+            tmp.as_mut_slice(),
+            phi_s,
+            p_s,
+            q_s,
+            n,
+        );
+        assert_eq!(wide, portable, "Φ P Φᵀ + Q, n = {n}");
+        for m in 1..=9 {
+            let (k, h, r) = (uniform(&mut g, n, m), uniform(&mut g, m, n), spd(&mut g, m));
+            let pht = &p * h.transpose();
+            let (k_s, pht_s, h_s, r_s) = (k.as_slice(), pht.as_slice(), h.as_slice(), r.as_slice());
+            let run = |out: &mut DMatrix<f64>, wide: bool| {
+                let (mut mb, mut kr, mut wb) = (
+                    DMatrix::zeros(n, n),
+                    DMatrix::zeros(n, m),
+                    DMatrix::zeros(n, m),
+                );
+                let (o, mb, kr, wb) = (
+                    out.as_mut_slice(),
+                    mb.as_mut_slice(),
+                    kr.as_mut_slice(),
+                    wb.as_mut_slice(),
+                );
+                if wide {
+                    tiled::joseph_stabilized::<f64, S, true, 8>(
+                        o, mb, kr, wb, p_s, k_s, pht_s, h_s, r_s, n, m,
+                    )
+                } else {
+                    tiled::joseph_stabilized::<f64, S, false, 8>(
+                        o, mb, kr, wb, p_s, k_s, pht_s, h_s, r_s, n, m,
+                    )
+                }
+            };
+            run(&mut portable, false);
+            run(&mut wide, true);
+            assert_eq!(wide, portable, "Joseph, n = {n}, m = {m}");
+            let (mut f_portable, mut f_wide) = (DMatrix::zeros(n, m), DMatrix::zeros(n, m));
+            tiled::gemm_nt::<f64, S, false, 8>(f_portable.as_mut_slice(), None, p_s, h_s, n, n, m);
+            tiled::gemm_nt::<f64, S, true, 8>(f_wide.as_mut_slice(), None, p_s, h_s, n, n, m);
+            assert_eq!(f_wide, f_portable, "P Hᵀ, n = {n}, m = {m}");
+        }
     }
 }
 

@@ -27,10 +27,11 @@ where
     let mut tmp = OMatrix::<T, N, N>::zeros_generic(nd, nd);
     let (o, t) = (out.as_mut_slice(), tmp.as_mut_slice());
     let (phi, p, q) = (phi.as_slice(), p.as_slice(), q.as_slice());
+    // SAFETY: `WIDE` (`true`) only in the AVX-512 clone, which runs on AVX-512F CPUs
     match_target! {
-        "x86_64+avx512f" => tiled::congruence_plus::<T, FMA_STATIC, 8>(o, t, phi, p, q, n),
-        "x86_64+fma" => tiled::congruence_plus::<T, FMA_STATIC, 4>(o, t, phi, p, q, n),
-        _ => tiled::congruence_plus::<T, FMA_STATIC, 4>(o, t, phi, p, q, n),
+        "x86_64+avx512f" => unsafe { tiled::congruence_plus::<T, FMA_STATIC, true, 8>(o, t, phi, p, q, n) },
+        "x86_64+fma" => unsafe { tiled::congruence_plus::<T, FMA_STATIC, false, 4>(o, t, phi, p, q, n) },
+        _ => unsafe { tiled::congruence_plus::<T, FMA_STATIC, false, 4>(o, t, phi, p, q, n) },
     }
     out
 }
@@ -54,16 +55,19 @@ where
     let (f, d) = (pht.as_mut_slice(), s.as_mut_slice());
     let (p, h, r) = (p.as_slice(), h.as_slice(), r.as_slice());
     macro_rules! terms {
-        ($fma:expr, $jb:literal) => {{
+        ($fma:expr, $wide:literal, $jb:literal) => {{
             // P Hᵀ: column j is Σ_k P[:, k] H[j, k]; then S = R + H (P Hᵀ)
-            tiled::gemm_nt::<T, { $fma }, $jb>(f, None, p, h, n, n, m);
-            tiled::gemm_nn::<T, { $fma }, $jb>(d, Some(r), h, f, m, n, m);
+            // SAFETY: `$wide` only in the AVX-512 clone (a CPU with AVX-512F)
+            unsafe {
+                tiled::gemm_nt::<T, { $fma }, $wide, $jb>(f, None, p, h, n, n, m);
+                tiled::gemm_nn::<T, { $fma }, $wide, $jb>(d, Some(r), h, f, m, n, m);
+            }
         }};
     }
     match_target! {
-        "x86_64+avx512f" => terms!(FMA_STATIC, 8),
-        "x86_64+fma" => terms!(FMA_STATIC, 4),
-        _ => terms!(FMA_STATIC, 4),
+        "x86_64+avx512f" => terms!(FMA_STATIC, true, 8),
+        "x86_64+fma" => terms!(FMA_STATIC, false, 4),
+        _ => terms!(FMA_STATIC, false, 4),
     }
     (pht, s)
 }
@@ -95,10 +99,11 @@ where
         w_buf.as_mut_slice(),
     );
     let (p, k, pht, h, r) = (p.as_slice(), k.as_slice(), pht.as_slice(), h.as_slice(), r.as_slice());
+    // SAFETY: `WIDE` (`true`) only in the AVX-512 clone, which runs on AVX-512F CPUs
     match_target! {
-        "x86_64+avx512f" => tiled::joseph_stabilized::<T, FMA_STATIC, 8>(o, mb, krb, wb, p, k, pht, h, r, n, m),
-        "x86_64+fma" => tiled::joseph_stabilized::<T, FMA_STATIC, 4>(o, mb, krb, wb, p, k, pht, h, r, n, m),
-        _ => tiled::joseph_stabilized::<T, FMA_STATIC, 4>(o, mb, krb, wb, p, k, pht, h, r, n, m),
+        "x86_64+avx512f" => unsafe { tiled::joseph_stabilized::<T, FMA_STATIC, true, 8>(o, mb, krb, wb, p, k, pht, h, r, n, m) },
+        "x86_64+fma" => unsafe { tiled::joseph_stabilized::<T, FMA_STATIC, false, 4>(o, mb, krb, wb, p, k, pht, h, r, n, m) },
+        _ => unsafe { tiled::joseph_stabilized::<T, FMA_STATIC, false, 4>(o, mb, krb, wb, p, k, pht, h, r, n, m) },
     }
     out
 }

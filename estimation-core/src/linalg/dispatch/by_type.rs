@@ -84,10 +84,11 @@ macro_rules! dense_kernels {
             pub(super) fn congruence_plus(
                 o: &mut [$t], t: &mut [$t], phi: &[$t], p: &[$t], q: &[$t], n: usize,
             ) {
+                // SAFETY: `WIDE` (`true`) only in the AVX-512 clone, which runs on AVX-512F CPUs
                 match_target! {
-                    "x86_64+avx512f" => tiled::congruence_plus::<$t, FMA_STATIC, 8>(o, t, phi, p, q, n),
-                    "x86_64+fma" => tiled::congruence_plus::<$t, FMA_STATIC, 4>(o, t, phi, p, q, n),
-                    _ => tiled::congruence_plus::<$t, FMA_STATIC, 4>(o, t, phi, p, q, n),
+                    "x86_64+avx512f" => unsafe { tiled::congruence_plus::<$t, FMA_STATIC, true, 8>(o, t, phi, p, q, n) },
+                    "x86_64+fma" => unsafe { tiled::congruence_plus::<$t, FMA_STATIC, false, 4>(o, t, phi, p, q, n) },
+                    _ => unsafe { tiled::congruence_plus::<$t, FMA_STATIC, false, 4>(o, t, phi, p, q, n) },
                 }
             }
             }
@@ -99,15 +100,18 @@ macro_rules! dense_kernels {
             ) {
                 // P Hᵀ: column j is Σ_k P[:, k] H[j, k]; then S = R + H (P Hᵀ)
                 macro_rules! terms {
-                    ($fma:expr, $jb:literal) => {{
-                        tiled::gemm_nt::<$t, { $fma }, $jb>(f, None, p, h, n, n, m);
-                        tiled::gemm_nn::<$t, { $fma }, $jb>(d, Some(r), h, f, m, n, m);
+                    ($fma:expr, $wide:literal, $jb:literal) => {{
+                        // SAFETY: `$wide` only in the AVX-512 clone (a CPU with AVX-512F)
+                        unsafe {
+                            tiled::gemm_nt::<$t, { $fma }, $wide, $jb>(f, None, p, h, n, n, m);
+                            tiled::gemm_nn::<$t, { $fma }, $wide, $jb>(d, Some(r), h, f, m, n, m);
+                        }
                     }};
                 }
                 match_target! {
-                    "x86_64+avx512f" => terms!(FMA_STATIC, 8),
-                    "x86_64+fma" => terms!(FMA_STATIC, 4),
-                    _ => terms!(FMA_STATIC, 4),
+                    "x86_64+avx512f" => terms!(FMA_STATIC, true, 8),
+                    "x86_64+fma" => terms!(FMA_STATIC, false, 4),
+                    _ => terms!(FMA_STATIC, false, 4),
                 }
             }
             }
@@ -119,10 +123,11 @@ macro_rules! dense_kernels {
                 x: JosephOperands<'_, $t>, n: usize, m: usize,
             ) {
                 let JosephOperands { p, k, pht, h, r } = x;
+                // SAFETY: `WIDE` (`true`) only in the AVX-512 clone, which runs on AVX-512F CPUs
                 match_target! {
-                    "x86_64+avx512f" => tiled::joseph_stabilized::<$t, FMA_STATIC, 8>(o, mb, kr, wb, p, k, pht, h, r, n, m),
-                    "x86_64+fma" => tiled::joseph_stabilized::<$t, FMA_STATIC, 4>(o, mb, kr, wb, p, k, pht, h, r, n, m),
-                    _ => tiled::joseph_stabilized::<$t, FMA_STATIC, 4>(o, mb, kr, wb, p, k, pht, h, r, n, m),
+                    "x86_64+avx512f" => unsafe { tiled::joseph_stabilized::<$t, FMA_STATIC, true, 8>(o, mb, kr, wb, p, k, pht, h, r, n, m) },
+                    "x86_64+fma" => unsafe { tiled::joseph_stabilized::<$t, FMA_STATIC, false, 4>(o, mb, kr, wb, p, k, pht, h, r, n, m) },
+                    _ => unsafe { tiled::joseph_stabilized::<$t, FMA_STATIC, false, 4>(o, mb, kr, wb, p, k, pht, h, r, n, m) },
                 }
             }
             }

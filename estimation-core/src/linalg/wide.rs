@@ -1,0 +1,136 @@
+//! Tiles of the covariance products on explicit 512-bit vectors, for `f64` in the AVX-512
+//! clone of [`dispatch`](super::dispatch).
+//!
+//! The portable tile of [`tiled`](super::tiled) holds a tile column of 8 `f64` as an array
+//! and leaves the vectors to LLVM. With `-C target-cpu=native` on a CPU whose tuning prefers
+//! 256-bit vectors (Intel's server cores since Skylake-SP), LLVM splits every such column
+//! into two 256-bit halves even in the AVX-512 clone: twice the instructions per
+//! multiply-add, and the fused native build ends up slower per element than it could be.
+//! Here a tile column is one `__m512d`, whatever the tuning.
+//!
+//! **Same bits as the portable tile.** Each lane does what the portable tile does to its
+//! element, in the same order: the initial term, then one `x · b + acc` per inner index, in
+//! increasing order, fused when `FMA` (`_mm512_fmadd_pd`, one rounding) and otherwise a
+//! multiply then an add (`_mm512_mul_pd`, `_mm512_add_pd`, two roundings; Rust never
+//! contracts them). `tiled_tests` checks the dispatched kernels against the untiled ones bit
+//! for bit, and on an AVX-512 CPU that runs these tiles.
+
+use super::tiled::{TILE_ROWS, portable_tile};
+
+/// A float type's tile of [`TILE_ROWS`] rows for the AVX-512 clone: explicit 512-bit vectors
+/// for `f64`, the portable tile for `f32` (whose 8 rows are one 256-bit vector already).
+/// Implemented for `f32` and `f64` (a supertrait of [`Real`](crate::Real)).
+#[doc(hidden)]
+pub trait WideTile: crate::linalg::dispatch::DenseKernels {
+    /// Rows `i0 .. i0 + TILE_ROWS` of columns `j0 .. j0 + JB` of `out` (`rows` rows) are
+    /// `init + Σ_{k < inner} a[i, k] · coef(j, k)`, as the portable tile of
+    /// [`tiled`](super::tiled).
+    ///
+    /// # Safety
+    /// The CPU supports AVX-512F (the caller is the AVX-512 clone of the dispatch); the tile
+    /// lies inside `out`, `init` and `a` (`a` holds `rows × inner` elements).
+    #[inline(always)]
+    #[allow(clippy::too_many_arguments)] // operands, sizes and the tile's corner
+    unsafe fn wide_tile<const FMA: bool, const JB: usize>(
+        out: &mut [Self],
+        init: Option<&[Self]>,
+        a: &[Self],
+        rows: usize,
+        inner: usize,
+        i0: usize,
+        j0: usize,
+        coef: &impl Fn(usize, usize) -> Self,
+    ) where
+        Self: crate::Real,
+    {
+        portable_tile::<Self, FMA, TILE_ROWS, JB>(out, init, a, rows, inner, i0, j0, coef)
+    }
+}
+
+impl WideTile for f32 {}
+
+impl WideTile for f64 {
+    #[inline(always)]
+    unsafe fn wide_tile<const FMA: bool, const JB: usize>(
+        out: &mut [f64],
+        init: Option<&[f64]>,
+        a: &[f64],
+        rows: usize,
+        inner: usize,
+        i0: usize,
+        j0: usize,
+        coef: &impl Fn(usize, usize) -> f64,
+    ) {
+        #[cfg(target_arch = "x86_64")]
+        // SAFETY: the caller's contract (AVX-512F, the tile inside the operands)
+        unsafe {
+            x86::tile::<FMA, JB>(out, init, a, rows, inner, i0, j0, coef)
+        }
+        #[cfg(not(target_arch = "x86_64"))]
+        portable_tile::<f64, FMA, TILE_ROWS, JB>(out, init, a, rows, inner, i0, j0, coef)
+    }
+}
+
+#[cfg(target_arch = "x86_64")]
+mod x86 {
+    use super::TILE_ROWS;
+    use core::arch::x86_64::{
+        __m512d, _mm512_add_pd, _mm512_fmadd_pd, _mm512_loadu_pd, _mm512_mul_pd, _mm512_set1_pd,
+        _mm512_setzero_pd, _mm512_storeu_pd,
+    };
+
+    const _: () = assert!(TILE_ROWS == 8, "one __m512d per tile column");
+
+    /// `x · b + acc`: fused when `FMA`, else a multiply then an add (the scalar `fmadd` of
+    /// [`tiled`](crate::linalg::tiled), lane by lane).
+    #[inline]
+    #[target_feature(enable = "avx512f")]
+    fn fmadd<const FMA: bool>(x: __m512d, b: __m512d, acc: __m512d) -> __m512d {
+        if FMA {
+            _mm512_fmadd_pd(x, b, acc)
+        } else {
+            _mm512_add_pd(_mm512_mul_pd(x, b), acc)
+        }
+    }
+
+    /// The body of [`WideTile::wide_tile`](super::WideTile::wide_tile) for `f64`.
+    ///
+    /// # Safety
+    /// As [`WideTile::wide_tile`](super::WideTile::wide_tile).
+    #[inline]
+    #[target_feature(enable = "avx512f")]
+    #[allow(clippy::too_many_arguments)] // operands, sizes and the tile's corner
+    pub(super) unsafe fn tile<const FMA: bool, const JB: usize>(
+        out: &mut [f64],
+        init: Option<&[f64]>,
+        a: &[f64],
+        rows: usize,
+        inner: usize,
+        i0: usize,
+        j0: usize,
+        coef: &impl Fn(usize, usize) -> f64,
+    ) {
+        let mut acc = [_mm512_setzero_pd(); JB];
+        if let Some(c0) = init {
+            for (jj, col) in acc.iter_mut().enumerate() {
+                let o = i0 + (j0 + jj) * rows;
+                let src = &c0[o..o + TILE_ROWS];
+                // SAFETY: `src` holds 8 elements (checked by the slice above)
+                *col = unsafe { _mm512_loadu_pd(src.as_ptr()) };
+            }
+        }
+        for k in 0..inner {
+            // SAFETY: rows i0 .. i0 + 8 of column k < inner of `a` (rows × inner elements)
+            let x = unsafe { _mm512_loadu_pd(a.as_ptr().add(i0 + k * rows)) };
+            for (jj, col) in acc.iter_mut().enumerate() {
+                *col = fmadd::<FMA>(x, _mm512_set1_pd(coef(j0 + jj, k)), *col);
+            }
+        }
+        for (jj, col) in acc.iter().enumerate() {
+            let o = i0 + (j0 + jj) * rows;
+            let dst = &mut out[o..o + TILE_ROWS];
+            // SAFETY: `dst` holds 8 elements (checked by the slice above)
+            unsafe { _mm512_storeu_pd(dst.as_mut_ptr(), *col) };
+        }
+    }
+}
