@@ -72,6 +72,15 @@ fn split<const N: usize, const M: usize>() {
     for _ in 0..2000 {
         step(&mut kf, &p, &mut k);
     }
+    // the bits of the belief after the warm-up (equal fingerprints: equal arithmetic)
+    let fingerprint = kf
+        .state()
+        .iter()
+        .chain(kf.u().iter())
+        .chain(kf.d().iter())
+        .fold(0xcbf2_9ce4_8422_2325u64, |h, v| {
+            (h ^ v.to_bits()).wrapping_mul(0x0100_0000_01b3)
+        });
     let qf = UdFactors::factor(&p.q, "Q").unwrap();
     let (u, d) = (*kf.u(), *kf.d());
     let iters = 300;
@@ -138,13 +147,43 @@ fn split<const N: usize, const M: usize>() {
     let t_step_ud = median_ns(|| step(&mut kf4, &p, &mut k), iters);
     let t_step_joseph = median_ns(|| step(&mut joseph, &p, &mut k), iters);
     println!(
-        "n {N:2} m {M}: thornton {t_thornton:6.0}  propagate {t_prop:6.0}  correct {:6.0}  one bierman {t_bierman:5.0}  factor(Q) {t_factor:5.0}  | step: UD {t_step_ud:6.0}  Joseph {t_step_joseph:6.0}  UD/Joseph {:.2}  (ns)",
+        "n {N:2} m {M}: thornton {t_thornton:6.0}  propagate {t_prop:6.0}  correct {:6.0}  one bierman {t_bierman:5.0}  factor(Q) {t_factor:5.0}  | step: UD {t_step_ud:6.0}  Joseph {t_step_joseph:6.0}  UD/Joseph {:.2}  (ns)  bits {fingerprint:016x}",
         t_corr - t_clone,
         t_step_ud / t_step_joseph
     );
 }
 
+/// `UD_SPLIT_PROFILE=ud|joseph`: only whole steps at `UD_SPLIT_N` × `UD_SPLIT_M` (21 × 3 by
+/// default) for about three seconds, for a profiler (`perf record`, `valgrind`).
+fn profile<const N: usize, const M: usize>(form: &str) {
+    let p = peer_problem_static::<N, M>();
+    let mut k = 0usize;
+    let steps: usize = std::env::var("UD_SPLIT_STEPS")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(400_000);
+    if form == "joseph" {
+        let mut kf = Kalman::new(SVector::<f64, N>::zeros(), SMatrix::identity(), Joseph).unwrap();
+        (0..steps).for_each(|_| step(&mut kf, &p, &mut k));
+    } else {
+        let mut kf = Ud::new(SVector::<f64, N>::zeros(), SMatrix::identity()).unwrap();
+        (0..steps).for_each(|_| step(&mut kf, &p, &mut k));
+    }
+}
+
 fn main() {
+    if let Ok(form) = std::env::var("UD_SPLIT_PROFILE") {
+        let size = std::env::var("UD_SPLIT_SIZE").unwrap_or_else(|_| "21x3".into());
+        match size.as_str() {
+            "9x3" => profile::<9, 3>(&form),
+            "9x6" => profile::<9, 6>(&form),
+            "15x3" => profile::<15, 3>(&form),
+            "15x6" => profile::<15, 6>(&form),
+            "21x6" => profile::<21, 6>(&form),
+            _ => profile::<21, 3>(&form),
+        }
+        return;
+    }
     split::<9, 3>();
     split::<9, 6>();
     split::<15, 3>();

@@ -16,6 +16,7 @@
 //! `\bar d_j` is a product of non-negative numbers, `D` stays non-negative whatever the
 //! round-off: this is the property the covariance forms lack.
 
+use crate::linalg::kernels;
 use crate::linalg::tiled::{FMA_STATIC, fmadd};
 use crate::{EstimationError, Real, Result};
 use nalgebra::{DefaultAllocator, Dim, OMatrix, OVector, allocator::Allocator};
@@ -91,7 +92,7 @@ fn update_body<T: Real, const FMA: bool>(
     let lambda = &mut rest[..n];
     // f = Uᵀ hᵀ (U unit upper triangular): f_j = h_j + U[0..j, j] · h[0..j]
     for (j, fj) in f.iter_mut().enumerate() {
-        *fj = h[j] + dot::<T, FMA>(&u[j * n..j * n + j], &h[..j]);
+        *fj = h[j] + kernels::dot(&u[j * n..j * n + j], &h[..j]);
     }
     // the scalar recursion first (α is a running sum; the divisions are independent of
     // one another and pipeline): D̄, λ and b_j = v_j
@@ -120,24 +121,6 @@ fn update_body<T: Real, const FMA: bool>(
         *xi = fmadd::<T, FMA>(bi, scale, *xi);
     }
     alpha
-}
-
-/// `Σ a_i b_i` with eight partial sums (as [`kernels::dot`](crate::linalg::kernels::dot),
-/// with the arithmetic a const parameter).
-#[inline(always)]
-fn dot<T: Real, const FMA: bool>(a: &[T], b: &[T]) -> T {
-    let mut acc = [T::zero(); 8];
-    let (ca, cb) = (a.chunks_exact(8), b.chunks_exact(8));
-    let (ra, rb) = (ca.remainder(), cb.remainder());
-    for (x, y) in ca.zip(cb) {
-        for l in 0..8 {
-            acc[l] = fmadd::<T, FMA>(x[l], y[l], acc[l]);
-        }
-    }
-    for (l, (&x, &y)) in ra.iter().zip(rb).enumerate() {
-        acc[l] = fmadd::<T, FMA>(x, y, acc[l]);
-    }
-    ((acc[0] + acc[4]) + (acc[1] + acc[5])) + ((acc[2] + acc[6]) + (acc[3] + acc[7]))
 }
 
 #[cfg(test)]

@@ -1,7 +1,8 @@
 //! The UD filter: Bierman measurement update, Thornton time update, one `Filter` trait.
 
 use super::bierman::scalar_update;
-use super::{UdFactors, agee_turner_update, factor::reconstruct, thornton_update};
+use super::mwgs::SweepWork;
+use super::{UdFactors, agee_turner_update, factor::reconstruct};
 use crate::filter::validate::{
     ensure_finite_fast, is_diagonal, same_matrix, validate_correct_inputs, validate_covariance,
 };
@@ -16,7 +17,7 @@ use nalgebra::{DefaultAllocator, Dim, OMatrix, OVector, U1, allocator::Allocator
 /// - Measurement update: [`bierman_update`](super::bierman_update) on each scalar measurement; a vector
 ///   measurement with correlated `R = L Lᵀ` is first decorrelated (`L⁻¹ z`, `L⁻¹ H`, unit
 ///   noise) by triangular solves with [`Cholesky`]. No matrix is inverted.
-/// - Time update: [`thornton_update`] (MWGS) of `Φ U D Uᵀ Φᵀ + G Q Gᵀ`; through the
+/// - Time update: [`thornton_update`](super::thornton_update) (MWGS) of `Φ U D Uᵀ Φᵀ + G Q Gᵀ`; through the
 ///   [`Filter`] trait a full `Q` is UD-factored first (once
 ///   for a constant `Q`: the factors of the last `Q` are kept), [`Ud::propagate_diagonal`] takes
 ///   `G` and a diagonal `Q` directly.
@@ -44,6 +45,68 @@ where
     /// (the usual case) is validated and factored once, not at every step. Not part of the
     /// belief (ignored by `==`).
     q_cache: Option<CachedNoise<T, N>>,
+    /// Scratch reused by every step (no allocation per step). Not part of the belief.
+    work: UdWorkspace<T>,
+}
+
+/// The scratch of the filter's steps, kept between them so that a step does not allocate:
+/// the sweep's `W` and vectors, the next factors (`u`: `n × n` column-major, the identity
+/// below the strict upper triangle; `d`), Bierman's and the innovation covariance's
+/// scratch. A clone starts with an empty one (it is resized
+/// on first use); `==` ignores it.
+struct UdWorkspace<T> {
+    sweep: SweepWork<T>,
+    u: Vec<T>,
+    d: Vec<T>,
+    bierman: Vec<T>,
+    innovation: Vec<T>,
+}
+
+impl<T> Clone for UdWorkspace<T> {
+    fn clone(&self) -> Self {
+        Self::default()
+    }
+}
+
+impl<T> Default for UdWorkspace<T> {
+    fn default() -> Self {
+        Self {
+            sweep: SweepWork::default(),
+            u: Vec::new(),
+            d: Vec::new(),
+            bierman: Vec::new(),
+            innovation: Vec::new(),
+        }
+    }
+}
+
+impl<T> std::fmt::Debug for UdWorkspace<T> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("UdWorkspace").finish_non_exhaustive()
+    }
+}
+
+impl<T: Real> UdWorkspace<T> {
+    /// Sizes the next factors for `n` states (`u` the identity when its size changes: the
+    /// sweep and the updates write its strict upper triangle only).
+    fn size_factors(&mut self, n: usize) {
+        if self.u.len() != n * n {
+            self.u.clear();
+            self.u.resize(n * n, T::zero());
+            for i in 0..n {
+                self.u[i + i * n] = T::one();
+            }
+        }
+        self.d.resize(n, T::zero());
+    }
+
+    /// The factors of `Φ U D Uᵀ Φᵀ + G diag(q) Gᵀ` into `self.u`, `self.d`.
+    #[allow(clippy::too_many_arguments)] // one time update's operands
+    fn time_update(&mut self, phi: &[T], u: &[T], d: &[T], g: &[T], q: &[T], g_upper: bool) {
+        self.size_factors(d.len());
+        self.sweep
+            .sweep(phi, u, d, g, q, g_upper, &mut self.u, &mut self.d);
+    }
 }
 
 /// A process noise matrix `Q` and its UD factors.
@@ -76,6 +139,7 @@ where
             u: f.u,
             d: f.d,
             q_cache: None,
+            work: UdWorkspace::default(),
         })
     }
 
@@ -89,6 +153,7 @@ where
             u: f.u,
             d: f.d,
             q_cache: None,
+            work: UdWorkspace::default(),
         })
     }
 
@@ -123,6 +188,23 @@ where
         ensure_finite_fast("transition matrix Φ", phi)
     }
 
+    /// Takes the workspace's new factors (checked finite) and `x` as the belief.
+    fn commit_work(&mut self, x: OVector<T, N>) -> Result<()> {
+        let (nn, _) = self.u.shape_generic();
+        if !kernels::all_finite(&self.work.u) {
+            let u = OMatrix::<T, N, N>::from_column_slice_generic(nn, nn, &self.work.u);
+            ensure_finite("predicted factor U", &u)?;
+        }
+        if !kernels::all_finite(&self.work.d) {
+            let d = OVector::<T, N>::from_column_slice_generic(nn, U1, &self.work.d);
+            ensure_finite("predicted factor D", &d)?;
+        }
+        self.x = x;
+        self.u.as_mut_slice().copy_from_slice(&self.work.u);
+        self.d.as_mut_slice().copy_from_slice(&self.work.d);
+        Ok(())
+    }
+
     fn commit(&mut self, x: OVector<T, N>, u: OMatrix<T, N, N>, d: OVector<T, N>) -> Result<()> {
         ensure_finite_fast("predicted factor U", &u)?;
         ensure_finite_fast("predicted factor D", &d)?;
@@ -155,8 +237,15 @@ where
                 pivot: q[i].to_f64_lossless(),
             });
         }
-        let (u, d) = thornton_update(phi, &self.u, &self.d, g, q);
-        self.commit(x_pred, u, d)
+        self.work.time_update(
+            phi.as_slice(),
+            self.u.as_slice(),
+            self.d.as_slice(),
+            g.as_slice(),
+            q.as_slice(),
+            false,
+        );
+        self.commit_work(x_pred)
     }
 
     /// Time update with process noise `G Q Gᵀ`, `Q = U_q D_q U_qᵀ` given in UD form.
@@ -220,6 +309,7 @@ fn innovation_covariance<T: Real, N: Dim, M: Dim>(
     d: &OVector<T, N>,
     h: &OMatrix<T, M, N>,
     r: &OMatrix<T, M, M>,
+    buf: &mut Vec<T>,
 ) -> OMatrix<T, M, M>
 where
     DefaultAllocator: Allocator<N, N> + Allocator<N> + Allocator<M, N> + Allocator<M, M>,
@@ -231,6 +321,7 @@ where
         h.as_slice(),
         r.as_slice(),
         s.as_mut_slice(),
+        buf,
     );
     s
 }
@@ -263,18 +354,24 @@ where
         self.check_prediction(&x_pred, phi)?;
         // a Q equal to the cached one (which passed validation) reuses its factors, read in
         // place (moving the cache out and back in would copy three n × n matrices per step)
-        let (u, d) = match &self.q_cache {
-            Some((q_old, qf)) if same_matrix(q_old, q) => {
-                thornton_update(phi, &self.u, &self.d, &qf.u, &qf.d)
-            }
+        let qf = match &self.q_cache {
+            Some((q_old, qf)) if same_matrix(q_old, q) => qf,
             _ => {
                 validate_covariance("process noise Q", q, self.x.nrows())?;
                 let qf = UdFactors::factor(q, "process noise Q")?;
-                let (_, qf) = self.q_cache.insert((q.clone(), qf));
-                thornton_update(phi, &self.u, &self.d, &qf.u, &qf.d)
+                &self.q_cache.insert((q.clone(), qf)).1
             }
         };
-        self.commit(x_pred, u, d)
+        // G = U_q is unit upper triangular: the sweep skips its zeros without a scan
+        self.work.time_update(
+            phi.as_slice(),
+            self.u.as_slice(),
+            self.d.as_slice(),
+            qf.u.as_slice(),
+            qf.d.as_slice(),
+            true,
+        );
+        self.commit_work(x_pred)
     }
 
     fn correct<M: Dim>(
@@ -290,7 +387,7 @@ where
         let n = self.x.nrows();
         let m = innovation.nrows();
         let threshold = validate_correct_inputs(innovation, h, r, n, gate)?;
-        let s = innovation_covariance(&self.u, &self.d, h, r);
+        let s = innovation_covariance(&self.u, &self.d, h, r, &mut self.work.innovation);
         // decorrelate: R = L Lᵀ, z̃ = L⁻¹ z, H̃ = L⁻¹ H, R̃ = I; a diagonal R is used as is
         let (h_w, nu_w, r_w) = if is_diagonal(r) {
             let r_w = OVector::<T, M>::from_fn_generic(r.shape_generic().0, U1, |i, _| r[(i, i)]);
@@ -311,7 +408,8 @@ where
         // catastrophically when |x̂| ≫ |δx|)
         let (mut dx, mut u, mut d) = (self.x.map(|_| T::zero()), self.u.clone(), self.d.clone());
         let mut nis = T::zero();
-        let mut scratch = vec![T::zero(); 3 * n];
+        let scratch = &mut self.work.bierman;
+        scratch.resize(3 * n, T::zero());
         for i in 0..m {
             let h_row = &h_t.as_slice()[i * n..(i + 1) * n];
             // innovation of the i-th decorrelated scalar given the updates so far
@@ -332,7 +430,7 @@ where
                 h_row,
                 r_i,
                 nu_i,
-                &mut scratch,
+                scratch,
             );
             // νᵀ S⁻¹ ν = Σ ν_i² / α_i (the decorrelated sequential innovations are independent)
             nis += nu_i * nu_i / alpha;

@@ -15,26 +15,47 @@ const LANES: usize = 8;
 crate::linalg::dispatch::simd_dispatch! {
 /// Writes `S = R + H U D Uᵀ Hᵀ` into `s` (`m × m`, column-major, exactly symmetric: the
 /// upper triangle mirrored); `u` is `n × n`, `h` and `r` column-major.
-pub(super) fn innovation_covariance<T: Real>(u: &[T], d: &[T], h: &[T], r: &[T], s: &mut [T]) {
+fn dispatched<T: Real>(u: &[T], d: &[T], h: &[T], r: &[T], s: &mut [T], buf: &mut [T]) {
     // the build's arithmetic in every clone (the clones differ in vector width only)
-    body::<T, FMA_STATIC>(u, d, h, r, s)
+    body::<T, FMA_STATIC>(u, d, h, r, s, buf)
 }
+}
+
+/// Writes `S = R + H U D Uᵀ Hᵀ` into `s` (as the dispatched kernel), with `buf` as the
+/// scratch (kept by the caller between calls; resized, zeroed, when the sizes change).
+pub(super) fn innovation_covariance<T: Real>(
+    u: &[T],
+    d: &[T],
+    h: &[T],
+    r: &[T],
+    s: &mut [T],
+    buf: &mut Vec<T>,
+) {
+    let (n, m) = (d.len(), r.len().isqrt());
+    let ld = if m <= LANES { LANES } else { m };
+    let len = 2 * ld * n + ld;
+    if buf.len() != len {
+        buf.clear();
+        buf.resize(len, T::zero());
+    }
+    dispatched(u, d, h, r, s, buf)
 }
 
 /// [`innovation_covariance`] for one arithmetic (`FMA`: fused multiply-adds).
 #[inline(always)]
-fn body<T: Real, const FMA: bool>(u: &[T], d: &[T], h: &[T], r: &[T], s: &mut [T]) {
+fn body<T: Real, const FMA: bool>(u: &[T], d: &[T], h: &[T], r: &[T], s: &mut [T], buf: &mut [T]) {
     let m = r.len().isqrt();
     if m <= LANES {
-        products::<T, FMA, LANES>(u, d, h, r, s, m);
+        products::<T, FMA, LANES>(u, d, h, r, s, m, buf);
     } else {
-        products::<T, FMA, 0>(u, d, h, r, s, m);
+        products::<T, FMA, 0>(u, d, h, r, s, m, buf);
     }
 }
 
 /// The two products with the columns of `F` padded to `L` rows (`L = 0`: to `m`, a
 /// run-time length).
 #[inline(always)]
+#[allow(clippy::too_many_arguments)]
 fn products<T: Real, const FMA: bool, const L: usize>(
     u: &[T],
     d: &[T],
@@ -42,11 +63,12 @@ fn products<T: Real, const FMA: bool, const L: usize>(
     r: &[T],
     s: &mut [T],
     m: usize,
+    buf: &mut [T],
 ) {
     let n = d.len();
     let ld = if L > 0 { L } else { m };
-    // H padded to the stride ld, and F = H U: F[:, j] = H[:, j] + Σ_{l<j} H[:, l] U_lj
-    let mut buf = vec![T::zero(); 2 * ld * n + ld];
+    // H padded to the stride ld (padding rows zero: written by no one), and F = H U:
+    // F[:, j] = H[:, j] + Σ_{l<j} H[:, l] U_lj
     let (hp, rest) = buf.split_at_mut(ld * n);
     let (f, a) = rest.split_at_mut(ld * n);
     for (j, col) in hp.chunks_exact_mut(ld).enumerate() {

@@ -44,34 +44,116 @@ use crate::linalg::tiled::{FMA_STATIC, fmadd};
 /// Rows per vector block (one 512-bit or two 256-bit vectors of `f64`).
 pub(super) const LANES: usize = 8;
 
+/// The scratch of one sweep, kept between calls (by the filter) so that a time update does
+/// not allocate: `buf` holds `W`, the padded `Φ` and the per-pass vectors, `first` the
+/// bounds on the first non-zero column of each row. Resized (zeroed) when the sizes change.
+pub(super) struct SweepWork<T> {
+    buf: Vec<T>,
+    first: Vec<usize>,
+}
+
+impl<T> Default for SweepWork<T> {
+    fn default() -> Self {
+        Self {
+            buf: Vec::new(),
+            first: Vec::new(),
+        }
+    }
+}
+
+impl<T> std::fmt::Debug for SweepWork<T> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("SweepWork")
+            .field("len", &self.buf.len())
+            .finish_non_exhaustive()
+    }
+}
+
+impl<T: Real> SweepWork<T> {
+    /// The UD factors of `Φ U D Uᵀ Φᵀ + G diag(q) Gᵀ` into `u_out` (strict upper triangle
+    /// written, zero above a zero pivot; the rest must already be the identity's) and
+    /// `d_out`, as [`thornton_sweep`]. `g_upper`: `G` is known to be upper triangular
+    /// (`p = n`, the factor `U_q` of a full `Q`), so row `i` of its block starts at column `i`
+    /// and the first non-zero columns need no scan.
+    #[allow(clippy::too_many_arguments)] // the operands of one time update and its outputs
+    pub(super) fn sweep(
+        &mut self,
+        phi: &[T],
+        u: &[T],
+        d: &[T],
+        g: &[T],
+        q: &[T],
+        g_upper: bool,
+        u_out: &mut [T],
+        d_out: &mut [T],
+    ) {
+        let (n, p) = (d.len(), q.len());
+        let len = scratch_len(n, p);
+        if self.buf.len() != len {
+            self.buf.clear();
+            self.buf.resize(len, T::zero());
+        }
+        self.first.resize(n, 0);
+        thornton_sweep(
+            phi,
+            u,
+            d,
+            g,
+            q,
+            g_upper && p == n,
+            u_out,
+            d_out,
+            &mut self.buf,
+            &mut self.first,
+        );
+    }
+}
+
+/// The length of the sweep's scratch for `n` states and `p` noise columns.
+fn scratch_len(n: usize, p: usize) -> usize {
+    let ldr = n.div_ceil(LANES) * LANES;
+    let cols = p + n;
+    ldr * cols + ldr * n + 2 * ldr + 3 * cols
+}
+
 crate::linalg::dispatch::simd_dispatch! {
 /// Writes the UD factors of `Φ U D Uᵀ Φᵀ + G diag(q) Gᵀ` into `u_out` (strict upper
 /// triangle; the rest must already be the identity's) and `d_out`, on the best SIMD target
-/// of the CPU. All matrices column-major: `phi`, `u` (`n × n`), `g` (`n × p`).
-pub(super) fn thornton_sweep<T: Real>(
+/// of the CPU. All matrices column-major: `phi`, `u` (`n × n`), `g` (`n × p`); `buf` of
+/// [`scratch_len`] (its padding rows zero), `first` of `n`; `g_upper` as in
+/// [`SweepWork::sweep`].
+#[allow(clippy::too_many_arguments)] // the operands, the outputs and the scratch
+fn thornton_sweep<T: Real>(
     phi: &[T],
     u: &[T],
     d: &[T],
     g: &[T],
     q: &[T],
+    g_upper: bool,
     u_out: &mut [T],
     d_out: &mut [T],
+    buf: &mut [T],
+    first: &mut [usize],
 ) {
     // the build's arithmetic in every clone (the clones differ in vector width only)
-    run::<T, FMA_STATIC>(phi, u, d, g, q, u_out, d_out)
+    run::<T, FMA_STATIC>(phi, u, d, g, q, g_upper, u_out, d_out, buf, first)
 }
 }
 
 /// The body of [`thornton_sweep`] for one arithmetic (`FMA`: fused multiply-adds).
 #[inline(always)]
+#[allow(clippy::too_many_arguments)]
 fn run<T: Real, const FMA: bool>(
     phi: &[T],
     u: &[T],
     d: &[T],
     g: &[T],
     q: &[T],
+    g_upper: bool,
     u_out: &mut [T],
     d_out: &mut [T],
+    buf: &mut [T],
+    first: &mut [usize],
 ) {
     let (n, p) = (d.len(), q.len());
     if n == 0 {
@@ -79,8 +161,7 @@ fn run<T: Real, const FMA: bool>(
     }
     let ldr = n.div_ceil(LANES) * LANES;
     let cols = p + n;
-    // one allocation: W, then Φ padded to the stride ldr, then the per-pass vectors
-    let mut buf = vec![T::zero(); ldr * cols + ldr * n + 2 * ldr + 3 * cols];
+    // W, then Φ padded to the stride ldr, then the per-pass vectors (the caller's scratch)
     let (w, rest) = buf.split_at_mut(ldr * cols);
     let (phi_p, rest) = rest.split_at_mut(ldr * n);
     let (acc, rest) = rest.split_at_mut(ldr);
@@ -97,20 +178,19 @@ fn run<T: Real, const FMA: bool>(
         dst[..n].copy_from_slice(src);
     }
     phi_times_upper::<T, FMA>(&mut w[p * ldr..], phi_p, u, n, ldr);
-    // a lower bound on the first non-zero column of each row (exact here; the Gram–Schmidt
-    // step w_i ← w_i − c w_j keeps it a bound when lowered to min(first_i, first_j))
-    let mut first_stack = [0usize; 64];
-    let mut first_heap = Vec::new();
-    let first: &mut [usize] = if n <= first_stack.len() {
-        &mut first_stack[..n]
+    // a lower bound on the first non-zero column of each row (the Gram–Schmidt step
+    // w_i ← w_i − c w_j keeps it a bound when lowered to min(first_i, first_j)): from the
+    // structure of an upper triangular G (row i zero left of column i), else scanned
+    if g_upper {
+        for (i, f) in first.iter_mut().enumerate() {
+            *f = i;
+        }
     } else {
-        first_heap.resize(n, 0);
-        &mut first_heap
-    };
-    for (i, f) in first.iter_mut().enumerate() {
-        *f = (0..cols)
-            .find(|&k| w[i + k * ldr] != T::zero())
-            .unwrap_or(cols);
+        for (i, f) in first.iter_mut().enumerate() {
+            *f = (0..cols)
+                .find(|&k| w[i + k * ldr] != T::zero())
+                .unwrap_or(cols);
+        }
     }
     // the first pivot's inner products: a pass with zero coefficients (x = W)
     pass::<T, FMA>(
@@ -129,13 +209,14 @@ fn run<T: Real, const FMA: bool>(
     for j in (0..n).rev() {
         let sigma = acc[j];
         coef.fill(T::zero());
+        let column = &mut u_out[j * n..j * n + j];
         // (a non-finite σ from overflow passes on to D̄ and is caught by the caller)
         if sigma.is_finite() && sigma <= T::zero() {
             // zero weighted norm: D̄_j = 0, column j of Ū stays e_j, no update
             d_out[j] = T::zero();
+            column.fill(T::zero());
         } else {
             d_out[j] = sigma;
-            let column = &mut u_out[j * n..j * n + j];
             for ((o, c), &a) in column.iter_mut().zip(coef.iter_mut()).zip(&acc[..j]) {
                 let uij = a / sigma;
                 *o = uij;

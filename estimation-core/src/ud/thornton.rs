@@ -18,7 +18,7 @@
 //! negative. A row with `\bar d_j = 0` (semi-definite `P(−)`) leaves column `j` of `Ū` as
 //! the unit vector.
 
-use super::mwgs::thornton_sweep;
+use super::mwgs::SweepWork;
 use crate::Real;
 use nalgebra::{DefaultAllocator, Dim, OMatrix, OVector, allocator::Allocator};
 
@@ -45,12 +45,14 @@ where
     let (nn, _) = phi.shape_generic();
     let mut u_new = OMatrix::<T, N, N>::identity_generic(nn, nn);
     let mut d_new = OVector::<T, N>::zeros_generic(nn, nalgebra::Const::<1>);
-    thornton_sweep(
+    // (a one-off scratch; the filter keeps one between steps)
+    SweepWork::default().sweep(
         phi.as_slice(),
         u.as_slice(),
         d.as_slice(),
         g.as_slice(),
         q.as_slice(),
+        false,
         u_new.as_mut_slice(),
         d_new.as_mut_slice(),
     );
