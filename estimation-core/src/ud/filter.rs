@@ -51,13 +51,14 @@ where
 
 /// The scratch of the filter's steps, kept between them so that a step does not allocate:
 /// the sweep's `W` and vectors, the next factors (`u`: `n × n` column-major, the identity
-/// below the strict upper triangle; `d`), Bierman's and the innovation covariance's
-/// scratch. A clone starts with an empty one (it is resized
+/// below the strict upper triangle; `d`), the rows of `H̃` (`n × m`), Bierman's and the
+/// innovation covariance's scratch. A clone starts with an empty one (it is resized
 /// on first use); `==` ignores it.
 struct UdWorkspace<T> {
     sweep: SweepWork<T>,
     u: Vec<T>,
     d: Vec<T>,
+    h_rows: Vec<T>,
     bierman: Vec<T>,
     innovation: Vec<T>,
 }
@@ -74,6 +75,7 @@ impl<T> Default for UdWorkspace<T> {
             sweep: SweepWork::default(),
             u: Vec::new(),
             d: Vec::new(),
+            h_rows: Vec::new(),
             bierman: Vec::new(),
             innovation: Vec::new(),
         }
@@ -302,6 +304,28 @@ where
     }
 }
 
+/// `H̃ = L⁻¹ H` on the rows of `H` held as the columns of `ht` (`n × m`, column-major), for
+/// the lower-triangular `l` (`m × m`, column-major, positive diagonal): column `i` becomes
+/// `(ht[:, i] − Σ_{k<i} L_ik ht[:, k]) / L_ii`, each element with the operations of
+/// [`Cholesky::solve_lower_mut`] in the same order (the same bits), as vector operations
+/// along the state index instead of a scalar loop per column of `H`.
+fn decorrelate_rows<T: Real>(ht: &mut [T], l: &[T], n: usize, m: usize) {
+    for i in 0..m {
+        let (done, rest) = ht.split_at_mut(i * n);
+        let col = &mut rest[..n];
+        for (k, y) in done.chunks_exact(n).enumerate() {
+            let lik = l[i + k * m];
+            for (o, &yk) in col.iter_mut().zip(y) {
+                *o -= lik * yk;
+            }
+        }
+        let lii = l[i + i * m];
+        for o in col.iter_mut() {
+            *o /= lii;
+        }
+    }
+}
+
 /// `S = H U D Uᵀ Hᵀ + R` (for the report), by the dispatched kernel of the private
 /// `innovation` module.
 fn innovation_covariance<T: Real, N: Dim, M: Dim>(
@@ -388,30 +412,34 @@ where
         let m = innovation.nrows();
         let threshold = validate_correct_inputs(innovation, h, r, n, gate)?;
         let s = innovation_covariance(&self.u, &self.d, h, r, &mut self.work.innovation);
+        // the rows of H as contiguous columns of Hᵀ (n × m), in the workspace
+        let UdWorkspace {
+            h_rows, bierman, ..
+        } = &mut self.work;
+        h_rows.resize(n * m, T::zero());
+        for (i, col) in h_rows.chunks_exact_mut(n).enumerate() {
+            for (c, o) in col.iter_mut().enumerate() {
+                *o = h[(i, c)];
+            }
+        }
         // decorrelate: R = L Lᵀ, z̃ = L⁻¹ z, H̃ = L⁻¹ H, R̃ = I; a diagonal R is used as is
-        let (h_w, nu_w, r_w) = if is_diagonal(r) {
+        let (nu_w, r_w) = if is_diagonal(r) {
             let r_w = OVector::<T, M>::from_fn_generic(r.shape_generic().0, U1, |i, _| r[(i, i)]);
-            (h.clone(), innovation.clone(), r_w)
+            (innovation.clone(), r_w)
         } else {
             let chol = Cholesky::new(r, "measurement noise R")?;
-            let mut h_w = h.clone();
-            chol.solve_lower_mut(&mut h_w);
+            decorrelate_rows(h_rows, chol.l().as_slice(), n, m);
             let mut nu_w = innovation.clone();
             chol.solve_lower_mut(&mut nu_w);
             let ones = innovation.map(|_| T::one());
-            (h_w, nu_w, ones)
+            (nu_w, ones)
         };
-        // the rows of H̃ as contiguous columns of H̃ᵀ
-        let h_t = h_w.transpose();
-        // sequential scalar updates on working copies (the filter changes only on success)
-        // the correction δx is accumulated on its own (not as x − x̂(−), which would cancel
-        // catastrophically when |x̂| ≫ |δx|)
         let (mut dx, mut u, mut d) = (self.x.map(|_| T::zero()), self.u.clone(), self.d.clone());
         let mut nis = T::zero();
-        let scratch = &mut self.work.bierman;
+        let scratch = bierman;
         scratch.resize(3 * n, T::zero());
         for i in 0..m {
-            let h_row = &h_t.as_slice()[i * n..(i + 1) * n];
+            let h_row = &h_rows[i * n..(i + 1) * n];
             // innovation of the i-th decorrelated scalar given the updates so far
             let nu_i = nu_w[i] - kernels::dot(h_row, dx.as_slice());
             let r_i = r_w[i];
