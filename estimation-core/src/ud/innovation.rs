@@ -75,20 +75,45 @@ fn products<T: Real, const FMA: bool, const L: usize>(
         col[..m].copy_from_slice(&h[j * m..(j + 1) * m]);
     }
     f.copy_from_slice(hp);
-    for (j, col) in f.chunks_exact_mut(ld).enumerate() {
-        for (src, &ulj) in hp.chunks_exact(ld).zip(&u[j * n..j * n + j]) {
-            for (o, &x) in col.iter_mut().zip(src) {
-                *o = fmadd::<T, FMA>(x, ulj, *o);
+    if L > 0 {
+        // the same sums, accumulated in registers (an array of L lanes), not through memory
+        for (j, col) in f.chunks_exact_mut(L).enumerate() {
+            let mut acc = [T::zero(); L];
+            acc.copy_from_slice(col);
+            for (src, &ulj) in hp.chunks_exact(L).zip(&u[j * n..j * n + j]) {
+                for (o, &x) in acc.iter_mut().zip(src) {
+                    *o = fmadd::<T, FMA>(x, ulj, *o);
+                }
+            }
+            col.copy_from_slice(&acc);
+        }
+    } else {
+        for (j, col) in f.chunks_exact_mut(ld).enumerate() {
+            for (src, &ulj) in hp.chunks_exact(ld).zip(&u[j * n..j * n + j]) {
+                for (o, &x) in col.iter_mut().zip(src) {
+                    *o = fmadd::<T, FMA>(x, ulj, *o);
+                }
             }
         }
     }
     // S = R + F D Fᵀ, column k: Σ_j F[:, j] (d_j F[k, j]); the upper triangle, mirrored
     for k in 0..m {
-        a.fill(T::zero());
-        for (col, &dj) in f.chunks_exact(ld).zip(d) {
-            let c = dj * col[k];
-            for (o, &x) in a.iter_mut().zip(col) {
-                *o = fmadd::<T, FMA>(x, c, *o);
+        if L > 0 {
+            let mut acc = [T::zero(); L];
+            for (col, &dj) in f.chunks_exact(L).zip(d) {
+                let c = dj * col[k];
+                for (o, &x) in acc.iter_mut().zip(col) {
+                    *o = fmadd::<T, FMA>(x, c, *o);
+                }
+            }
+            a.copy_from_slice(&acc);
+        } else {
+            a.fill(T::zero());
+            for (col, &dj) in f.chunks_exact(ld).zip(d) {
+                let c = dj * col[k];
+                for (o, &x) in a.iter_mut().zip(col) {
+                    *o = fmadd::<T, FMA>(x, c, *o);
+                }
             }
         }
         for i in 0..=k {
