@@ -22,6 +22,7 @@ mod filter;
 mod innovation;
 mod mwgs;
 mod thornton;
+mod wide;
 
 pub use agee_turner::agee_turner_update;
 pub use bierman::bierman_update;

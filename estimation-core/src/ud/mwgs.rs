@@ -38,8 +38,10 @@
 //! Rows `≥ j` of a pass are left as they are by a zero coefficient (`x − 0 · y = x`), so the
 //! vector blocks run over whole `LANES`-row chunks.
 
+use super::wide::Avx512;
 use crate::Real;
 use crate::linalg::tiled::{FMA_STATIC, fmadd};
+use std::any::Any;
 
 /// Rows per vector block (one 512-bit or two 256-bit vectors of `f64`).
 pub(super) const LANES: usize = 8;
@@ -135,8 +137,13 @@ fn thornton_sweep<T: Real>(
     buf: &mut [T],
     first: &mut [usize],
 ) {
-    // the build's arithmetic in every clone (the clones differ in vector width only)
-    run::<T, FMA_STATIC>(phi, u, d, g, q, g_upper, u_out, d_out, buf, first)
+    // the build's arithmetic in every clone (the clones differ in vector width only); the
+    // AVX-512 clone updates f64 blocks with explicit 512-bit vectors (same bits)
+    let wide = multiversion::target::match_target! {
+        "x86_64+avx512f" => Avx512::detect(),
+        _ => None,
+    };
+    run::<T, FMA_STATIC>(phi, u, d, g, q, g_upper, u_out, d_out, buf, first, wide)
 }
 }
 
@@ -154,6 +161,7 @@ fn run<T: Real, const FMA: bool>(
     d_out: &mut [T],
     buf: &mut [T],
     first: &mut [usize],
+    wide: Option<Avx512>,
 ) {
     let (n, p) = (d.len(), q.len());
     if n == 0 {
@@ -205,6 +213,7 @@ fn run<T: Real, const FMA: bool>(
         n - 1,
         n - 1,
         first[n - 1],
+        wide,
     );
     for j in (0..n).rev() {
         let sigma = acc[j];
@@ -227,7 +236,7 @@ fn run<T: Real, const FMA: bool>(
             break;
         }
         let lo = first[j].min(first[j - 1]);
-        pass::<T, FMA>(w, ldr, weights, coef, piv, s, acc, j, j, j - 1, lo);
+        pass::<T, FMA>(w, ldr, weights, coef, piv, s, acc, j, j, j - 1, lo, wide);
         let fj = first[j];
         for f in &mut first[..j] {
             *f = (*f).min(fj);
@@ -254,6 +263,7 @@ fn pass<T: Real, const FMA: bool>(
     pivot: usize,
     target: usize,
     lo: usize,
+    wide: Option<Avx512>,
 ) {
     // the pivot row and the target row's new values (scalar, strided), from the first
     // column where either may be non-zero (`lo`: before it both rows are zero)
@@ -275,9 +285,9 @@ fn pass<T: Real, const FMA: bool>(
     let mut b = 0;
     while b < blocks {
         match blocks - b {
-            1 => tile::<T, FMA, LANES>(w, ldr, coef, piv, s, acc, b * LANES),
-            2 => tile::<T, FMA, { 2 * LANES }>(w, ldr, coef, piv, s, acc, b * LANES),
-            _ => tile::<T, FMA, { 3 * LANES }>(w, ldr, coef, piv, s, acc, b * LANES),
+            1 => tile::<T, FMA, LANES>(w, ldr, coef, piv, s, acc, b * LANES, wide),
+            2 => tile::<T, FMA, { 2 * LANES }>(w, ldr, coef, piv, s, acc, b * LANES, wide),
+            _ => tile::<T, FMA, { 3 * LANES }>(w, ldr, coef, piv, s, acc, b * LANES, wide),
         }
         b += 3;
     }
@@ -294,6 +304,7 @@ fn tile<T: Real, const FMA: bool, const R: usize>(
     s: &[T],
     acc: &mut [T],
     i0: usize,
+    wide: Option<Avx512>,
 ) {
     let mut c = [T::zero(); R];
     c.copy_from_slice(&coef[i0..i0 + R]);
@@ -301,18 +312,19 @@ fn tile<T: Real, const FMA: bool, const R: usize>(
     let mut a1 = [T::zero(); R];
     let mut columns = w.chunks_exact_mut(ldr).zip(piv.iter().zip(s));
     while let Some((col, (&pk, &sk))) = columns.next() {
-        update::<T, FMA, R>(&mut col[i0..i0 + R], &c, pk, sk, &mut a0);
+        update::<T, FMA, R>(&mut col[i0..i0 + R], &c, pk, sk, &mut a0, wide);
         let Some((col, (&pk, &sk))) = columns.next() else {
             break;
         };
-        update::<T, FMA, R>(&mut col[i0..i0 + R], &c, pk, sk, &mut a1);
+        update::<T, FMA, R>(&mut col[i0..i0 + R], &c, pk, sk, &mut a1, wide);
     }
     for ((out, &x), &y) in acc[i0..i0 + R].iter_mut().zip(&a0).zip(&a1) {
         *out = x + y;
     }
 }
 
-/// One block of one column: `x = col + c · pk` (stored), `a += x · sk`.
+/// One block of one column: `x = col + c · pk` (stored), `a += x · sk`; for `f64` with
+/// `wide` (the AVX-512 clone), in explicit 512-bit vectors with the same operations.
 #[inline(always)]
 fn update<T: Real, const FMA: bool, const R: usize>(
     col: &mut [T],
@@ -320,7 +332,29 @@ fn update<T: Real, const FMA: bool, const R: usize>(
     pk: T,
     sk: T,
     a: &mut [T; R],
+    wide: Option<Avx512>,
 ) {
+    if let Some(wide) = wide.filter(|_| FMA == FMA_STATIC && R % 8 == 0) {
+        let colf = <&mut [T; R]>::try_from(&mut *col)
+            .ok()
+            .and_then(|x| (x as &mut dyn Any).downcast_mut::<[f64; R]>());
+        let cf = (c as &dyn Any).downcast_ref::<[f64; R]>();
+        let pf = (&pk as &dyn Any).downcast_ref::<f64>();
+        let sf = (&sk as &dyn Any).downcast_ref::<f64>();
+        let af = (&mut *a as &mut dyn Any).downcast_mut::<[f64; R]>();
+        if let (Some(colf), Some(cf), Some(&pf), Some(&sf), Some(af)) = (colf, cf, pf, sf, af) {
+            let blocks = colf
+                .as_chunks_mut::<8>()
+                .0
+                .iter_mut()
+                .zip(cf.as_chunks::<8>().0)
+                .zip(af.as_chunks_mut::<8>().0);
+            for ((w8, c8), a8) in blocks {
+                wide.update8(w8, c8, pf, sf, a8);
+            }
+            return;
+        }
+    }
     for ((wl, &cl), al) in col.iter_mut().zip(c).zip(a.iter_mut()) {
         let x = fmadd::<T, FMA>(cl, pk, *wl);
         *wl = x;

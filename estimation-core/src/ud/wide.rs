@@ -1,0 +1,112 @@
+//! Explicit 512-bit vectors of `f64` for the MWGS update `x = w + c p`, `a += x s` (one block
+//! of 8 rows of one column; [`mwgs`](super::mwgs)).
+//!
+//! The build's own vectorizer keeps to 256-bit vectors on CPUs whose tuning prefers them, also
+//! in the AVX-512 clone; this path uses `zmm` registers there. It computes lane by lane the
+//! operations of the scalar code: a fused multiply-add when the build's arithmetic is fused
+//! ([`FMA_STATIC`]), else a multiply then an add: the same bits (tested below).
+//!
+//! Safe by construction: an [`Avx512`] value exists only after the run-time check that the
+//! CPU has AVX-512F, and every intrinsic is reached only through a method that takes one.
+
+use crate::linalg::tiled::FMA_STATIC;
+
+/// A proof that the CPU supports AVX-512F (made only by [`Avx512::detect`]).
+#[cfg(target_arch = "x86_64")]
+#[derive(Clone, Copy, Debug)]
+pub(super) struct Avx512(());
+
+#[cfg(target_arch = "x86_64")]
+impl Avx512 {
+    /// `Some` when the CPU supports AVX-512F (the check is cached by `std`).
+    pub(super) fn detect() -> Option<Self> {
+        std::arch::is_x86_feature_detected!("avx512f").then_some(Self(()))
+    }
+
+    /// `x = w + c · p` (stored into `w`), `a += x · s`, for 8 lanes.
+    #[inline(always)]
+    pub(super) fn update8(self, w: &mut [f64; 8], c: &[f64; 8], p: f64, s: f64, a: &mut [f64; 8]) {
+        // SAFETY: `self` exists only on a CPU with AVX-512F (`detect`); the references give
+        // valid, aligned-enough (unaligned loads) memory for 8 lanes each.
+        unsafe { update8_avx512(w, c, p, s, a) }
+    }
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f")]
+#[inline]
+unsafe fn update8_avx512(w: &mut [f64; 8], c: &[f64; 8], p: f64, s: f64, a: &mut [f64; 8]) {
+    use std::arch::x86_64::{
+        _mm512_add_pd, _mm512_fmadd_pd, _mm512_loadu_pd, _mm512_mul_pd, _mm512_set1_pd,
+        _mm512_storeu_pd,
+    };
+    // SAFETY: the pointers come from references to 8 f64 each (unaligned access)
+    unsafe {
+        let (wv, cv, av) = (
+            _mm512_loadu_pd(w.as_ptr()),
+            _mm512_loadu_pd(c.as_ptr()),
+            _mm512_loadu_pd(a.as_ptr()),
+        );
+        let (pv, sv) = (_mm512_set1_pd(p), _mm512_set1_pd(s));
+        let (x, acc) = if FMA_STATIC {
+            let x = _mm512_fmadd_pd(cv, pv, wv);
+            (x, _mm512_fmadd_pd(x, sv, av))
+        } else {
+            let x = _mm512_add_pd(_mm512_mul_pd(cv, pv), wv);
+            (x, _mm512_add_pd(_mm512_mul_pd(x, sv), av))
+        };
+        _mm512_storeu_pd(w.as_mut_ptr(), x);
+        _mm512_storeu_pd(a.as_mut_ptr(), acc);
+    }
+}
+
+/// No wide path off x86-64 (`Option<Avx512>` is then always `None`).
+#[cfg(not(target_arch = "x86_64"))]
+#[derive(Clone, Copy, Debug)]
+pub(super) enum Avx512 {}
+
+#[cfg(not(target_arch = "x86_64"))]
+impl Avx512 {
+    pub(super) fn detect() -> Option<Self> {
+        None
+    }
+
+    #[inline(always)]
+    pub(super) fn update8(self, _: &mut [f64; 8], _: &[f64; 8], _: f64, _: f64, _: &mut [f64; 8]) {
+        match self {}
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::linalg::kernels::mul_add;
+    use crate::problems::SplitMix64;
+
+    #[test]
+    fn the_wide_update_gives_the_bits_of_the_scalar_update() {
+        let Some(wide) = Avx512::detect() else {
+            // (a CPU without AVX-512F never takes the wide path)
+            return;
+        };
+        let mut rng = SplitMix64::new(99);
+        for _ in 0..200 {
+            let mut v = || rng.uniform() * 10.0 - 5.0;
+            let (mut w, c, mut a) = (
+                std::array::from_fn(|_| v()),
+                std::array::from_fn(|_| v()),
+                std::array::from_fn(|_| v()),
+            );
+            let (p, s) = (v(), v());
+            let (mut w2, mut a2): ([f64; 8], [f64; 8]) = (w, a);
+            for l in 0..8 {
+                let x = mul_add(c[l], p, w2[l]);
+                w2[l] = x;
+                a2[l] = mul_add(x, s, a2[l]);
+            }
+            wide.update8(&mut w, &c, p, s, &mut a);
+            assert_eq!(w.map(f64::to_bits), w2.map(f64::to_bits));
+            assert_eq!(a.map(f64::to_bits), a2.map(f64::to_bits));
+        }
+    }
+}
