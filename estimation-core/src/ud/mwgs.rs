@@ -185,7 +185,7 @@ fn run<T: Real, const FMA: bool>(
     for (dst, src) in phi_p.chunks_exact_mut(ldr).zip(phi.chunks_exact(n)) {
         dst[..n].copy_from_slice(src);
     }
-    phi_times_upper::<T, FMA>(&mut w[p * ldr..], phi_p, u, n, ldr);
+    phi_times_upper::<T, FMA>(&mut w[p * ldr..], phi_p, u, n, ldr, wide);
     // a lower bound on the first non-zero column of each row (the Gram–Schmidt step
     // w_i ← w_i − c w_j keeps it a bound when lowered to min(first_i, first_j)): from the
     // structure of an upper triangular G (row i zero left of column i), else scanned
@@ -362,6 +362,25 @@ fn update<T: Real, const FMA: bool, const R: usize>(
     }
 }
 
+/// `a += x · b` for one block of rows (`wide`: as in [`update`]).
+#[inline(always)]
+fn axpy_block<T: Real, const FMA: bool>(a: &mut [T; LANES], x: &[T], b: T, wide: Option<Avx512>) {
+    if let Some(wide) = wide.filter(|_| FMA == FMA_STATIC) {
+        let xf = <&[T; LANES]>::try_from(x)
+            .ok()
+            .and_then(|x| (x as &dyn Any).downcast_ref::<[f64; LANES]>());
+        let bf = (&b as &dyn Any).downcast_ref::<f64>();
+        let af = (&mut *a as &mut dyn Any).downcast_mut::<[f64; LANES]>();
+        if let (Some(xf), Some(&bf), Some(af)) = (xf, bf, af) {
+            wide.axpy8(af, xf, bf);
+            return;
+        }
+    }
+    for (s, &xl) in a.iter_mut().zip(x) {
+        *s = fmadd::<T, FMA>(xl, b, *s);
+    }
+}
+
 /// `out = Φ U` (`U` upper triangular: only `U_lk`, `l ≤ k`, is read), with `Φ` padded to
 /// the stride `ldr` and `out` of stride `ldr`: column `k` is `Σ_{l ≤ k} Φ[:, l] U_lk`, in
 /// increasing `l`, up to three vector blocks of rows at a time (independent chains).
@@ -372,14 +391,15 @@ fn phi_times_upper<T: Real, const FMA: bool>(
     u: &[T],
     n: usize,
     ldr: usize,
+    wide: Option<Avx512>,
 ) {
     let blocks = ldr / LANES;
     let mut b = 0;
     while b < blocks {
         match blocks - b {
-            1 => product_tile::<T, FMA, 1>(out, phi_p, u, n, ldr, b * LANES),
-            2 => product_tile::<T, FMA, 2>(out, phi_p, u, n, ldr, b * LANES),
-            _ => product_tile::<T, FMA, 3>(out, phi_p, u, n, ldr, b * LANES),
+            1 => product_tile::<T, FMA, 1>(out, phi_p, u, n, ldr, b * LANES, wide),
+            2 => product_tile::<T, FMA, 2>(out, phi_p, u, n, ldr, b * LANES, wide),
+            _ => product_tile::<T, FMA, 3>(out, phi_p, u, n, ldr, b * LANES, wide),
         }
         b += 3;
     }
@@ -394,15 +414,14 @@ fn product_tile<T: Real, const FMA: bool, const B: usize>(
     n: usize,
     ldr: usize,
     i0: usize,
+    wide: Option<Avx512>,
 ) {
     for (k, col) in out.chunks_exact_mut(ldr).take(n).enumerate() {
         let mut a = [[T::zero(); LANES]; B];
         for (src, &ulk) in phi_p.chunks_exact(ldr).zip(&u[k * n..k * n + k + 1]) {
             for (bb, ab) in a.iter_mut().enumerate() {
                 let o = i0 + bb * LANES;
-                for (s, &x) in ab.iter_mut().zip(&src[o..o + LANES]) {
-                    *s = fmadd::<T, FMA>(x, ulk, *s);
-                }
+                axpy_block::<T, FMA>(ab, &src[o..o + LANES], ulk, wide);
             }
         }
         for (bb, ab) in a.iter().enumerate() {

@@ -1,5 +1,5 @@
-//! Explicit 512-bit vectors of `f64` for the MWGS update `x = w + c p`, `a += x s` (one block
-//! of 8 rows of one column; [`mwgs`](super::mwgs)).
+//! Explicit 512-bit vectors of `f64` for the MWGS update `x = w + c p`, `a += x s` and the
+//! product `Φ U` (`a += x b`), one block of 8 rows of one column ([`mwgs`](super::mwgs)).
 //!
 //! The build's own vectorizer keeps to 256-bit vectors on CPUs whose tuning prefers them, also
 //! in the AVX-512 clone; this path uses `zmm` registers there. It computes lane by lane the
@@ -29,6 +29,37 @@ impl Avx512 {
         // SAFETY: `self` exists only on a CPU with AVX-512F (`detect`); the references give
         // valid, aligned-enough (unaligned loads) memory for 8 lanes each.
         unsafe { update8_avx512(w, c, p, s, a) }
+    }
+
+    /// `a += x · b` for 8 lanes.
+    #[inline(always)]
+    pub(super) fn axpy8(self, a: &mut [f64; 8], x: &[f64; 8], b: f64) {
+        // SAFETY: as in `update8`
+        unsafe { axpy8_avx512(a, x, b) }
+    }
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f")]
+#[inline]
+unsafe fn axpy8_avx512(a: &mut [f64; 8], x: &[f64; 8], b: f64) {
+    use std::arch::x86_64::{
+        _mm512_add_pd, _mm512_fmadd_pd, _mm512_loadu_pd, _mm512_mul_pd, _mm512_set1_pd,
+        _mm512_storeu_pd,
+    };
+    // SAFETY: the pointers come from references to 8 f64 each (unaligned access)
+    unsafe {
+        let (av, xv, bv) = (
+            _mm512_loadu_pd(a.as_ptr()),
+            _mm512_loadu_pd(x.as_ptr()),
+            _mm512_set1_pd(b),
+        );
+        let r = if FMA_STATIC {
+            _mm512_fmadd_pd(xv, bv, av)
+        } else {
+            _mm512_add_pd(_mm512_mul_pd(xv, bv), av)
+        };
+        _mm512_storeu_pd(a.as_mut_ptr(), r);
     }
 }
 
@@ -75,6 +106,11 @@ impl Avx512 {
     pub(super) fn update8(self, _: &mut [f64; 8], _: &[f64; 8], _: f64, _: f64, _: &mut [f64; 8]) {
         match self {}
     }
+
+    #[inline(always)]
+    pub(super) fn axpy8(self, _: &mut [f64; 8], _: &[f64; 8], _: f64) {
+        match self {}
+    }
 }
 
 #[cfg(test)]
@@ -107,6 +143,13 @@ mod tests {
             wide.update8(&mut w, &c, p, s, &mut a);
             assert_eq!(w.map(f64::to_bits), w2.map(f64::to_bits));
             assert_eq!(a.map(f64::to_bits), a2.map(f64::to_bits));
+            // a += c · p
+            let mut a3 = a;
+            wide.axpy8(&mut a, &c, p);
+            for l in 0..8 {
+                a3[l] = mul_add(c[l], p, a3[l]);
+            }
+            assert_eq!(a.map(f64::to_bits), a3.map(f64::to_bits));
         }
     }
 }
