@@ -6,6 +6,10 @@
 //! decorrelation of `R`, the report's `S`), `factor(Q)` what a changing `Q` would add;
 //! then whole steps of UD and of `Kalman<Joseph>` with the same statistic, in the same run.
 //!
+//! Each line ends with a fingerprint of the belief's bits after the warm-up (equal across two
+//! builds: the same arithmetic). `UD_SPLIT_PROFILE=ud` (or `joseph`) only runs whole steps,
+//! for a profiler (`UD_SPLIT_SIZE=21x3`, `UD_SPLIT_STEPS=400000` by default).
+//!
 //! `RUSTFLAGS="-C target-cpu=native" cargo run --release -p estimation-core --example ud_split`
 
 use estimation_core::filter::{Filter, Gate, Joseph, Kalman};

@@ -29,14 +29,20 @@
 //! *Skipped columns.* A column `k` with `W_jk = 0` and `W_{j−1,k} = 0` changes nothing in
 //! the pass (the update subtracts `Ū_ij · 0`, the product adds `x · 0`): the pass starts at
 //! the first column where either row may be non-zero. That column is tracked as a bound per
-//! row: found once on the initial `W`, and after pivot `j` lowered for the rows `i < j` to
+//! row: set from the structure when `G` is known to be upper triangular (the filter's
+//! `G = U_q`: row `i` starts at column `i`), else found once by a scan of the initial `W`;
+//! after pivot `j` it is lowered for the rows `i < j` to
 //! `min(first_i, first_j)` (the zeros `w_i` and `w_j` share survive `w_i − c w_j`). With `G U_q` upper triangular (the
 //! factored `Q`), row `i` of that block is zero left of column `i` and stays so
 //! (`w_i − c w_j`, `j > i`, has zeros where both rows do), so pivot `j` skips the first
 //! `j − 1` columns.
 //!
 //! Rows `≥ j` of a pass are left as they are by a zero coefficient (`x − 0 · y = x`), so the
-//! vector blocks run over whole `LANES`-row chunks.
+//! vector blocks run over whole `LANES`-row chunks. In the AVX-512 clone the `f64` blocks
+//! use explicit 512-bit vectors ([`wide`](super::wide), the same operations and bits).
+//!
+//! The scratch (`W`, the padded `Φ`, the per-pass vectors) is a [`SweepWork`] the filter
+//! keeps between steps: a time update allocates nothing.
 
 use super::wide::Avx512;
 use crate::Real;
@@ -122,7 +128,8 @@ crate::linalg::dispatch::simd_dispatch! {
 /// Writes the UD factors of `Φ U D Uᵀ Φᵀ + G diag(q) Gᵀ` into `u_out` (strict upper
 /// triangle; the rest must already be the identity's) and `d_out`, on the best SIMD target
 /// of the CPU. All matrices column-major: `phi`, `u` (`n × n`), `g` (`n × p`); `buf` of
-/// [`scratch_len`] (its padding rows zero), `first` of `n`; `g_upper` as in
+/// [`scratch_len`] (zeroed when made; the values of its padding rows never reach a state
+/// row: every operation is per row), `first` of `n`; `g_upper` as in
 /// [`SweepWork::sweep`].
 #[allow(clippy::too_many_arguments)] // the operands, the outputs and the scratch
 fn thornton_sweep<T: Real>(
