@@ -303,6 +303,7 @@ fn pass<T: Real, const FMA: bool>(
 /// Rows `i0 .. i0 + R` of one pass (see [`pass`]), with two accumulators of `R` rows held
 /// in registers across the columns (two partial sums over `k`).
 #[inline(always)]
+#[allow(clippy::too_many_arguments)] // the sweep's workspace, passed apart to borrow apart
 fn tile<T: Real, const FMA: bool, const R: usize>(
     w: &mut [T],
     ldr: usize,
@@ -341,7 +342,7 @@ fn update<T: Real, const FMA: bool, const R: usize>(
     a: &mut [T; R],
     wide: Option<Avx512>,
 ) {
-    if let Some(wide) = wide.filter(|_| FMA == FMA_STATIC && R % 8 == 0) {
+    if let Some(wide) = wide.filter(|_| FMA == FMA_STATIC && R.is_multiple_of(8)) {
         let colf = <&mut [T; R]>::try_from(&mut *col)
             .ok()
             .and_then(|x| (x as &mut dyn Any).downcast_mut::<[f64; R]>());
