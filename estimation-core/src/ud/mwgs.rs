@@ -29,49 +29,146 @@
 //! *Skipped columns.* A column `k` with `W_jk = 0` and `W_{j−1,k} = 0` changes nothing in
 //! the pass (the update subtracts `Ū_ij · 0`, the product adds `x · 0`): the pass starts at
 //! the first column where either row may be non-zero. That column is tracked as a bound per
-//! row: found once on the initial `W`, and after pivot `j` lowered for the rows `i < j` to
+//! row: set from the structure when `G` is known to be upper triangular (the filter's
+//! `G = U_q`: row `i` starts at column `i`), else found once by a scan of the initial `W`;
+//! after pivot `j` it is lowered for the rows `i < j` to
 //! `min(first_i, first_j)` (the zeros `w_i` and `w_j` share survive `w_i − c w_j`). With `G U_q` upper triangular (the
 //! factored `Q`), row `i` of that block is zero left of column `i` and stays so
 //! (`w_i − c w_j`, `j > i`, has zeros where both rows do), so pivot `j` skips the first
 //! `j − 1` columns.
 //!
 //! Rows `≥ j` of a pass are left as they are by a zero coefficient (`x − 0 · y = x`), so the
-//! vector blocks run over whole `LANES`-row chunks.
+//! vector blocks run over whole `LANES`-row chunks. In the AVX-512 clone the `f64` blocks
+//! use explicit 512-bit vectors ([`wide`](super::wide), the same operations and bits).
+//!
+//! The scratch (`W`, the padded `Φ`, the per-pass vectors) is a [`SweepWork`] the filter
+//! keeps between steps: a time update allocates nothing.
 
+use super::wide::Avx512;
 use crate::Real;
 use crate::linalg::tiled::{FMA_STATIC, fmadd};
+use std::any::Any;
 
 /// Rows per vector block (one 512-bit or two 256-bit vectors of `f64`).
 pub(super) const LANES: usize = 8;
 
+/// The scratch of one sweep, kept between calls (by the filter) so that a time update does
+/// not allocate: `buf` holds `W`, the padded `Φ` and the per-pass vectors, `first` the
+/// bounds on the first non-zero column of each row. Resized (zeroed) when the sizes change.
+pub(super) struct SweepWork<T> {
+    buf: Vec<T>,
+    first: Vec<usize>,
+}
+
+impl<T> Default for SweepWork<T> {
+    fn default() -> Self {
+        Self {
+            buf: Vec::new(),
+            first: Vec::new(),
+        }
+    }
+}
+
+impl<T> std::fmt::Debug for SweepWork<T> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("SweepWork")
+            .field("len", &self.buf.len())
+            .finish_non_exhaustive()
+    }
+}
+
+impl<T: Real> SweepWork<T> {
+    /// The UD factors of `Φ U D Uᵀ Φᵀ + G diag(q) Gᵀ` into `u_out` (strict upper triangle
+    /// written, zero above a zero pivot; the rest must already be the identity's) and
+    /// `d_out`, as [`thornton_sweep`]. `g_upper`: `G` is known to be upper triangular
+    /// (`p = n`, the factor `U_q` of a full `Q`), so row `i` of its block starts at column `i`
+    /// and the first non-zero columns need no scan.
+    #[allow(clippy::too_many_arguments)] // the operands of one time update and its outputs
+    pub(super) fn sweep(
+        &mut self,
+        phi: &[T],
+        u: &[T],
+        d: &[T],
+        g: &[T],
+        q: &[T],
+        g_upper: bool,
+        u_out: &mut [T],
+        d_out: &mut [T],
+    ) {
+        let (n, p) = (d.len(), q.len());
+        let len = scratch_len(n, p);
+        if self.buf.len() != len {
+            self.buf.clear();
+            self.buf.resize(len, T::zero());
+        }
+        self.first.resize(n, 0);
+        thornton_sweep(
+            phi,
+            u,
+            d,
+            g,
+            q,
+            g_upper && p == n,
+            u_out,
+            d_out,
+            &mut self.buf,
+            &mut self.first,
+        );
+    }
+}
+
+/// The length of the sweep's scratch for `n` states and `p` noise columns.
+fn scratch_len(n: usize, p: usize) -> usize {
+    let ldr = n.div_ceil(LANES) * LANES;
+    let cols = p + n;
+    ldr * cols + ldr * n + 2 * ldr + 3 * cols
+}
+
 crate::linalg::dispatch::simd_dispatch! {
 /// Writes the UD factors of `Φ U D Uᵀ Φᵀ + G diag(q) Gᵀ` into `u_out` (strict upper
 /// triangle; the rest must already be the identity's) and `d_out`, on the best SIMD target
-/// of the CPU. All matrices column-major: `phi`, `u` (`n × n`), `g` (`n × p`).
-pub(super) fn thornton_sweep<T: Real>(
+/// of the CPU. All matrices column-major: `phi`, `u` (`n × n`), `g` (`n × p`); `buf` of
+/// [`scratch_len`] (zeroed when made; the values of its padding rows never reach a state
+/// row: every operation is per row), `first` of `n`; `g_upper` as in
+/// [`SweepWork::sweep`].
+#[allow(clippy::too_many_arguments)] // the operands, the outputs and the scratch
+fn thornton_sweep<T: Real>(
     phi: &[T],
     u: &[T],
     d: &[T],
     g: &[T],
     q: &[T],
+    g_upper: bool,
     u_out: &mut [T],
     d_out: &mut [T],
+    buf: &mut [T],
+    first: &mut [usize],
 ) {
-    // the build's arithmetic in every clone (the clones differ in vector width only)
-    run::<T, FMA_STATIC>(phi, u, d, g, q, u_out, d_out)
+    // the build's arithmetic in every clone (the clones differ in vector width only); the
+    // AVX-512 clone updates f64 blocks with explicit 512-bit vectors (same bits)
+    let wide = multiversion::target::match_target! {
+        "x86_64+avx512f" => Avx512::detect(),
+        _ => None,
+    };
+    run::<T, FMA_STATIC>(phi, u, d, g, q, g_upper, u_out, d_out, buf, first, wide)
 }
 }
 
 /// The body of [`thornton_sweep`] for one arithmetic (`FMA`: fused multiply-adds).
 #[inline(always)]
+#[allow(clippy::too_many_arguments)]
 fn run<T: Real, const FMA: bool>(
     phi: &[T],
     u: &[T],
     d: &[T],
     g: &[T],
     q: &[T],
+    g_upper: bool,
     u_out: &mut [T],
     d_out: &mut [T],
+    buf: &mut [T],
+    first: &mut [usize],
+    wide: Option<Avx512>,
 ) {
     let (n, p) = (d.len(), q.len());
     if n == 0 {
@@ -79,8 +176,7 @@ fn run<T: Real, const FMA: bool>(
     }
     let ldr = n.div_ceil(LANES) * LANES;
     let cols = p + n;
-    // one allocation: W, then Φ padded to the stride ldr, then the per-pass vectors
-    let mut buf = vec![T::zero(); ldr * cols + ldr * n + 2 * ldr + 3 * cols];
+    // W, then Φ padded to the stride ldr, then the per-pass vectors (the caller's scratch)
     let (w, rest) = buf.split_at_mut(ldr * cols);
     let (phi_p, rest) = rest.split_at_mut(ldr * n);
     let (acc, rest) = rest.split_at_mut(ldr);
@@ -96,21 +192,20 @@ fn run<T: Real, const FMA: bool>(
     for (dst, src) in phi_p.chunks_exact_mut(ldr).zip(phi.chunks_exact(n)) {
         dst[..n].copy_from_slice(src);
     }
-    phi_times_upper::<T, FMA>(&mut w[p * ldr..], phi_p, u, n, ldr);
-    // a lower bound on the first non-zero column of each row (exact here; the Gram–Schmidt
-    // step w_i ← w_i − c w_j keeps it a bound when lowered to min(first_i, first_j))
-    let mut first_stack = [0usize; 64];
-    let mut first_heap = Vec::new();
-    let first: &mut [usize] = if n <= first_stack.len() {
-        &mut first_stack[..n]
+    phi_times_upper::<T, FMA>(&mut w[p * ldr..], phi_p, u, n, ldr, wide);
+    // a lower bound on the first non-zero column of each row (the Gram–Schmidt step
+    // w_i ← w_i − c w_j keeps it a bound when lowered to min(first_i, first_j)): from the
+    // structure of an upper triangular G (row i zero left of column i), else scanned
+    if g_upper {
+        for (i, f) in first.iter_mut().enumerate() {
+            *f = i;
+        }
     } else {
-        first_heap.resize(n, 0);
-        &mut first_heap
-    };
-    for (i, f) in first.iter_mut().enumerate() {
-        *f = (0..cols)
-            .find(|&k| w[i + k * ldr] != T::zero())
-            .unwrap_or(cols);
+        for (i, f) in first.iter_mut().enumerate() {
+            *f = (0..cols)
+                .find(|&k| w[i + k * ldr] != T::zero())
+                .unwrap_or(cols);
+        }
     }
     // the first pivot's inner products: a pass with zero coefficients (x = W)
     pass::<T, FMA>(
@@ -125,17 +220,19 @@ fn run<T: Real, const FMA: bool>(
         n - 1,
         n - 1,
         first[n - 1],
+        wide,
     );
     for j in (0..n).rev() {
         let sigma = acc[j];
         coef.fill(T::zero());
+        let column = &mut u_out[j * n..j * n + j];
         // (a non-finite σ from overflow passes on to D̄ and is caught by the caller)
         if sigma.is_finite() && sigma <= T::zero() {
             // zero weighted norm: D̄_j = 0, column j of Ū stays e_j, no update
             d_out[j] = T::zero();
+            column.fill(T::zero());
         } else {
             d_out[j] = sigma;
-            let column = &mut u_out[j * n..j * n + j];
             for ((o, c), &a) in column.iter_mut().zip(coef.iter_mut()).zip(&acc[..j]) {
                 let uij = a / sigma;
                 *o = uij;
@@ -146,7 +243,7 @@ fn run<T: Real, const FMA: bool>(
             break;
         }
         let lo = first[j].min(first[j - 1]);
-        pass::<T, FMA>(w, ldr, weights, coef, piv, s, acc, j, j, j - 1, lo);
+        pass::<T, FMA>(w, ldr, weights, coef, piv, s, acc, j, j, j - 1, lo, wide);
         let fj = first[j];
         for f in &mut first[..j] {
             *f = (*f).min(fj);
@@ -173,6 +270,7 @@ fn pass<T: Real, const FMA: bool>(
     pivot: usize,
     target: usize,
     lo: usize,
+    wide: Option<Avx512>,
 ) {
     // the pivot row and the target row's new values (scalar, strided), from the first
     // column where either may be non-zero (`lo`: before it both rows are zero)
@@ -194,9 +292,9 @@ fn pass<T: Real, const FMA: bool>(
     let mut b = 0;
     while b < blocks {
         match blocks - b {
-            1 => tile::<T, FMA, LANES>(w, ldr, coef, piv, s, acc, b * LANES),
-            2 => tile::<T, FMA, { 2 * LANES }>(w, ldr, coef, piv, s, acc, b * LANES),
-            _ => tile::<T, FMA, { 3 * LANES }>(w, ldr, coef, piv, s, acc, b * LANES),
+            1 => tile::<T, FMA, LANES>(w, ldr, coef, piv, s, acc, b * LANES, wide),
+            2 => tile::<T, FMA, { 2 * LANES }>(w, ldr, coef, piv, s, acc, b * LANES, wide),
+            _ => tile::<T, FMA, { 3 * LANES }>(w, ldr, coef, piv, s, acc, b * LANES, wide),
         }
         b += 3;
     }
@@ -205,6 +303,7 @@ fn pass<T: Real, const FMA: bool>(
 /// Rows `i0 .. i0 + R` of one pass (see [`pass`]), with two accumulators of `R` rows held
 /// in registers across the columns (two partial sums over `k`).
 #[inline(always)]
+#[allow(clippy::too_many_arguments)] // the sweep's workspace, passed apart to borrow apart
 fn tile<T: Real, const FMA: bool, const R: usize>(
     w: &mut [T],
     ldr: usize,
@@ -213,6 +312,7 @@ fn tile<T: Real, const FMA: bool, const R: usize>(
     s: &[T],
     acc: &mut [T],
     i0: usize,
+    wide: Option<Avx512>,
 ) {
     let mut c = [T::zero(); R];
     c.copy_from_slice(&coef[i0..i0 + R]);
@@ -220,18 +320,19 @@ fn tile<T: Real, const FMA: bool, const R: usize>(
     let mut a1 = [T::zero(); R];
     let mut columns = w.chunks_exact_mut(ldr).zip(piv.iter().zip(s));
     while let Some((col, (&pk, &sk))) = columns.next() {
-        update::<T, FMA, R>(&mut col[i0..i0 + R], &c, pk, sk, &mut a0);
+        update::<T, FMA, R>(&mut col[i0..i0 + R], &c, pk, sk, &mut a0, wide);
         let Some((col, (&pk, &sk))) = columns.next() else {
             break;
         };
-        update::<T, FMA, R>(&mut col[i0..i0 + R], &c, pk, sk, &mut a1);
+        update::<T, FMA, R>(&mut col[i0..i0 + R], &c, pk, sk, &mut a1, wide);
     }
     for ((out, &x), &y) in acc[i0..i0 + R].iter_mut().zip(&a0).zip(&a1) {
         *out = x + y;
     }
 }
 
-/// One block of one column: `x = col + c · pk` (stored), `a += x · sk`.
+/// One block of one column: `x = col + c · pk` (stored), `a += x · sk`; for `f64` with
+/// `wide` (the AVX-512 clone), in explicit 512-bit vectors with the same operations.
 #[inline(always)]
 fn update<T: Real, const FMA: bool, const R: usize>(
     col: &mut [T],
@@ -239,11 +340,52 @@ fn update<T: Real, const FMA: bool, const R: usize>(
     pk: T,
     sk: T,
     a: &mut [T; R],
+    wide: Option<Avx512>,
 ) {
+    if let Some(wide) = wide.filter(|_| FMA == FMA_STATIC && R.is_multiple_of(8)) {
+        let colf = <&mut [T; R]>::try_from(&mut *col)
+            .ok()
+            .and_then(|x| (x as &mut dyn Any).downcast_mut::<[f64; R]>());
+        let cf = (c as &dyn Any).downcast_ref::<[f64; R]>();
+        let pf = (&pk as &dyn Any).downcast_ref::<f64>();
+        let sf = (&sk as &dyn Any).downcast_ref::<f64>();
+        let af = (&mut *a as &mut dyn Any).downcast_mut::<[f64; R]>();
+        if let (Some(colf), Some(cf), Some(&pf), Some(&sf), Some(af)) = (colf, cf, pf, sf, af) {
+            let blocks = colf
+                .as_chunks_mut::<8>()
+                .0
+                .iter_mut()
+                .zip(cf.as_chunks::<8>().0)
+                .zip(af.as_chunks_mut::<8>().0);
+            for ((w8, c8), a8) in blocks {
+                wide.update8(w8, c8, pf, sf, a8);
+            }
+            return;
+        }
+    }
     for ((wl, &cl), al) in col.iter_mut().zip(c).zip(a.iter_mut()) {
         let x = fmadd::<T, FMA>(cl, pk, *wl);
         *wl = x;
         *al = fmadd::<T, FMA>(x, sk, *al);
+    }
+}
+
+/// `a += x · b` for one block of rows (`wide`: as in [`update`]).
+#[inline(always)]
+fn axpy_block<T: Real, const FMA: bool>(a: &mut [T; LANES], x: &[T], b: T, wide: Option<Avx512>) {
+    if let Some(wide) = wide.filter(|_| FMA == FMA_STATIC) {
+        let xf = <&[T; LANES]>::try_from(x)
+            .ok()
+            .and_then(|x| (x as &dyn Any).downcast_ref::<[f64; LANES]>());
+        let bf = (&b as &dyn Any).downcast_ref::<f64>();
+        let af = (&mut *a as &mut dyn Any).downcast_mut::<[f64; LANES]>();
+        if let (Some(xf), Some(&bf), Some(af)) = (xf, bf, af) {
+            wide.axpy8(af, xf, bf);
+            return;
+        }
+    }
+    for (s, &xl) in a.iter_mut().zip(x) {
+        *s = fmadd::<T, FMA>(xl, b, *s);
     }
 }
 
@@ -257,14 +399,15 @@ fn phi_times_upper<T: Real, const FMA: bool>(
     u: &[T],
     n: usize,
     ldr: usize,
+    wide: Option<Avx512>,
 ) {
     let blocks = ldr / LANES;
     let mut b = 0;
     while b < blocks {
         match blocks - b {
-            1 => product_tile::<T, FMA, 1>(out, phi_p, u, n, ldr, b * LANES),
-            2 => product_tile::<T, FMA, 2>(out, phi_p, u, n, ldr, b * LANES),
-            _ => product_tile::<T, FMA, 3>(out, phi_p, u, n, ldr, b * LANES),
+            1 => product_tile::<T, FMA, 1>(out, phi_p, u, n, ldr, b * LANES, wide),
+            2 => product_tile::<T, FMA, 2>(out, phi_p, u, n, ldr, b * LANES, wide),
+            _ => product_tile::<T, FMA, 3>(out, phi_p, u, n, ldr, b * LANES, wide),
         }
         b += 3;
     }
@@ -279,15 +422,14 @@ fn product_tile<T: Real, const FMA: bool, const B: usize>(
     n: usize,
     ldr: usize,
     i0: usize,
+    wide: Option<Avx512>,
 ) {
     for (k, col) in out.chunks_exact_mut(ldr).take(n).enumerate() {
         let mut a = [[T::zero(); LANES]; B];
         for (src, &ulk) in phi_p.chunks_exact(ldr).zip(&u[k * n..k * n + k + 1]) {
             for (bb, ab) in a.iter_mut().enumerate() {
                 let o = i0 + bb * LANES;
-                for (s, &x) in ab.iter_mut().zip(&src[o..o + LANES]) {
-                    *s = fmadd::<T, FMA>(x, ulk, *s);
-                }
+                axpy_block::<T, FMA>(ab, &src[o..o + LANES], ulk, wide);
             }
         }
         for (bb, ab) in a.iter().enumerate() {
