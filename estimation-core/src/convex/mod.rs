@@ -25,7 +25,7 @@
 //! and tuning tools, run once, not inside the filter loop.
 
 #[cfg(feature = "sdp")]
-extern crate openblas_src as _;
+mod openblas;
 
 pub mod conic;
 pub mod constrained;
