@@ -1,19 +1,31 @@
-//! The fused column-major MWGS sweep behind [`thornton_update`](super::thornton_update).
+//! The blocked column-major MWGS sweep behind [`thornton_update`](super::thornton_update).
 //!
 //! ## Layout
 //! `W = [G U_q  Φ U]` (`n × L`, `L = p + n`) is stored **column-major** with the row stride
 //! `ldr` = `n` rounded up to a multiple of [`LANES`]: `W[i + k·ldr]`, padding rows zero. A
 //! column of `Φ U` is written straight into its column of `W` (no scatter into rows).
 //!
-//! ## One pass per pivot
+//! ## Blocks of rows (block modified Gram–Schmidt)
 //! The sweep takes the pivots `j = n−1, …, 0`. For pivot `j` it needs the weighted inner
 //! products `a_i = Σ_k W_ik D̃_k W_jk` for `i ≤ j` (`a_j = σ_j = D̄_j`, `Ū_ij = a_i / σ_j`),
-//! then the modified Gram–Schmidt step `W_ik ← W_ik − Ū_ij W_jk` (`i < j`). Both are
-//! vector operations **along `i`** (a column of `W`), with no horizontal reduction:
-//! `a[0..=j] += W[0..=j, k] · (D̃_k W_jk)` is a gemv with a broadcast scalar per column.
+//! then the modified Gram–Schmidt step `W_ik ← W_ik − Ū_ij W_jk` (`i < j`).
 //!
-//! The pass over column `k` for pivot `j` updates `W[0..j, k]` and, in the same pass,
-//! accumulates the inner products of the **next** pivot `j−1` from the updated values:
+//! The rows are taken in blocks of [`LANES`] (`8t … 8t + 7`, the last block first; a block is
+//! one vector of a column). Inside a block, pivot by pivot, as MGS (the fused pass below);
+//! then the rows above the block are projected against the whole finished block at once:
+//! `Ū_IJ = W_I D̃ V_Jᵀ D̄_J⁻¹`, `W_I ← W_I − Ū_IJ V_J`, two products of 8-row tiles
+//! (`project_rows_above`). Those inner products are taken before the steps of the block's
+//! later pivots instead of after them, which changes them by `Ū_ij' v_j' D̃ v_jᵀ` with
+//! `v_j' D̃ v_jᵀ = 0` in exact arithmetic: the same factors, with the rounding of block MGS,
+//! whose loss of orthogonality is that of MGS when the block is itself done by MGS (Jalby &
+//! Philippe 1991, *Stability analysis and improvement of the block Gram–Schmidt
+//! algorithm*). `D̄_j` is still a weighted sum of squares, so it cannot be negative.
+//!
+//! ## One pass per pivot inside a block
+//! The pass over column `k` for pivot `j` updates the block's rows of `W[·, k]` and, in the
+//! same pass, accumulates the inner products of the **next** pivot `j−1` from the updated
+//! values, as vector operations along `i` (a column of the block) with no horizontal
+//! reduction:
 //!
 //! $$ x_{ik} = W_{ik} - \bar U_{ij} W_{jk},\qquad
 //!    a'_i \mathrel{+}= x_{ik}\,\big(\tilde D_k\, x_{j-1,k}\big) \quad (i < j). $$
@@ -23,8 +35,8 @@
 //! `x_{·k}`; pivot `j−1` reads nothing else, and no later step of pivot `j` changes `x`
 //! (each entry `W_ik`, `i < j`, is updated once by pivot `j`). So `a'` holds the same sums
 //! as the textbook's, of the same terms; only the order of the additions differs (two
-//! partial sums over `k`), i.e. the result agrees to round-off. The first pivot's products
-//! come from a pass with zero coefficients (`x = W` exactly: `W + 0 · y = W` for finite `y`).
+//! partial sums over `k`). A block's first pivot's products come from a pass with zero
+//! coefficients (`x = W` exactly: `W + 0 · y = W` for finite `y`).
 //!
 //! *Skipped columns.* A column `k` with `W_jk = 0` and `W_{j−1,k} = 0` changes nothing in
 //! the pass (the update subtracts `Ū_ij · 0`, the product adds `x · 0`): the pass starts at
@@ -39,10 +51,11 @@
 //!
 //! Rows `≥ j` of a pass are left as they are by a zero coefficient (`x − 0 · y = x`), so the
 //! vector blocks run over whole `LANES`-row chunks. In the AVX-512 clone the `f64` blocks
-//! use explicit 512-bit vectors ([`wide`](super::wide), the same operations and bits).
+//! use explicit 512-bit vectors ([`wide`](super::wide), the same operations and bits). For
+//! `n ≤ 8` there is one block, and the sweep is the unblocked MGS.
 //!
-//! The scratch (`W`, the padded `Φ`, the per-pass vectors) is a [`SweepWork`] the filter
-//! keeps between steps: a time update allocates nothing.
+//! The scratch (`W`, the padded `Φ`, `D̃`, the block's broadcast panel) is a [`SweepWork`]
+//! the filter keeps between steps: a time update allocates nothing.
 
 use super::wide::Avx512;
 use crate::Real;
@@ -53,7 +66,7 @@ use std::any::Any;
 pub(super) const LANES: usize = 8;
 
 /// The scratch of one sweep, kept between calls (by the filter) so that a time update does
-/// not allocate: `buf` holds `W`, the padded `Φ` and the per-pass vectors, `first` the
+/// not allocate: `buf` holds `W`, the padded `Φ`, `D̃` and the block panel, `first` the
 /// bounds on the first non-zero column of each row. Resized (zeroed) when the sizes change.
 pub(super) struct SweepWork<T> {
     buf: Vec<T>,
@@ -121,7 +134,7 @@ impl<T: Real> SweepWork<T> {
 fn scratch_len(n: usize, p: usize) -> usize {
     let ldr = n.div_ceil(LANES) * LANES;
     let cols = p + n;
-    ldr * cols + ldr * n + 2 * ldr + 3 * cols
+    ldr * cols + ldr * n + cols + LANES * cols
 }
 
 crate::linalg::dispatch::simd_dispatch! {
@@ -176,13 +189,12 @@ fn run<T: Real, const FMA: bool>(
     }
     let ldr = n.div_ceil(LANES) * LANES;
     let cols = p + n;
-    // W, then Φ padded to the stride ldr, then the per-pass vectors (the caller's scratch)
+    // W, Φ padded to the stride ldr, D̃, one block of rows transposed, its weights, the
+    // weighted pivot row, the block's broadcast panel (the caller's scratch)
     let (w, rest) = buf.split_at_mut(ldr * cols);
     let (phi_p, rest) = rest.split_at_mut(ldr * n);
-    let (acc, rest) = rest.split_at_mut(ldr);
-    let (coef, rest) = rest.split_at_mut(ldr);
     let (weights, rest) = rest.split_at_mut(cols);
-    let (piv, s) = rest.split_at_mut(cols);
+    let panel = &mut rest[..LANES * cols];
     weights[..p].copy_from_slice(q);
     weights[p..].copy_from_slice(d);
     // W = [G  Φ U]
@@ -207,25 +219,68 @@ fn run<T: Real, const FMA: bool>(
                 .unwrap_or(cols);
         }
     }
+    // the row blocks [8t, 8t + 8), the last first: MGS inside the block, then the rows
+    // above it projected against the whole block at once (block modified Gram–Schmidt)
+    for t in (0..ldr / LANES).rev() {
+        let (j0, j1) = (t * LANES, ((t + 1) * LANES).min(n));
+        // the block's rows are zero left of the least of their bounds
+        let lo = first[j0..j1].iter().copied().min().unwrap_or(cols);
+        block_mgs::<T, FMA>(
+            &mut w[lo * ldr..],
+            ldr,
+            &weights[lo..],
+            (j0, j1, lo),
+            first,
+            d_out,
+            u_out,
+            wide,
+        );
+        if j0 > 0 {
+            project_rows_above::<T, FMA>(
+                &mut w[lo * ldr..],
+                ldr,
+                &weights[lo..],
+                (j0, j1),
+                d_out,
+                u_out,
+                panel,
+                wide,
+            );
+            for f in &mut first[..j0] {
+                *f = (*f).min(lo);
+            }
+        }
+    }
+}
+
+/// Modified Gram–Schmidt inside one block of rows `j0 .. j1` (`w`, `weights`: from the
+/// block's first column `lo` on; `first` the rows' bounds): for each pivot `j`, last
+/// first, `D̄_j = σ_j` and `Ū_ij = a_i / σ_j` (`i` in the block, `i < j`) from the inner
+/// products of the previous pass, then one fused pass (see [`fused_pass`]). A zero pivot
+/// leaves column `j` of `Ū` the unit vector and the rows as they are.
+#[inline(always)]
+#[allow(clippy::too_many_arguments)] // the sweep's workspace, passed apart to borrow apart
+fn block_mgs<T: Real, const FMA: bool>(
+    w: &mut [T],
+    ldr: usize,
+    weights: &[T],
+    (j0, j1, lo): (usize, usize, usize),
+    first: &mut [usize],
+    d_out: &mut [T],
+    u_out: &mut [T],
+    wide: Option<Avx512>,
+) {
+    let n = d_out.len();
+    let last = j1 - j0 - 1;
     // the first pivot's inner products: a pass with zero coefficients (x = W)
-    pass::<T, FMA>(
-        w,
-        ldr,
-        weights,
-        coef,
-        piv,
-        s,
-        acc,
-        n,
-        n - 1,
-        n - 1,
-        first[n - 1],
-        wide,
-    );
-    for j in (0..n).rev() {
-        let sigma = acc[j];
-        coef.fill(T::zero());
-        let column = &mut u_out[j * n..j * n + j];
+    let zero = [T::zero(); LANES];
+    let start = first[j1 - 1].max(lo) - lo;
+    let mut a = fused_pass::<T, FMA>(w, ldr, weights, j0, &zero, (last, last), start, wide);
+    for jl in (0..=last).rev() {
+        let j = j0 + jl;
+        let sigma = a[jl];
+        let mut c = [T::zero(); LANES];
+        let column = &mut u_out[j * n + j0..j * n + j];
         // (a non-finite σ from overflow passes on to D̄ and is caught by the caller)
         if sigma.is_finite() && sigma <= T::zero() {
             // zero weighted norm: D̄_j = 0, column j of Ū stays e_j, no update
@@ -233,140 +288,160 @@ fn run<T: Real, const FMA: bool>(
             column.fill(T::zero());
         } else {
             d_out[j] = sigma;
-            for ((o, c), &a) in column.iter_mut().zip(coef.iter_mut()).zip(&acc[..j]) {
-                let uij = a / sigma;
+            for ((o, cl), &al) in column.iter_mut().zip(c.iter_mut()).zip(&a) {
+                let uij = al / sigma;
                 *o = uij;
-                *c = -uij;
+                *cl = -uij;
             }
         }
-        if j == 0 {
+        if jl == 0 {
             break;
         }
-        let lo = first[j].min(first[j - 1]);
-        pass::<T, FMA>(w, ldr, weights, coef, piv, s, acc, j, j, j - 1, lo, wide);
+        let start = first[j].min(first[j - 1]).max(lo) - lo;
+        a = fused_pass::<T, FMA>(w, ldr, weights, j0, &c, (jl, jl - 1), start, wide);
         let fj = first[j];
-        for f in &mut first[..j] {
+        for f in &mut first[j0..j] {
             *f = (*f).min(fj);
         }
     }
 }
 
-/// One pass over the columns of `W`: rows `0..rows` get `x = W + coef · W[pivot, ·]`
-/// (`coef` is `−Ū_{·,pivot}`, zero from row `pivot` on; all zero for the first pass, whose
-/// `pivot` is then any row), and `acc[0..rows] = Σ_k x_{·k} D̃_k x_{target,k}` (the next
-/// pivot's inner products), over the columns from `lo` on (the pivot and target rows must
-/// be zero before it).
+/// One pass over the columns (from `start` on) of the block at row `j0`, pivot lane `pl`,
+/// next pivot lane `tl`: `x = W + c · W[pl, ·]` (stored; `c` is `−Ū_{·,pivot}`, zero from
+/// the pivot's lane on), and the next pivot's inner products `Σ_k x_{·k} D̃_k x_{tl,k}`,
+/// returned (two partial sums over `k`, alternate columns).
+///
+/// *Why this is MGS exactly.* In the textbook order the inner products of the next pivot
+/// are taken on the rows after every step of the later pivots, i.e. on `x`; no later step
+/// of this pivot changes `x` (each entry is updated once per pivot), so the sums are the
+/// textbook's, of the same terms, in another order.
 #[inline(always)]
 #[allow(clippy::too_many_arguments)] // the sweep's workspace, passed apart to borrow apart
-fn pass<T: Real, const FMA: bool>(
+fn fused_pass<T: Real, const FMA: bool>(
     w: &mut [T],
     ldr: usize,
     weights: &[T],
-    coef: &[T],
-    piv: &mut [T],
-    s: &mut [T],
-    acc: &mut [T],
-    rows: usize,
-    pivot: usize,
-    target: usize,
-    lo: usize,
+    j0: usize,
+    c: &[T; LANES],
+    (pl, tl): (usize, usize),
+    start: usize,
     wide: Option<Avx512>,
-) {
-    // the pivot row and the target row's new values (scalar, strided), from the first
-    // column where either may be non-zero (`lo`: before it both rows are zero)
-    let c_t = coef[target];
-    let w = &mut w[lo * ldr..];
-    let (piv, s) = (&mut piv[lo..], &mut s[lo..]);
-    debug_assert!(pivot < ldr && target < ldr);
-    for (((col, pk), sk), &dk) in w
-        .chunks_exact(ldr)
-        .zip(piv.iter_mut())
-        .zip(s.iter_mut())
-        .zip(&weights[lo..])
-    {
-        *pk = col[pivot];
-        *sk = dk * fmadd::<T, FMA>(c_t, *pk, col[target]);
-    }
-    // blocks of up to three vectors of rows share the loads of the pivot row and of s
-    let blocks = rows.div_ceil(LANES);
-    let mut b = 0;
-    while b < blocks {
-        match blocks - b {
-            1 => tile::<T, FMA, LANES>(w, ldr, coef, piv, s, acc, b * LANES, wide),
-            2 => tile::<T, FMA, { 2 * LANES }>(w, ldr, coef, piv, s, acc, b * LANES, wide),
-            _ => tile::<T, FMA, { 3 * LANES }>(w, ldr, coef, piv, s, acc, b * LANES, wide),
-        }
-        b += 3;
-    }
-}
-
-/// Rows `i0 .. i0 + R` of one pass (see [`pass`]), with two accumulators of `R` rows held
-/// in registers across the columns (two partial sums over `k`).
-#[inline(always)]
-#[allow(clippy::too_many_arguments)] // the sweep's workspace, passed apart to borrow apart
-fn tile<T: Real, const FMA: bool, const R: usize>(
-    w: &mut [T],
-    ldr: usize,
-    coef: &[T],
-    piv: &[T],
-    s: &[T],
-    acc: &mut [T],
-    i0: usize,
-    wide: Option<Avx512>,
-) {
-    let mut c = [T::zero(); R];
-    c.copy_from_slice(&coef[i0..i0 + R]);
-    let mut a0 = [T::zero(); R];
-    let mut a1 = [T::zero(); R];
-    let mut columns = w.chunks_exact_mut(ldr).zip(piv.iter().zip(s));
-    while let Some((col, (&pk, &sk))) = columns.next() {
-        update::<T, FMA, R>(&mut col[i0..i0 + R], &c, pk, sk, &mut a0, wide);
-        let Some((col, (&pk, &sk))) = columns.next() else {
+) -> [T; LANES] {
+    let mut a0 = [T::zero(); LANES];
+    let mut a1 = [T::zero(); LANES];
+    let mut columns = w[start * ldr..]
+        .chunks_exact_mut(ldr)
+        .zip(&weights[start..]);
+    while let Some((col, &dk)) = columns.next() {
+        fused_step::<T, FMA>(&mut col[j0..j0 + LANES], c, (pl, tl), dk, &mut a0, wide);
+        let Some((col, &dk)) = columns.next() else {
             break;
         };
-        update::<T, FMA, R>(&mut col[i0..i0 + R], &c, pk, sk, &mut a1, wide);
+        fused_step::<T, FMA>(&mut col[j0..j0 + LANES], c, (pl, tl), dk, &mut a1, wide);
     }
-    for ((out, &x), &y) in acc[i0..i0 + R].iter_mut().zip(&a0).zip(&a1) {
-        *out = x + y;
-    }
+    std::array::from_fn(|l| a0[l] + a1[l])
 }
 
-/// One block of one column: `x = col + c · pk` (stored), `a += x · sk`; for `f64` with
-/// `wide` (the AVX-512 clone), in explicit 512-bit vectors with the same operations.
+/// One column of [`fused_pass`]: `x = block + c · block[pl]` (stored), `a += x · D̃_k x[tl]`;
+/// for `f64` with `wide` (the AVX-512 clone), in explicit 512-bit vectors with the same
+/// operations.
 #[inline(always)]
-fn update<T: Real, const FMA: bool, const R: usize>(
-    col: &mut [T],
-    c: &[T; R],
-    pk: T,
-    sk: T,
-    a: &mut [T; R],
+fn fused_step<T: Real, const FMA: bool>(
+    block: &mut [T],
+    c: &[T; LANES],
+    (pl, tl): (usize, usize),
+    dk: T,
+    a: &mut [T; LANES],
     wide: Option<Avx512>,
 ) {
-    if let Some(wide) = wide.filter(|_| FMA == FMA_STATIC && R.is_multiple_of(8)) {
-        let colf = <&mut [T; R]>::try_from(&mut *col)
+    if let Some(wide) = wide.filter(|_| FMA == FMA_STATIC) {
+        let bf = <&mut [T; LANES]>::try_from(&mut *block)
             .ok()
-            .and_then(|x| (x as &mut dyn Any).downcast_mut::<[f64; R]>());
-        let cf = (c as &dyn Any).downcast_ref::<[f64; R]>();
-        let pf = (&pk as &dyn Any).downcast_ref::<f64>();
-        let sf = (&sk as &dyn Any).downcast_ref::<f64>();
-        let af = (&mut *a as &mut dyn Any).downcast_mut::<[f64; R]>();
-        if let (Some(colf), Some(cf), Some(&pf), Some(&sf), Some(af)) = (colf, cf, pf, sf, af) {
-            let blocks = colf
-                .as_chunks_mut::<8>()
-                .0
-                .iter_mut()
-                .zip(cf.as_chunks::<8>().0)
-                .zip(af.as_chunks_mut::<8>().0);
-            for ((w8, c8), a8) in blocks {
-                wide.update8(w8, c8, pf, sf, a8);
-            }
+            .and_then(|x| (x as &mut dyn Any).downcast_mut::<[f64; LANES]>());
+        let cf = (c as &dyn Any).downcast_ref::<[f64; LANES]>();
+        let df = (&dk as &dyn Any).downcast_ref::<f64>();
+        let af = (&mut *a as &mut dyn Any).downcast_mut::<[f64; LANES]>();
+        if let (Some(bf), Some(cf), Some(&df), Some(af)) = (bf, cf, df, af) {
+            wide.fused8(bf, cf, (pl, tl), df, af);
             return;
         }
     }
-    for ((wl, &cl), al) in col.iter_mut().zip(c).zip(a.iter_mut()) {
-        let x = fmadd::<T, FMA>(cl, pk, *wl);
-        *wl = x;
-        *al = fmadd::<T, FMA>(x, sk, *al);
+    let pk = block[pl];
+    for (o, &cl) in block.iter_mut().zip(c) {
+        *o = fmadd::<T, FMA>(cl, pk, *o);
+    }
+    let sk = dk * block[tl];
+    for (al, &xl) in a.iter_mut().zip(&*block) {
+        *al = fmadd::<T, FMA>(xl, sk, *al);
+    }
+}
+
+/// The rows `0..j0` of `W` (column-major, from the block's first column `lo` on: `w`,
+/// `weights`) projected against the finished rows `v_j`, `j ∈ j0 .. j1`:
+/// `Ū_ij = w_i D̃ v_jᵀ / D̄_j` (zero where `D̄_j` is a zero pivot) into `u_out`, then
+/// `w_i ← w_i − Σ_j Ū_ij v_j`. The inner products use `w_i` before any of the block's
+/// steps; the textbook MGS takes them after the steps of the block's later pivots, which
+/// differ by `Ū_ij' v_j' D̃ v_jᵀ` = 0 in exact arithmetic (the rows of a block are
+/// orthogonal): block MGS (Jalby & Philippe 1991), as two products of 8-row tiles with the
+/// block's entries broadcast per column (`panel`: `D̃_k v_jk`).
+#[inline(always)]
+#[allow(clippy::too_many_arguments)] // the sweep's workspace, passed apart to borrow apart
+fn project_rows_above<T: Real, const FMA: bool>(
+    w: &mut [T],
+    ldr: usize,
+    weights: &[T],
+    (j0, j1): (usize, usize),
+    d_out: &[T],
+    u_out: &mut [T],
+    panel: &mut [T],
+    wide: Option<Avx512>,
+) {
+    let n = d_out.len();
+    let m = weights.len();
+    let w = &mut w[..m * ldr];
+    let panel = &mut panel[..m * LANES];
+    // (the block's padding rows, past the last state, are zero)
+    for ((pk, col), &dk) in panel
+        .chunks_exact_mut(LANES)
+        .zip(w.chunks_exact(ldr))
+        .zip(weights)
+    {
+        for (o, &v) in pk.iter_mut().zip(&col[j0..j0 + LANES]) {
+            *o = dk * v;
+        }
+    }
+    for i0 in (0..j0).step_by(LANES) {
+        // a[jj] = w_{i0 .. i0+8} D̃ v_{j0+jj}ᵀ
+        let mut a = [[T::zero(); LANES]; LANES];
+        for (col, pk) in w.chunks_exact(ldr).zip(panel.chunks_exact(LANES)) {
+            let x: [T; LANES] = std::array::from_fn(|l| col[i0 + l]);
+            for (aj, &sk) in a.iter_mut().zip(pk) {
+                axpy_block::<T, FMA>(aj, &x, sk, wide);
+            }
+        }
+        // −Ū_ij, zero for a zero pivot (as inside the block) and for the block's padding
+        let mut c = [[T::zero(); LANES]; LANES];
+        for (j, (cj, aj)) in (j0..j1).zip(c.iter_mut().zip(&a)) {
+            let sigma = d_out[j];
+            let out = &mut u_out[j * n + i0..j * n + i0 + LANES];
+            if sigma.is_finite() && sigma <= T::zero() {
+                out.fill(T::zero());
+            } else {
+                for ((o, cl), &al) in out.iter_mut().zip(cj.iter_mut()).zip(aj) {
+                    let uij = al / sigma;
+                    *o = uij;
+                    *cl = -uij;
+                }
+            }
+        }
+        // w_i ← w_i − Σ_j Ū_ij v_j, the block's last pivot first (the textbook's order)
+        for col in w.chunks_exact_mut(ldr) {
+            let mut x: [T; LANES] = std::array::from_fn(|l| col[i0 + l]);
+            for (cj, &v) in c.iter().zip(&col[j0..j0 + LANES]).rev() {
+                axpy_block::<T, FMA>(&mut x, cj, v, wide);
+            }
+            col[i0..i0 + LANES].copy_from_slice(&x);
+        }
     }
 }
 

@@ -28,9 +28,11 @@ use nalgebra::{DefaultAllocator, Dim, OMatrix, OVector, allocator::Allocator};
 /// is the diagonal `D_q` (non-negative, checked by the caller).
 ///
 /// `W = [G  Φ U]` is built column-major (rows padded to a multiple of 8) and swept by the
-/// fused pass of the private `mwgs` module: per pivot, one pass over the columns does the
-/// Gram–Schmidt step and the next pivot's inner products, as vector operations along the
-/// state index, on the best SIMD target of the CPU (runtime dispatch).
+/// private `mwgs` module in blocks of 8 rows (block modified Gram–Schmidt): inside a block,
+/// per pivot, one pass over the columns does the Gram–Schmidt step and the next pivot's
+/// inner products, as vector operations along the state index; the rows above a finished
+/// block are projected against it by two matrix products. On the best SIMD target of the
+/// CPU (runtime dispatch).
 #[must_use]
 pub fn thornton_update<T: Real, N: Dim, P: Dim>(
     phi: &OMatrix<T, N, N>,

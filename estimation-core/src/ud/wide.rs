@@ -1,5 +1,5 @@
-//! Explicit 512-bit vectors of `f64` for the MWGS update `x = w + c p`, `a += x s` and the
-//! product `Φ U` (`a += x b`), one block of 8 rows of one column ([`mwgs`](super::mwgs)).
+//! Explicit 512-bit vectors of `f64` for the MWGS step `x = w + c w_p`, `a += x (d x_t)` and
+//! the products `a += x b`, one block of 8 rows of one column ([`mwgs`](super::mwgs)).
 //!
 //! The build's own vectorizer keeps to 256-bit vectors on CPUs whose tuning prefers them, also
 //! in the AVX-512 clone; this path uses `zmm` registers there. It computes lane by lane the
@@ -23,12 +23,21 @@ impl Avx512 {
         std::arch::is_x86_feature_detected!("avx512f").then_some(Self(()))
     }
 
-    /// `x = w + c · p` (stored into `w`), `a += x · s`, for 8 lanes.
+    /// `x = w + c · w[pl]` (stored into `w`), `a += x · (dk · x[tl])`, for 8 lanes
+    /// (`pl`, `tl` < 8).
     #[inline(always)]
-    pub(super) fn update8(self, w: &mut [f64; 8], c: &[f64; 8], p: f64, s: f64, a: &mut [f64; 8]) {
+    pub(super) fn fused8(
+        self,
+        w: &mut [f64; 8],
+        c: &[f64; 8],
+        (pl, tl): (usize, usize),
+        dk: f64,
+        a: &mut [f64; 8],
+    ) {
+        let p = w[pl];
         // SAFETY: `self` exists only on a CPU with AVX-512F (`detect`); the references give
-        // valid, aligned-enough (unaligned loads) memory for 8 lanes each.
-        unsafe { update8_avx512(w, c, p, s, a) }
+        // valid memory for 8 lanes each (unaligned access); `tl & 7` indexes a lane.
+        unsafe { fused8_avx512(w, c, p, tl & 7, dk, a) }
     }
 
     /// `a += x · b` for 8 lanes.
@@ -66,10 +75,17 @@ unsafe fn axpy8_avx512(a: &mut [f64; 8], x: &[f64; 8], b: f64) {
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx512f")]
 #[inline]
-unsafe fn update8_avx512(w: &mut [f64; 8], c: &[f64; 8], p: f64, s: f64, a: &mut [f64; 8]) {
+unsafe fn fused8_avx512(
+    w: &mut [f64; 8],
+    c: &[f64; 8],
+    p: f64,
+    tl: usize,
+    dk: f64,
+    a: &mut [f64; 8],
+) {
     use std::arch::x86_64::{
-        _mm512_add_pd, _mm512_fmadd_pd, _mm512_loadu_pd, _mm512_mul_pd, _mm512_set1_pd,
-        _mm512_storeu_pd,
+        _mm512_add_pd, _mm512_fmadd_pd, _mm512_loadu_pd, _mm512_mul_pd, _mm512_permutexvar_pd,
+        _mm512_set1_epi64, _mm512_set1_pd, _mm512_storeu_pd,
     };
     // SAFETY: the pointers come from references to 8 f64 each (unaligned access)
     unsafe {
@@ -78,15 +94,23 @@ unsafe fn update8_avx512(w: &mut [f64; 8], c: &[f64; 8], p: f64, s: f64, a: &mut
             _mm512_loadu_pd(c.as_ptr()),
             _mm512_loadu_pd(a.as_ptr()),
         );
-        let (pv, sv) = (_mm512_set1_pd(p), _mm512_set1_pd(s));
-        let (x, acc) = if FMA_STATIC {
-            let x = _mm512_fmadd_pd(cv, pv, wv);
-            (x, _mm512_fmadd_pd(x, sv, av))
+        let pv = _mm512_set1_pd(p);
+        let x = if FMA_STATIC {
+            _mm512_fmadd_pd(cv, pv, wv)
         } else {
-            let x = _mm512_add_pd(_mm512_mul_pd(cv, pv), wv);
-            (x, _mm512_add_pd(_mm512_mul_pd(x, sv), av))
+            _mm512_add_pd(_mm512_mul_pd(cv, pv), wv)
         };
         _mm512_storeu_pd(w.as_mut_ptr(), x);
+        // dk · x[tl] in every lane (lane tl broadcast, then one product: the scalar's)
+        let s = _mm512_mul_pd(
+            _mm512_permutexvar_pd(_mm512_set1_epi64(tl as i64), x),
+            _mm512_set1_pd(dk),
+        );
+        let acc = if FMA_STATIC {
+            _mm512_fmadd_pd(x, s, av)
+        } else {
+            _mm512_add_pd(_mm512_mul_pd(x, s), av)
+        };
         _mm512_storeu_pd(a.as_mut_ptr(), acc);
     }
 }
@@ -103,7 +127,14 @@ impl Avx512 {
     }
 
     #[inline(always)]
-    pub(super) fn update8(self, _: &mut [f64; 8], _: &[f64; 8], _: f64, _: f64, _: &mut [f64; 8]) {
+    pub(super) fn fused8(
+        self,
+        _: &mut [f64; 8],
+        _: &[f64; 8],
+        _: (usize, usize),
+        _: f64,
+        _: &mut [f64; 8],
+    ) {
         match self {}
     }
 
@@ -133,14 +164,18 @@ mod tests {
                 std::array::from_fn(|_| v()),
                 std::array::from_fn(|_| v()),
             );
-            let (p, s) = (v(), v());
+            let dk = v();
+            let (pl, tl) = (rng.next_u64() as usize % 8, rng.next_u64() as usize % 8);
             let (mut w2, mut a2): ([f64; 8], [f64; 8]) = (w, a);
+            let p = w2[pl];
             for l in 0..8 {
-                let x = mul_add(c[l], p, w2[l]);
-                w2[l] = x;
-                a2[l] = mul_add(x, s, a2[l]);
+                w2[l] = mul_add(c[l], p, w2[l]);
             }
-            wide.update8(&mut w, &c, p, s, &mut a);
+            let s = dk * w2[tl];
+            for l in 0..8 {
+                a2[l] = mul_add(w2[l], s, a2[l]);
+            }
+            wide.fused8(&mut w, &c, (pl, tl), dk, &mut a);
             assert_eq!(w.map(f64::to_bits), w2.map(f64::to_bits));
             assert_eq!(a.map(f64::to_bits), a2.map(f64::to_bits));
             // a += c · p
