@@ -58,10 +58,15 @@ pub(crate) fn same_matrix<T: Real, R: Dim, C: Dim>(
 where
     DefaultAllocator: Allocator<R, C>,
 {
-    a.shape() == b.shape()
-        && a.as_slice()
-            .iter()
-            .zip(b.as_slice())
+    a.shape() == b.shape() && same_elements(a.as_slice(), b.as_slice())
+}
+
+/// `a == b` for two slices (equal lengths and elements), scanned without an early exit; a
+/// NaN in either makes them differ.
+pub(crate) fn same_elements<T: Real>(a: &[T], b: &[T]) -> bool {
+    a.len() == b.len()
+        && a.iter()
+            .zip(b)
             .fold(true, |same, (x, y)| same & (x == y))
 }
 
@@ -152,11 +157,24 @@ where
     DefaultAllocator: Allocator<M> + Allocator<M, M> + Allocator<M, N>,
 {
     let m = innovation.nrows();
-    ensure_shape("measurement matrix H", h, m, n)?;
-    ensure_finite_fast("innovation", innovation)?;
-    ensure_finite_fast("measurement matrix H", h)?;
+    validate_measurement_operands(innovation, h, n)?;
     validate_covariance("measurement noise R", r, m)?;
     gate.threshold(m)
+}
+
+/// The first checks of [`validate_correct_inputs`], those on the innovation and `H` (a
+/// filter that keeps a checked `R` runs them, then its own check of `R`, then the gate's).
+pub(crate) fn validate_measurement_operands<T: Real, N: Dim, M: Dim>(
+    innovation: &OVector<T, M>,
+    h: &OMatrix<T, M, N>,
+    n: usize,
+) -> Result<()>
+where
+    DefaultAllocator: Allocator<M> + Allocator<M, N>,
+{
+    ensure_shape("measurement matrix H", h, innovation.nrows(), n)?;
+    ensure_finite_fast("innovation", innovation)?;
+    ensure_finite_fast("measurement matrix H", h)
 }
 
 /// Whether every off-diagonal element of `r` is exactly zero.

@@ -15,11 +15,37 @@
 //! No matrix is inverted: the only division is by the `α_j ≥ r > 0`. Because every
 //! `\bar d_j` is a product of non-negative numbers, `D` stays non-negative whatever the
 //! round-off: this is the property the covariance forms lack.
+//!
+//! ## Loop order
+//! The kernel works on `U` stored with its columns padded to a multiple of [`LANES`] rows
+//! (the padding is never read into a result), in blocks of `LANES` rows:
+//! - `f_j` sums `U_kj h_k` in `LANES` independent lanes (`k mod LANES`) and reduces them as
+//!   [`kernels::dot`] does; the last, partial block of a column is masked instead of run as
+//!   a scalar remainder loop.
+//! - The recursion for `α` alone is a chain (one fused add per state); `d̄_j` and `λ_j`
+//!   are then element-wise vector operations over `j` (independent divisions).
+//! - The column loop keeps one block of `b` in registers while it walks the columns: the
+//!   chain of each `b_i` never goes through memory.
+//!
+//! Every element gets the operations of the textbook loop in the same order (the same bits:
+//! tested against it).
 
-use crate::linalg::kernels;
 use crate::linalg::tiled::{FMA_STATIC, fmadd};
 use crate::{EstimationError, Real, Result};
 use nalgebra::{DefaultAllocator, Dim, OMatrix, OVector, allocator::Allocator};
+
+/// Rows per block of the kernel (one 512-bit or two 256-bit vectors of `f64`).
+pub(super) const LANES: usize = 8;
+
+/// The padded column length of `U` (and length of `x`, `h`) for `n` states.
+pub(super) fn padded(n: usize) -> usize {
+    n.next_multiple_of(LANES)
+}
+
+/// The scratch length [`scalar_update`] needs for `n` states.
+pub(super) fn scratch_len(n: usize) -> usize {
+    4 * padded(n) + n + 1
+}
 
 /// Applies one scalar update in place to the estimate `x` and the factors `(u, d)`.
 ///
@@ -44,22 +70,50 @@ where
             pivot: r.to_f64_lossless(),
         });
     }
-    let mut scratch = vec![T::zero(); 3 * d.nrows()];
-    Ok(scalar_update(
-        x.as_mut_slice(),
-        u.as_mut_slice(),
-        d.as_mut_slice(),
-        h.as_slice(),
-        r,
-        nu,
-        &mut scratch,
-    ))
+    let n = d.nrows();
+    let ld = padded(n);
+    // the padded copies of U, x and h, then the kernel's scratch
+    let mut buf = vec![T::zero(); ld * n + 2 * ld + scratch_len(n)];
+    let (up, rest) = buf.split_at_mut(ld * n);
+    let (xp, rest) = rest.split_at_mut(ld);
+    let (hp, scratch) = rest.split_at_mut(ld);
+    pad_columns(up, u.as_slice(), n, ld);
+    xp[..n].copy_from_slice(x.as_slice());
+    hp[..n].copy_from_slice(h.as_slice());
+    let alpha = scalar_update(xp, up, d.as_mut_slice(), hp, r, nu, scratch);
+    unpad_columns(u.as_mut_slice(), up, n, ld);
+    x.as_mut_slice().copy_from_slice(&xp[..n]);
+    Ok(alpha)
+}
+
+/// Copies the column-major `n × n` matrix `a` into `out`, columns `ld` long (the rows
+/// `n..ld` of each column are left as they are).
+pub(super) fn pad_columns<T: Copy>(out: &mut [T], a: &[T], n: usize, ld: usize) {
+    if n == 0 {
+        return;
+    }
+    for (o, c) in out.chunks_exact_mut(ld).zip(a.chunks_exact(n)) {
+        o[..n].copy_from_slice(c);
+    }
+}
+
+/// The inverse of [`pad_columns`]: the first `n` rows of each padded column into `a`.
+pub(super) fn unpad_columns<T: Copy>(a: &mut [T], padded: &[T], n: usize, ld: usize) {
+    if n == 0 {
+        return;
+    }
+    for (c, p) in a.chunks_exact_mut(n).zip(padded.chunks_exact(ld)) {
+        c.copy_from_slice(&p[..n]);
+    }
 }
 
 crate::linalg::dispatch::simd_dispatch! {
-/// The body of [`bierman_update`] on slices (`u` column-major `n × n`; `r > 0` checked by
-/// the caller; `scratch` at least `3n` long, overwritten), on the best SIMD target of the
-/// CPU. Returns `α`.
+/// The body of [`bierman_update`] on slices, on the best SIMD target of the CPU. `d` holds
+/// the `n` diagonal entries; `u` is column-major with columns [`padded`]`(n)` long (`n`
+/// columns: the unit upper triangular factor in the first `n` rows; the entries on and
+/// below the diagonal are neither read into a result nor written), `x` and `h` are
+/// `padded(n)` long (entries past `n` ignored); `r > 0` checked by the caller; `scratch` at
+/// least [`scratch_len`]`(n)` long, overwritten. Returns `α`.
 pub(super) fn scalar_update<T: Real>(
     x: &mut [T],
     u: &mut [T],
@@ -74,6 +128,13 @@ pub(super) fn scalar_update<T: Real>(
 }
 }
 
+/// `((a0 + a4) + (a1 + a5)) + ((a2 + a6) + (a3 + a7))`: the reduction of
+/// [`kernels::dot`](crate::linalg::kernels::dot).
+#[inline(always)]
+fn reduce<T: Real>(a: &[T; LANES]) -> T {
+    ((a[0] + a[4]) + (a[1] + a[5])) + ((a[2] + a[6]) + (a[3] + a[7]))
+}
+
 /// [`scalar_update`] for one arithmetic (`FMA`: fused multiply-adds).
 #[inline(always)]
 fn update_body<T: Real, const FMA: bool>(
@@ -86,47 +147,95 @@ fn update_body<T: Real, const FMA: bool>(
     scratch: &mut [T],
 ) -> T {
     let n = d.len();
-    // scratch: f, b, λ (every entry written before it is read)
-    let (f, rest) = scratch.split_at_mut(n);
-    let (b, rest) = rest.split_at_mut(n);
-    let lambda = &mut rest[..n];
-    // f = Uᵀ hᵀ (U unit upper triangular): f_j = h_j + U[0..j, j] · h[0..j]
-    for (j, fj) in f.iter_mut().enumerate() {
-        *fj = h[j] + kernels::dot(&u[j * n..j * n + j], &h[..j]);
-    }
-    // the scalar recursion first (α is a running sum; the divisions are independent of
-    // one another and pipeline): D̄, λ and b_j = v_j
-    let mut alpha = r;
-    for j in 0..n {
-        let vj = d[j] * f[j];
-        let alpha_prev = alpha;
-        alpha = fmadd::<T, FMA>(f[j], vj, alpha);
-        d[j] *= alpha_prev / alpha;
-        lambda[j] = -f[j] / alpha_prev;
-        b[j] = vj;
-    }
-    // the columns: Ū[0..j, j] = U[0..j, j] + λ_j b[0..j];  b[0..j] += U[0..j, j] v_j (old U)
-    for j in 1..n {
-        let (lj, vj) = (lambda[j], b[j]);
-        let column = &mut u[j * n..j * n + j];
-        for (uij, bi) in column.iter_mut().zip(b[..j].iter_mut()) {
-            let old = *uij;
-            *uij = fmadd::<T, FMA>(*bi, lj, old);
-            *bi = fmadd::<T, FMA>(old, vj, *bi);
+    let ld = padded(n);
+    let (u, x, h) = (&mut u[..ld * n], &mut x[..ld], &h[..ld]);
+    // scratch: f, v, b, λ (ld each), α_0..α_n (every entry read is written first)
+    let (f, rest) = scratch.split_at_mut(ld);
+    let (v, rest) = rest.split_at_mut(ld);
+    let (b, rest) = rest.split_at_mut(ld);
+    let (lambda, rest) = rest.split_at_mut(ld);
+    let alpha = &mut rest[..n + 1];
+    // f = Uᵀ hᵀ (U unit upper triangular): f_j = h_j + Σ_{k<j} U_kj h_k, summed in LANES
+    // lanes (k mod LANES) as `kernels::dot` does; the partial block masked
+    for (j, col) in u.chunks_exact(ld).enumerate() {
+        let mut acc = [T::zero(); LANES];
+        let full = j / LANES;
+        let blocks = col.chunks_exact(LANES).zip(h.chunks_exact(LANES));
+        for (uc, hc) in blocks.take(full) {
+            for l in 0..LANES {
+                acc[l] = fmadd::<T, FMA>(uc[l], hc[l], acc[l]);
+            }
         }
+        let live = j % LANES;
+        if live > 0 {
+            let o = full * LANES;
+            let (uc, hc) = (&col[o..o + LANES], &h[o..o + LANES]);
+            for l in 0..LANES {
+                let t = fmadd::<T, FMA>(uc[l], hc[l], acc[l]);
+                acc[l] = if l < live { t } else { acc[l] };
+            }
+        }
+        f[j] = h[j] + reduce(&acc);
+    }
+    // the recursion: v_j = d_j f_j, α_j = α_{j−1} + f_j v_j (the only chain), then
+    // D̄_j = d_j (α_{j−1}/α_j) and λ_j = −f_j/α_{j−1} element-wise
+    for ((vj, &dj), &fj) in v.iter_mut().zip(d.iter()).zip(f.iter()) {
+        *vj = dj * fj;
+    }
+    v[n..].fill(T::zero());
+    alpha[0] = r;
+    for j in 0..n {
+        alpha[j + 1] = fmadd::<T, FMA>(f[j], v[j], alpha[j]);
+    }
+    for (j, dj) in d.iter_mut().enumerate() {
+        *dj *= alpha[j] / alpha[j + 1];
+    }
+    for ((lj, &fj), &aj) in lambda.iter_mut().zip(f.iter()).zip(alpha.iter()).take(n) {
+        *lj = -fj / aj;
+    }
+    // the columns: Ū[i, j] = U[i, j] + λ_j b_i;  b_i += U[i, j] v_j (old U), for i < j,
+    // b_j = v_j; one block of LANES rows of b in registers across all columns
+    b.copy_from_slice(v);
+    for (blk, bs) in b.chunks_exact_mut(LANES).enumerate() {
+        let i0 = blk * LANES;
+        let mut bb = [T::zero(); LANES];
+        bb.copy_from_slice(bs);
+        // the columns that cut the block (rows i < j only), then the columns right of it
+        for j in i0 + 1..n.min(i0 + LANES) {
+            let (lj, vj, live) = (lambda[j], v[j], j - i0);
+            let col = &mut u[j * ld + i0..j * ld + i0 + LANES];
+            for l in 0..LANES {
+                let old = col[l];
+                let new_u = fmadd::<T, FMA>(bb[l], lj, old);
+                let new_b = fmadd::<T, FMA>(old, vj, bb[l]);
+                col[l] = if l < live { new_u } else { old };
+                bb[l] = if l < live { new_b } else { bb[l] };
+            }
+        }
+        for j in i0 + LANES..n {
+            let (lj, vj) = (lambda[j], v[j]);
+            let col = &mut u[j * ld + i0..j * ld + i0 + LANES];
+            for l in 0..LANES {
+                let old = col[l];
+                col[l] = fmadd::<T, FMA>(bb[l], lj, old);
+                bb[l] = fmadd::<T, FMA>(old, vj, bb[l]);
+            }
+        }
+        bs.copy_from_slice(&bb);
     }
     // K = b / α, x̂(+) = x̂(−) + K ν
-    let scale = nu / alpha;
-    for (xi, &bi) in x.iter_mut().zip(b.iter()) {
+    let scale = nu / alpha[n];
+    for (xi, &bi) in x.iter_mut().zip(b.iter()).take(n) {
         *xi = fmadd::<T, FMA>(bi, scale, *xi);
     }
-    alpha
+    alpha[n]
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::ud::UdFactors;
+    use crate::linalg::kernels;
     use nalgebra::{Matrix3, Vector3};
 
     #[test]
@@ -144,5 +253,121 @@ mod tests {
         assert!((x - (Vector3::new(1.0, 2.0, 3.0) + k * nu)).norm() < 1e-14);
         let rec = crate::ud::factor::reconstruct(&u, &d);
         assert!((rec - p_plus).norm() < 1e-14);
+    }
+
+    /// The textbook loop (the kernel of sessions 6–7): `f` by one `kernels::dot` per
+    /// column, the recursion in one scalar loop, the columns through memory.
+    fn textbook<T: Real>(x: &mut [T], u: &mut [T], d: &mut [T], h: &[T], r: T, nu: T) -> T {
+        let n = d.len();
+        let (mut f, mut b, mut lambda) = (vec![T::zero(); n], vec![T::zero(); n], vec![T::zero(); n]);
+        for (j, fj) in f.iter_mut().enumerate() {
+            *fj = h[j] + kernels::dot(&u[j * n..j * n + j], &h[..j]);
+        }
+        let mut alpha = r;
+        for j in 0..n {
+            let vj = d[j] * f[j];
+            let alpha_prev = alpha;
+            alpha = fmadd::<T, FMA_STATIC>(f[j], vj, alpha);
+            d[j] *= alpha_prev / alpha;
+            lambda[j] = -f[j] / alpha_prev;
+            b[j] = vj;
+        }
+        for j in 1..n {
+            let (lj, vj) = (lambda[j], b[j]);
+            let column = &mut u[j * n..j * n + j];
+            for (uij, bi) in column.iter_mut().zip(b[..j].iter_mut()) {
+                let old = *uij;
+                *uij = fmadd::<T, FMA_STATIC>(*bi, lj, old);
+                *bi = fmadd::<T, FMA_STATIC>(old, vj, *bi);
+            }
+        }
+        let scale = nu / alpha;
+        for (xi, &bi) in x.iter_mut().zip(b.iter()) {
+            *xi = fmadd::<T, FMA_STATIC>(bi, scale, *xi);
+        }
+        alpha
+    }
+
+    /// A deterministic pseudo-random number in [−1, 1) (SplitMix64).
+    fn next(state: &mut u64) -> f64 {
+        *state = state.wrapping_add(0x9e37_79b9_7f4a_7c15);
+        let mut z = *state;
+        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+        z ^= z >> 31;
+        (z >> 11) as f64 / (1u64 << 52) as f64 - 1.0
+    }
+
+    /// The blocked kernel against the textbook loop, every size 1..=26, bit for bit (with
+    /// zero entries of `D` and `h`, and garbage in the padding, which must not matter).
+    fn blocked_matches_textbook<T: Real>() {
+        let mut s = 7u64;
+        for n in 1..=26 {
+            let ld = padded(n);
+            let mut u = vec![T::zero(); n * n];
+            for j in 0..n {
+                u[j + j * n] = T::one();
+                for i in 0..j {
+                    u[i + j * n] = T::of(next(&mut s));
+                }
+            }
+            let d: Vec<T> = (0..n)
+                .map(|i| if i % 5 == 3 { T::zero() } else { T::of(next(&mut s) + 1.5) })
+                .collect();
+            let h: Vec<T> =
+                (0..n).map(|i| if i % 7 == 2 { T::zero() } else { T::of(next(&mut s)) }).collect();
+            let x: Vec<T> = (0..n).map(|_| T::of(next(&mut s))).collect();
+            let (r, nu) = (T::of(0.3), T::of(0.7));
+            let (mut u0, mut d0, mut x0) = (u.clone(), d.clone(), x.clone());
+            let a0 = textbook(&mut x0, &mut u0, &mut d0, &h, r, nu);
+            // the padded operands, the padding (and U below its diagonal) NaN
+            let mut up = vec![T::of(f64::NAN); ld * n];
+            for j in 0..n {
+                up[j * ld..j * ld + j + 1].copy_from_slice(&u[j * n..j * n + j + 1]);
+            }
+            let mut xp = vec![T::of(f64::NAN); ld];
+            xp[..n].copy_from_slice(&x);
+            let mut hp = vec![T::of(f64::NAN); ld];
+            hp[..n].copy_from_slice(&h);
+            let mut d1 = d.clone();
+            let mut scratch = vec![T::of(f64::NAN); scratch_len(n)];
+            let a1 = scalar_update(&mut xp, &mut up, &mut d1, &hp, r, nu, &mut scratch);
+            let bits = |v: &[T]| v.iter().map(|e| e.to_f64_lossless().to_bits()).collect::<Vec<_>>();
+            assert_eq!(bits(&[a0]), bits(&[a1]), "alpha, n = {n}");
+            assert_eq!(bits(&x0), bits(&xp[..n]), "x, n = {n}");
+            assert_eq!(bits(&d0), bits(&d1), "D, n = {n}");
+            for j in 0..n {
+                let col = &up[j * ld..j * ld + j + 1];
+                assert_eq!(bits(&u0[j * n..j * n + j + 1]), bits(col), "U column {j}, n = {n}");
+                assert!(up[j * ld + j + 1..(j + 1) * ld].iter().all(|e| e.to_f64_lossless().is_nan()), "padding kept");
+            }
+        }
+    }
+
+    #[test]
+    fn blocked_kernel_gives_the_bits_of_the_textbook_loop() {
+        blocked_matches_textbook::<f64>();
+        blocked_matches_textbook::<f32>();
+    }
+
+    #[test]
+    fn public_update_matches_the_textbook_loop() {
+        let mut s = 11u64;
+        let n = 13;
+        let mut u = nalgebra::DMatrix::<f64>::identity(n, n);
+        for j in 0..n {
+            for i in 0..j {
+                u[(i, j)] = next(&mut s);
+            }
+        }
+        let d = nalgebra::DVector::from_fn(n, |_, _| next(&mut s) + 1.5);
+        let h = nalgebra::DVector::from_fn(n, |_, _| next(&mut s));
+        let x = nalgebra::DVector::from_fn(n, |_, _| next(&mut s));
+        let (mut u0, mut d0, mut x0) = (u.clone(), d.clone(), x.clone());
+        let a0 = textbook(x0.as_mut_slice(), u0.as_mut_slice(), d0.as_mut_slice(), h.as_slice(), 0.2, -0.4);
+        let (mut u1, mut d1, mut x1) = (u, d, x);
+        let a1 = bierman_update(&mut x1, &mut u1, &mut d1, &h, 0.2, -0.4).unwrap();
+        assert_eq!(a0.to_bits(), a1.to_bits());
+        assert_eq!((x0, u0, d0), (x1, u1, d1));
     }
 }

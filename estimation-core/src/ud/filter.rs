@@ -1,13 +1,14 @@
 //! The UD filter: Bierman measurement update, Thornton time update, one `Filter` trait.
 
-use super::bierman::scalar_update;
+use super::bierman::{pad_columns, padded, scalar_update, scratch_len, unpad_columns};
+use super::decorrelate::{CheckedNoise, decorrelate_rows};
 use super::mwgs::SweepWork;
 use super::{UdFactors, agee_turner_update, factor::reconstruct};
 use crate::filter::validate::{
-    ensure_finite_fast, is_diagonal, same_matrix, validate_correct_inputs, validate_covariance,
+    ensure_finite_fast, same_matrix, validate_covariance, validate_measurement_operands,
 };
 use crate::filter::{Filter, Gate, Gaussian, UpdateReport};
-use crate::linalg::{Cholesky, ensure_finite, ensure_shape, kernels};
+use crate::linalg::{ensure_finite, ensure_shape, kernels};
 use crate::{EstimationError, Real, Result};
 use nalgebra::{DefaultAllocator, Dim, OMatrix, OVector, U1, allocator::Allocator};
 
@@ -33,7 +34,7 @@ use nalgebra::{DefaultAllocator, Dim, OMatrix, OVector, U1, allocator::Allocator
 /// Bierman (1977), *Factorization Methods for Discrete Sequential Estimation*; Thornton
 /// (1976), *Triangular covariance factorizations for Kalman filtering*; Grewal & Andrews,
 /// *Kalman Filtering: Theory and Practice*, ch. 6; the seed's Day 3, Segment 1.
-#[derive(Debug, Clone)]
+#[derive(Debug)]
 pub struct Ud<T: Real, N: Dim>
 where
     DefaultAllocator: Allocator<N, N> + Allocator<N>,
@@ -51,16 +52,22 @@ where
 
 /// The scratch of the filter's steps, kept between them so that a step does not allocate:
 /// the sweep's `W` and vectors, the next factors (`u`: `n × n` column-major, the identity
-/// below the strict upper triangle; `d`), the rows of `H̃` (`n × m`), Bierman's and the
-/// innovation covariance's scratch. A clone starts with an empty one (it is resized
-/// on first use); `==` ignores it.
+/// below the strict upper triangle; `d`), the measurement update's working factors (`mu`:
+/// the columns of `U` padded to [`padded`]`(n)` rows; `md`) and state change `dx`, the rows
+/// of `H̃` (padded columns of `H̃ᵀ`), Bierman's and the innovation covariance's scratch, and
+/// the last checked `R`. A clone starts with an empty one (it is resized on first use);
+/// `==` ignores it.
 struct UdWorkspace<T> {
     sweep: SweepWork<T>,
     u: Vec<T>,
     d: Vec<T>,
+    mu: Vec<T>,
+    md: Vec<T>,
+    dx: Vec<T>,
     h_rows: Vec<T>,
     bierman: Vec<T>,
     innovation: Vec<T>,
+    noise: CheckedNoise<T>,
 }
 
 impl<T> Clone for UdWorkspace<T> {
@@ -75,9 +82,13 @@ impl<T> Default for UdWorkspace<T> {
             sweep: SweepWork::default(),
             u: Vec::new(),
             d: Vec::new(),
+            mu: Vec::new(),
+            md: Vec::new(),
+            dx: Vec::new(),
             h_rows: Vec::new(),
             bierman: Vec::new(),
             innovation: Vec::new(),
+            noise: CheckedNoise::default(),
         }
     }
 }
@@ -102,12 +113,56 @@ impl<T: Real> UdWorkspace<T> {
         self.d.resize(n, T::zero());
     }
 
+    /// Sizes the measurement update's buffers for `n` states and `m` scalars (the padding
+    /// rows zero when a size changes: they are never written) and copies the factors into
+    /// the working ones.
+    fn start_correct(&mut self, u: &[T], d: &[T], m: usize) {
+        let (n, ld) = (d.len(), padded(d.len()));
+        for (buf, len) in [(&mut self.mu, ld * n), (&mut self.h_rows, ld * m)] {
+            if buf.len() != len {
+                buf.clear();
+                buf.resize(len, T::zero());
+            }
+        }
+        pad_columns(&mut self.mu, u, n, ld);
+        self.md.clear();
+        self.md.extend_from_slice(d);
+        self.dx.clear();
+        self.dx.resize(ld, T::zero());
+        self.bierman.resize(scratch_len(n), T::zero());
+    }
+
     /// The factors of `Φ U D Uᵀ Φᵀ + G diag(q) Gᵀ` into `self.u`, `self.d`.
     #[allow(clippy::too_many_arguments)] // one time update's operands
     fn time_update(&mut self, phi: &[T], u: &[T], d: &[T], g: &[T], q: &[T], g_upper: bool) {
         self.size_factors(d.len());
         self.sweep
             .sweep(phi, u, d, g, q, g_upper, &mut self.u, &mut self.d);
+    }
+}
+
+/// A clone of the belief and the `Q` cache; the workspace is not cloned (a clone starts with
+/// an empty one, and `clone_from` keeps the target's, so a filter reset from a saved copy
+/// does not allocate).
+impl<T: Real, N: Dim> Clone for Ud<T, N>
+where
+    DefaultAllocator: Allocator<N, N> + Allocator<N>,
+{
+    fn clone(&self) -> Self {
+        Self {
+            x: self.x.clone(),
+            u: self.u.clone(),
+            d: self.d.clone(),
+            q_cache: self.q_cache.clone(),
+            work: UdWorkspace::default(),
+        }
+    }
+
+    fn clone_from(&mut self, source: &Self) {
+        self.x.clone_from(&source.x);
+        self.u.clone_from(&source.u);
+        self.d.clone_from(&source.d);
+        self.q_cache.clone_from(&source.q_cache);
     }
 }
 
@@ -304,28 +359,6 @@ where
     }
 }
 
-/// `H̃ = L⁻¹ H` on the rows of `H` held as the columns of `ht` (`n × m`, column-major), for
-/// the lower-triangular `l` (`m × m`, column-major, positive diagonal): column `i` becomes
-/// `(ht[:, i] − Σ_{k<i} L_ik ht[:, k]) / L_ii`, each element with the operations of
-/// [`Cholesky::solve_lower_mut`] in the same order (the same bits), as vector operations
-/// along the state index instead of a scalar loop per column of `H`.
-fn decorrelate_rows<T: Real>(ht: &mut [T], l: &[T], n: usize, m: usize) {
-    for i in 0..m {
-        let (done, rest) = ht.split_at_mut(i * n);
-        let col = &mut rest[..n];
-        for (k, y) in done.chunks_exact(n).enumerate() {
-            let lik = l[i + k * m];
-            for (o, &yk) in col.iter_mut().zip(y) {
-                *o -= lik * yk;
-            }
-        }
-        let lii = l[i + i * m];
-        for o in col.iter_mut() {
-            *o /= lii;
-        }
-    }
-}
-
 /// `S = H U D Uᵀ Hᵀ + R` (for the report), by the dispatched kernel of the private
 /// `innovation` module.
 fn innovation_covariance<T: Real, N: Dim, M: Dim>(
@@ -410,68 +443,71 @@ where
     {
         let n = self.x.nrows();
         let m = innovation.nrows();
-        let threshold = validate_correct_inputs(innovation, h, r, n, gate)?;
+        // the checks of `validate_correct_inputs` in its order, then R positive definite;
+        // an R equal to the kept one passed them all and is not checked or factored again
+        validate_measurement_operands(innovation, h, n)?;
+        let known_r = self.work.noise.holds(r.as_slice());
+        if !known_r {
+            validate_covariance("measurement noise R", r, m)?;
+        }
+        let threshold = gate.threshold(m)?;
+        if !known_r {
+            self.work.noise.factor(r)?;
+        }
         let s = innovation_covariance(&self.u, &self.d, h, r, &mut self.work.innovation);
-        // the rows of H as contiguous columns of Hᵀ (n × m), in the workspace
+        self.work
+            .start_correct(self.u.as_slice(), self.d.as_slice(), m);
+        let ld = padded(n);
         let UdWorkspace {
-            h_rows, bierman, ..
+            mu,
+            md,
+            dx,
+            h_rows,
+            bierman,
+            noise,
+            ..
         } = &mut self.work;
-        h_rows.resize(n * m, T::zero());
-        for (i, col) in h_rows.chunks_exact_mut(n).enumerate() {
-            for (c, o) in col.iter_mut().enumerate() {
-                *o = h[(i, c)];
+        // the rows of H as the padded columns of Hᵀ (ld × m)
+        if m > 0 {
+            for (c, hc) in h.as_slice().chunks_exact(m).enumerate() {
+                for (i, &v) in hc.iter().enumerate() {
+                    h_rows[i * ld + c] = v;
+                }
             }
         }
         // decorrelate: R = L Lᵀ, z̃ = L⁻¹ z, H̃ = L⁻¹ H, R̃ = I; a diagonal R is used as is
-        let (nu_w, r_w) = if is_diagonal(r) {
-            let r_w = OVector::<T, M>::from_fn_generic(r.shape_generic().0, U1, |i, _| r[(i, i)]);
-            (innovation.clone(), r_w)
-        } else {
-            let chol = Cholesky::new(r, "measurement noise R")?;
-            decorrelate_rows(h_rows, chol.l().as_slice(), n, m);
-            let mut nu_w = innovation.clone();
-            chol.solve_lower_mut(&mut nu_w);
-            let ones = innovation.map(|_| T::one());
-            (nu_w, ones)
-        };
-        let (mut dx, mut u, mut d) = (self.x.map(|_| T::zero()), self.u.clone(), self.d.clone());
+        let mut nu_w = innovation.clone();
+        if !noise.diagonal {
+            decorrelate_rows(h_rows, &noise.l, ld, m);
+            decorrelate_rows(nu_w.as_mut_slice(), &noise.l, 1, m);
+        }
         let mut nis = T::zero();
-        let scratch = bierman;
-        scratch.resize(3 * n, T::zero());
         for i in 0..m {
-            let h_row = &h_rows[i * n..(i + 1) * n];
+            let h_row = &h_rows[i * ld..(i + 1) * ld];
             // innovation of the i-th decorrelated scalar given the updates so far
-            let nu_i = nu_w[i] - kernels::dot(h_row, dx.as_slice());
-            let r_i = r_w[i];
-            if !r_i.is_finite() || r_i <= T::zero() {
-                return Err(EstimationError::NotPositiveDefinite {
-                    what: "measurement noise R",
-                    index: i,
-                    pivot: r_i.to_f64_lossless(),
-                });
-            }
+            let nu_i = nu_w[i] - kernels::dot(&h_row[..n], &dx[..n]);
             // the body of `bierman_update`, with one scratch for all m scalars
-            let alpha = scalar_update(
-                dx.as_mut_slice(),
-                u.as_mut_slice(),
-                d.as_mut_slice(),
-                h_row,
-                r_i,
-                nu_i,
-                scratch,
-            );
+            let alpha = scalar_update(dx, mu, md, h_row, noise.variance(i, m), nu_i, bierman);
             // νᵀ S⁻¹ ν = Σ ν_i² / α_i (the decorrelated sequential innovations are independent)
             nis += nu_i * nu_i / alpha;
         }
         let report = UpdateReport::decide(innovation, s, nis, threshold);
         if report.accepted {
-            let x = &self.x + dx;
+            let (nn, _) = self.u.shape_generic();
+            let x = OVector::<T, N>::from_fn_generic(nn, U1, |i, _| self.x[i] + dx[i]);
             ensure_finite_fast("updated state", &x)?;
-            ensure_finite_fast("updated factor U", &u)?;
-            ensure_finite_fast("updated factor D", &d)?;
+            if !kernels::all_finite(mu) {
+                let mut u = self.u.clone();
+                unpad_columns(u.as_mut_slice(), mu, n, ld);
+                ensure_finite("updated factor U", &u)?;
+            }
+            if !kernels::all_finite(md) {
+                let d = OVector::<T, N>::from_column_slice_generic(nn, U1, md);
+                ensure_finite("updated factor D", &d)?;
+            }
             self.x = x;
-            self.u = u;
-            self.d = d;
+            unpad_columns(self.u.as_mut_slice(), mu, n, ld);
+            self.d.as_mut_slice().copy_from_slice(md);
         }
         Ok(report)
     }

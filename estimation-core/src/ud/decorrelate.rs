@@ -1,0 +1,101 @@
+//! The measurement noise `R` of the UD filter's update, checked and factored once.
+//!
+//! Bierman's update takes scalars with independent noise. A correlated `R = L Lᵀ` is
+//! removed first: `z̃ = L⁻¹ z`, `H̃ = L⁻¹ H`, `R̃ = I` (Bierman 1977, §V.3; Grewal &
+//! Andrews §6.5); a diagonal `R` is used as is. A constant `R` (the usual case) is checked,
+//! and its Cholesky factor formed, at the first update only: [`CheckedNoise`] keeps the last
+//! `R` that passed with what was derived from it, and later updates only compare `R` with
+//! the kept copy (a NaN or any change fails the comparison and runs the checks again).
+
+use crate::filter::validate::{is_diagonal, same_elements};
+use crate::linalg::Cholesky;
+use crate::{EstimationError, Real, Result};
+use nalgebra::{DefaultAllocator, Dim, OMatrix, allocator::Allocator};
+
+/// The last measurement noise `R` that passed the checks, with its factor.
+#[derive(Debug)]
+pub(super) struct CheckedNoise<T> {
+    /// `R` (column-major, `m × m`); empty when no `R` is kept.
+    r: Vec<T>,
+    /// Whether `R` is diagonal (then it is used as is and `l` is empty).
+    pub(super) diagonal: bool,
+    /// The lower-triangular `L` of `R = L Lᵀ` (column-major), when `R` is not diagonal.
+    pub(super) l: Vec<T>,
+}
+
+impl<T> Default for CheckedNoise<T> {
+    fn default() -> Self {
+        Self {
+            r: Vec::new(),
+            diagonal: false,
+            l: Vec::new(),
+        }
+    }
+}
+
+impl<T: Real> CheckedNoise<T> {
+    /// Whether `r` is the kept `R` (which passed every check).
+    pub(super) fn holds(&self, r: &[T]) -> bool {
+        !self.r.is_empty() && same_elements(&self.r, r)
+    }
+
+    /// The noise variance of decorrelated scalar `i` of the kept `R`.
+    pub(super) fn variance(&self, i: usize, m: usize) -> T {
+        if self.diagonal {
+            self.r[i + i * m]
+        } else {
+            T::one()
+        }
+    }
+
+    /// Checks that the (finite, symmetric) `r` is positive definite and keeps it with its
+    /// factor: a diagonal `R` needs positive entries (the first other one is reported), any
+    /// other `R` a Cholesky factor (the failing pivot is reported). On error nothing is kept.
+    pub(super) fn factor<M: Dim>(&mut self, r: &OMatrix<T, M, M>) -> Result<()>
+    where
+        DefaultAllocator: Allocator<M, M>,
+    {
+        self.r.clear();
+        self.l.clear();
+        self.diagonal = is_diagonal(r);
+        if self.diagonal {
+            if let Some(i) = (0..r.nrows()).find(|&i| r[(i, i)] <= T::zero()) {
+                return Err(EstimationError::NotPositiveDefinite {
+                    what: "measurement noise R",
+                    index: i,
+                    pivot: r[(i, i)].to_f64_lossless(),
+                });
+            }
+        } else {
+            let chol = Cholesky::new(r, "measurement noise R")?;
+            self.l.extend_from_slice(chol.l().as_slice());
+        }
+        self.r.extend_from_slice(r.as_slice());
+        Ok(())
+    }
+}
+
+/// `Y ← L⁻¹ Y` for the `m` columns of `y` (each `rows` long, as the rows of `H` or the one
+/// innovation) and the lower-triangular `l` (`m × m`, column-major, positive diagonal):
+/// column `i` becomes `(y[:, i] − Σ_{k<i} L_ik y[:, k]) / L_ii`, each element with the
+/// operations of [`Cholesky::solve_lower_mut`] in the same order (the same bits), as vector
+/// operations along the column instead of a scalar loop per column of `H`.
+pub(super) fn decorrelate_rows<T: Real>(y: &mut [T], l: &[T], rows: usize, m: usize) {
+    if rows == 0 {
+        return;
+    }
+    for i in 0..m {
+        let (done, rest) = y.split_at_mut(i * rows);
+        let col = &mut rest[..rows];
+        for (k, yk) in done.chunks_exact(rows).enumerate() {
+            let lik = l[i + k * m];
+            for (o, &v) in col.iter_mut().zip(yk) {
+                *o -= lik * v;
+            }
+        }
+        let lii = l[i + i * m];
+        for o in col.iter_mut() {
+            *o /= lii;
+        }
+    }
+}
