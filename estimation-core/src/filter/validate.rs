@@ -64,10 +64,7 @@ where
 /// `a == b` for two slices (equal lengths and elements), scanned without an early exit; a
 /// NaN in either makes them differ.
 pub(crate) fn same_elements<T: Real>(a: &[T], b: &[T]) -> bool {
-    a.len() == b.len()
-        && a.iter()
-            .zip(b)
-            .fold(true, |same, (x, y)| same & (x == y))
+    a.len() == b.len() && a.iter().zip(b).fold(true, |same, (x, y)| same & (x == y))
 }
 
 /// The last process noise matrix `Q` that passed [`validate_covariance`]: a constant `Q` (the

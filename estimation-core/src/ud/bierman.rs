@@ -22,8 +22,9 @@
 //! - `f_j` sums `U_kj h_k` in `LANES` independent lanes (`k mod LANES`) and reduces them as
 //!   [`kernels::dot`] does; the last, partial block of a column is masked instead of run as
 //!   a scalar remainder loop.
-//! - The recursion for `α` alone is a chain (one fused add per state); `d̄_j` and `λ_j`
-//!   are then element-wise vector operations over `j` (independent divisions).
+//! - The recursion for `α` alone is a chain (one fused add per state), run as each `f_j`
+//!   arrives; `d̄_j` and `λ_j` are then element-wise vector operations over `j`
+//!   (independent divisions).
 //! - The column loop keeps one block of `b` in registers while it walks the columns: the
 //!   chain of each `b_i` never goes through memory.
 //!
@@ -128,6 +129,22 @@ pub(super) fn scalar_update<T: Real>(
 }
 }
 
+/// `LIVE[k][l]`: whether lane `l` is one of the first `k` (a table, not a comparison: the
+/// compiler turns a comparison with a run-time `k` into a branch per lane).
+const LIVE: [[bool; LANES]; LANES + 1] = {
+    let mut t = [[false; LANES]; LANES + 1];
+    let mut k = 0;
+    while k <= LANES {
+        let mut l = 0;
+        while l < LANES {
+            t[k][l] = l < k;
+            l += 1;
+        }
+        k += 1;
+    }
+    t
+};
+
 /// `((a0 + a4) + (a1 + a5)) + ((a2 + a6) + (a3 + a7))`: the reduction of
 /// [`kernels::dot`](crate::linalg::kernels::dot).
 #[inline(always)]
@@ -155,6 +172,7 @@ fn update_body<T: Real, const FMA: bool>(
     let (b, rest) = rest.split_at_mut(ld);
     let (lambda, rest) = rest.split_at_mut(ld);
     let alpha = &mut rest[..n + 1];
+    alpha[0] = r;
     // f = Uᵀ hᵀ (U unit upper triangular): f_j = h_j + Σ_{k<j} U_kj h_k, summed in LANES
     // lanes (k mod LANES) as `kernels::dot` does; the partial block masked
     for (j, col) in u.chunks_exact(ld).enumerate() {
@@ -172,21 +190,19 @@ fn update_body<T: Real, const FMA: bool>(
             let (uc, hc) = (&col[o..o + LANES], &h[o..o + LANES]);
             for l in 0..LANES {
                 let t = fmadd::<T, FMA>(uc[l], hc[l], acc[l]);
-                acc[l] = if l < live { t } else { acc[l] };
+                acc[l] = if LIVE[live][l] { t } else { acc[l] };
             }
         }
-        f[j] = h[j] + reduce(&acc);
+        let fj = h[j] + reduce(&acc);
+        f[j] = fj;
+        // the recursion as f_j arrives (the only chain, it overlaps the next columns):
+        // v_j = d_j f_j, α_j = α_{j−1} + f_j v_j
+        let vj = d[j] * fj;
+        v[j] = vj;
+        alpha[j + 1] = fmadd::<T, FMA>(fj, vj, alpha[j]);
     }
-    // the recursion: v_j = d_j f_j, α_j = α_{j−1} + f_j v_j (the only chain), then
-    // D̄_j = d_j (α_{j−1}/α_j) and λ_j = −f_j/α_{j−1} element-wise
-    for ((vj, &dj), &fj) in v.iter_mut().zip(d.iter()).zip(f.iter()) {
-        *vj = dj * fj;
-    }
+    // D̄_j = d_j (α_{j−1}/α_j) and λ_j = −f_j/α_{j−1}, element-wise (independent divisions)
     v[n..].fill(T::zero());
-    alpha[0] = r;
-    for j in 0..n {
-        alpha[j + 1] = fmadd::<T, FMA>(f[j], v[j], alpha[j]);
-    }
     for (j, dj) in d.iter_mut().enumerate() {
         *dj *= alpha[j] / alpha[j + 1];
     }
@@ -208,8 +224,8 @@ fn update_body<T: Real, const FMA: bool>(
                 let old = col[l];
                 let new_u = fmadd::<T, FMA>(bb[l], lj, old);
                 let new_b = fmadd::<T, FMA>(old, vj, bb[l]);
-                col[l] = if l < live { new_u } else { old };
-                bb[l] = if l < live { new_b } else { bb[l] };
+                col[l] = if LIVE[live][l] { new_u } else { old };
+                bb[l] = if LIVE[live][l] { new_b } else { bb[l] };
             }
         }
         for j in i0 + LANES..n {
@@ -234,8 +250,8 @@ fn update_body<T: Real, const FMA: bool>(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::ud::UdFactors;
     use crate::linalg::kernels;
+    use crate::ud::UdFactors;
     use nalgebra::{Matrix3, Vector3};
 
     #[test]
@@ -259,7 +275,8 @@ mod tests {
     /// column, the recursion in one scalar loop, the columns through memory.
     fn textbook<T: Real>(x: &mut [T], u: &mut [T], d: &mut [T], h: &[T], r: T, nu: T) -> T {
         let n = d.len();
-        let (mut f, mut b, mut lambda) = (vec![T::zero(); n], vec![T::zero(); n], vec![T::zero(); n]);
+        let (mut f, mut b, mut lambda) =
+            (vec![T::zero(); n], vec![T::zero(); n], vec![T::zero(); n]);
         for (j, fj) in f.iter_mut().enumerate() {
             *fj = h[j] + kernels::dot(&u[j * n..j * n + j], &h[..j]);
         }
@@ -312,10 +329,23 @@ mod tests {
                 }
             }
             let d: Vec<T> = (0..n)
-                .map(|i| if i % 5 == 3 { T::zero() } else { T::of(next(&mut s) + 1.5) })
+                .map(|i| {
+                    if i % 5 == 3 {
+                        T::zero()
+                    } else {
+                        T::of(next(&mut s) + 1.5)
+                    }
+                })
                 .collect();
-            let h: Vec<T> =
-                (0..n).map(|i| if i % 7 == 2 { T::zero() } else { T::of(next(&mut s)) }).collect();
+            let h: Vec<T> = (0..n)
+                .map(|i| {
+                    if i % 7 == 2 {
+                        T::zero()
+                    } else {
+                        T::of(next(&mut s))
+                    }
+                })
+                .collect();
             let x: Vec<T> = (0..n).map(|_| T::of(next(&mut s))).collect();
             let (r, nu) = (T::of(0.3), T::of(0.7));
             let (mut u0, mut d0, mut x0) = (u.clone(), d.clone(), x.clone());
@@ -332,14 +362,27 @@ mod tests {
             let mut d1 = d.clone();
             let mut scratch = vec![T::of(f64::NAN); scratch_len(n)];
             let a1 = scalar_update(&mut xp, &mut up, &mut d1, &hp, r, nu, &mut scratch);
-            let bits = |v: &[T]| v.iter().map(|e| e.to_f64_lossless().to_bits()).collect::<Vec<_>>();
+            let bits = |v: &[T]| {
+                v.iter()
+                    .map(|e| e.to_f64_lossless().to_bits())
+                    .collect::<Vec<_>>()
+            };
             assert_eq!(bits(&[a0]), bits(&[a1]), "alpha, n = {n}");
             assert_eq!(bits(&x0), bits(&xp[..n]), "x, n = {n}");
             assert_eq!(bits(&d0), bits(&d1), "D, n = {n}");
             for j in 0..n {
                 let col = &up[j * ld..j * ld + j + 1];
-                assert_eq!(bits(&u0[j * n..j * n + j + 1]), bits(col), "U column {j}, n = {n}");
-                assert!(up[j * ld + j + 1..(j + 1) * ld].iter().all(|e| e.to_f64_lossless().is_nan()), "padding kept");
+                assert_eq!(
+                    bits(&u0[j * n..j * n + j + 1]),
+                    bits(col),
+                    "U column {j}, n = {n}"
+                );
+                assert!(
+                    up[j * ld + j + 1..(j + 1) * ld]
+                        .iter()
+                        .all(|e| e.to_f64_lossless().is_nan()),
+                    "padding kept"
+                );
             }
         }
     }
@@ -364,7 +407,14 @@ mod tests {
         let h = nalgebra::DVector::from_fn(n, |_, _| next(&mut s));
         let x = nalgebra::DVector::from_fn(n, |_, _| next(&mut s));
         let (mut u0, mut d0, mut x0) = (u.clone(), d.clone(), x.clone());
-        let a0 = textbook(x0.as_mut_slice(), u0.as_mut_slice(), d0.as_mut_slice(), h.as_slice(), 0.2, -0.4);
+        let a0 = textbook(
+            x0.as_mut_slice(),
+            u0.as_mut_slice(),
+            d0.as_mut_slice(),
+            h.as_slice(),
+            0.2,
+            -0.4,
+        );
         let (mut u1, mut d1, mut x1) = (u, d, x);
         let a1 = bierman_update(&mut x1, &mut u1, &mut d1, &h, 0.2, -0.4).unwrap();
         assert_eq!(a0.to_bits(), a1.to_bits());

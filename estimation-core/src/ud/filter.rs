@@ -5,7 +5,8 @@ use super::decorrelate::{CheckedNoise, decorrelate_rows};
 use super::mwgs::SweepWork;
 use super::{UdFactors, agee_turner_update, factor::reconstruct};
 use crate::filter::validate::{
-    ensure_finite_fast, same_matrix, validate_covariance, validate_measurement_operands,
+    ensure_finite_fast, same_elements, same_matrix, validate_covariance,
+    validate_measurement_operands,
 };
 use crate::filter::{Filter, Gate, Gaussian, UpdateReport};
 use crate::linalg::{ensure_finite, ensure_shape, kernels};
@@ -54,8 +55,8 @@ where
 /// the sweep's `W` and vectors, the next factors (`u`: `n × n` column-major, the identity
 /// below the strict upper triangle; `d`), the measurement update's working factors (`mu`:
 /// the columns of `U` padded to [`padded`]`(n)` rows; `md`) and state change `dx`, the rows
-/// of `H̃` (padded columns of `H̃ᵀ`), Bierman's and the innovation covariance's scratch, and
-/// the last checked `R`. A clone starts with an empty one (it is resized on first use);
+/// of `H̃` (padded columns of `H̃ᵀ`) and the `n` and `H` they were formed from (under the
+/// kept `R`), Bierman's and the innovation covariance's scratch, and the last checked `R`. A clone starts with an empty one (it is resized on first use);
 /// `==` ignores it.
 struct UdWorkspace<T> {
     sweep: SweepWork<T>,
@@ -65,6 +66,7 @@ struct UdWorkspace<T> {
     md: Vec<T>,
     dx: Vec<T>,
     h_rows: Vec<T>,
+    h_key: Option<(usize, Vec<T>)>,
     bierman: Vec<T>,
     innovation: Vec<T>,
     noise: CheckedNoise<T>,
@@ -86,6 +88,7 @@ impl<T> Default for UdWorkspace<T> {
             md: Vec::new(),
             dx: Vec::new(),
             h_rows: Vec::new(),
+            h_key: None,
             bierman: Vec::new(),
             innovation: Vec::new(),
             noise: CheckedNoise::default(),
@@ -118,6 +121,9 @@ impl<T: Real> UdWorkspace<T> {
     /// the working ones.
     fn start_correct(&mut self, u: &[T], d: &[T], m: usize) {
         let (n, ld) = (d.len(), padded(d.len()));
+        if self.h_rows.len() != ld * m {
+            self.h_key = None;
+        }
         for (buf, len) in [(&mut self.mu, ld * n), (&mut self.h_rows, ld * m)] {
             if buf.len() != len {
                 buf.clear();
@@ -367,6 +373,7 @@ fn innovation_covariance<T: Real, N: Dim, M: Dim>(
     h: &OMatrix<T, M, N>,
     r: &OMatrix<T, M, M>,
     buf: &mut Vec<T>,
+    same_h: bool,
 ) -> OMatrix<T, M, M>
 where
     DefaultAllocator: Allocator<N, N> + Allocator<N> + Allocator<M, N> + Allocator<M, M>,
@@ -379,6 +386,7 @@ where
         r.as_slice(),
         s.as_mut_slice(),
         buf,
+        same_h,
     );
     s
 }
@@ -452,9 +460,13 @@ where
         }
         let threshold = gate.threshold(m)?;
         if !known_r {
+            self.work.h_key = None;
             self.work.noise.factor(r)?;
         }
-        let s = innovation_covariance(&self.u, &self.d, h, r, &mut self.work.innovation);
+        // an H equal to the last one (under the same R) reuses its copies: the padded H of
+        // `S` and the decorrelated rows H̃
+        let known_h = matches!(&self.work.h_key, Some((kn, kh)) if *kn == n && same_elements(kh, h.as_slice()));
+        let s = innovation_covariance(&self.u, &self.d, h, r, &mut self.work.innovation, known_h);
         self.work
             .start_correct(self.u.as_slice(), self.d.as_slice(), m);
         let ld = padded(n);
@@ -463,22 +475,35 @@ where
             md,
             dx,
             h_rows,
+            h_key,
             bierman,
             noise,
             ..
         } = &mut self.work;
-        // the rows of H as the padded columns of Hᵀ (ld × m)
-        if m > 0 {
-            for (c, hc) in h.as_slice().chunks_exact(m).enumerate() {
-                for (i, &v) in hc.iter().enumerate() {
-                    h_rows[i * ld + c] = v;
+        // decorrelate: R = L Lᵀ, z̃ = L⁻¹ z, H̃ = L⁻¹ H, R̃ = I; a diagonal R is used as is
+        if !known_h {
+            // the rows of H as the padded columns of Hᵀ (ld × m)
+            if m > 0 {
+                for (c, hc) in h.as_slice().chunks_exact(m).enumerate() {
+                    for (i, &v) in hc.iter().enumerate() {
+                        h_rows[i * ld + c] = v;
+                    }
                 }
             }
+            if !noise.diagonal {
+                decorrelate_rows(h_rows, &noise.l, ld, m);
+            }
+            match h_key {
+                Some((kn, kh)) => {
+                    *kn = n;
+                    kh.clear();
+                    kh.extend_from_slice(h.as_slice());
+                }
+                None => *h_key = Some((n, h.as_slice().to_vec())),
+            }
         }
-        // decorrelate: R = L Lᵀ, z̃ = L⁻¹ z, H̃ = L⁻¹ H, R̃ = I; a diagonal R is used as is
         let mut nu_w = innovation.clone();
         if !noise.diagonal {
-            decorrelate_rows(h_rows, &noise.l, ld, m);
             decorrelate_rows(nu_w.as_mut_slice(), &noise.l, 1, m);
         }
         let mut nis = T::zero();

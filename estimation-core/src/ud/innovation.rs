@@ -4,7 +4,9 @@
 //! U_lj` (`U` unit upper triangular), then `S = R + F D Fᵀ`. With `m ≤ 8` (the usual
 //! measurement) a column of `F` is one vector of 8 lanes (the rows of `H` padded with
 //! zeros), so both products are vector multiply-adds with a broadcast scalar, on the best
-//! SIMD target of the CPU; a larger `m` runs the same sums with run-time lengths.
+//! SIMD target of the CPU, two columns of `F` and four of `S` at a time (independent
+//! chains: one column alone is a chain of `n` dependent multiply-adds); a larger `m` runs
+//! the same sums with run-time lengths. Every element's sum is in the same order either way.
 
 use crate::Real;
 use crate::linalg::tiled::{FMA_STATIC, fmadd};
@@ -15,14 +17,17 @@ const LANES: usize = 8;
 crate::linalg::dispatch::simd_dispatch! {
 /// Writes `S = R + H U D Uᵀ Hᵀ` into `s` (`m × m`, column-major, exactly symmetric: the
 /// upper triangle mirrored); `u` is `n × n`, `h` and `r` column-major.
-fn dispatched<T: Real>(u: &[T], d: &[T], h: &[T], r: &[T], s: &mut [T], buf: &mut [T]) {
+#[allow(clippy::too_many_arguments)] // the operands and the scratch
+fn dispatched<T: Real>(u: &[T], d: &[T], h: &[T], r: &[T], s: &mut [T], buf: &mut [T], h_kept: bool) {
     // the build's arithmetic in every clone (the clones differ in vector width only)
-    body::<T, FMA_STATIC>(u, d, h, r, s, buf)
+    body::<T, FMA_STATIC>(u, d, h, r, s, buf, h_kept)
 }
 }
 
 /// Writes `S = R + H U D Uᵀ Hᵀ` into `s` (as the dispatched kernel), with `buf` as the
 /// scratch (kept by the caller between calls; resized, zeroed, when the sizes change).
+/// `same_h`: the caller knows that `h` is the `H` of the previous call with this `buf`
+/// (then its padded copy there is reused).
 pub(super) fn innovation_covariance<T: Real>(
     u: &[T],
     d: &[T],
@@ -30,25 +35,37 @@ pub(super) fn innovation_covariance<T: Real>(
     r: &[T],
     s: &mut [T],
     buf: &mut Vec<T>,
+    same_h: bool,
 ) {
     let (n, m) = (d.len(), r.len().isqrt());
     let ld = if m <= LANES { LANES } else { m };
     let len = 2 * ld * n + ld;
+    let mut h_kept = same_h;
     if buf.len() != len {
         buf.clear();
         buf.resize(len, T::zero());
+        h_kept = false;
     }
-    dispatched(u, d, h, r, s, buf)
+    dispatched(u, d, h, r, s, buf, h_kept)
 }
 
 /// [`innovation_covariance`] for one arithmetic (`FMA`: fused multiply-adds).
 #[inline(always)]
-fn body<T: Real, const FMA: bool>(u: &[T], d: &[T], h: &[T], r: &[T], s: &mut [T], buf: &mut [T]) {
+#[allow(clippy::too_many_arguments)] // the operands and the scratch
+fn body<T: Real, const FMA: bool>(
+    u: &[T],
+    d: &[T],
+    h: &[T],
+    r: &[T],
+    s: &mut [T],
+    buf: &mut [T],
+    h_kept: bool,
+) {
     let m = r.len().isqrt();
     if m <= LANES {
-        products::<T, FMA, LANES>(u, d, h, r, s, m, buf);
+        products::<T, FMA, LANES>(u, d, h, r, s, m, buf, h_kept);
     } else {
-        products::<T, FMA, 0>(u, d, h, r, s, m, buf);
+        products::<T, FMA, 0>(u, d, h, r, s, m, buf, h_kept);
     }
 }
 
@@ -64,6 +81,7 @@ fn products<T: Real, const FMA: bool, const L: usize>(
     s: &mut [T],
     m: usize,
     buf: &mut [T],
+    h_kept: bool,
 ) {
     let n = d.len();
     let ld = if L > 0 { L } else { m };
@@ -71,23 +89,45 @@ fn products<T: Real, const FMA: bool, const L: usize>(
     // F[:, j] = H[:, j] + Σ_{l<j} H[:, l] U_lj
     let (hp, rest) = buf.split_at_mut(ld * n);
     let (f, a) = rest.split_at_mut(ld * n);
-    for (j, col) in hp.chunks_exact_mut(ld).enumerate() {
-        col[..m].copy_from_slice(&h[j * m..(j + 1) * m]);
+    if !h_kept {
+        for (j, col) in hp.chunks_exact_mut(ld).enumerate() {
+            col[..m].copy_from_slice(&h[j * m..(j + 1) * m]);
+        }
     }
-    f.copy_from_slice(hp);
     if L > 0 {
-        // the same sums, accumulated in registers (an array of L lanes), not through memory
-        for (j, col) in f.chunks_exact_mut(L).enumerate() {
-            let mut acc = [T::zero(); L];
-            acc.copy_from_slice(col);
-            for (src, &ulj) in hp.chunks_exact(L).zip(&u[j * n..j * n + j]) {
-                for (o, &x) in acc.iter_mut().zip(src) {
+        // the same sums, accumulated in registers (an array of L lanes), not through memory,
+        // two columns at a time (two independent chains sharing the loads of H)
+        for (jp, cols) in f.chunks_mut(2 * L).enumerate() {
+            let j = 2 * jp;
+            let mut acc = [[T::zero(); L]; 2];
+            for (a, col) in acc.iter_mut().zip(hp[j * L..].chunks_exact(L)) {
+                a.copy_from_slice(col);
+            }
+            let next = (j + 1 < n).then(|| &u[(j + 1) * n..(j + 1) * n + j + 1]);
+            for (l, src) in hp.chunks_exact(L).take(j).enumerate() {
+                let ulj = u[l + j * n];
+                for (o, &x) in acc[0].iter_mut().zip(src) {
                     *o = fmadd::<T, FMA>(x, ulj, *o);
                 }
+                if let Some(un) = next {
+                    for (o, &x) in acc[1].iter_mut().zip(src) {
+                        *o = fmadd::<T, FMA>(x, un[l], *o);
+                    }
+                }
             }
-            col.copy_from_slice(&acc);
+            if let Some(un) = next {
+                // the last term of column j + 1: H[:, j] U_{j, j+1}
+                let src = &hp[j * L..(j + 1) * L];
+                for (o, &x) in acc[1].iter_mut().zip(src) {
+                    *o = fmadd::<T, FMA>(x, un[j], *o);
+                }
+            }
+            for (a, col) in acc.iter().zip(cols.chunks_exact_mut(L)) {
+                col.copy_from_slice(a);
+            }
         }
     } else {
+        f.copy_from_slice(hp);
         for (j, col) in f.chunks_exact_mut(ld).enumerate() {
             for (src, &ulj) in hp.chunks_exact(ld).zip(&u[j * n..j * n + j]) {
                 for (o, &x) in col.iter_mut().zip(src) {
@@ -97,23 +137,37 @@ fn products<T: Real, const FMA: bool, const L: usize>(
         }
     }
     // S = R + F D Fᵀ, column k: Σ_j F[:, j] (d_j F[k, j]); the upper triangle, mirrored
-    for k in 0..m {
-        if L > 0 {
-            let mut acc = [T::zero(); L];
+    if L > 0 {
+        // KB columns of S at a time: KB independent chains sharing the loads of F
+        const KB: usize = 4;
+        for k0 in (0..m).step_by(KB) {
+            let mut acc = [[T::zero(); L]; KB];
             for (col, &dj) in f.chunks_exact(L).zip(d) {
-                let c = dj * col[k];
-                for (o, &x) in acc.iter_mut().zip(col) {
-                    *o = fmadd::<T, FMA>(x, c, *o);
+                for (kk, a) in acc.iter_mut().enumerate() {
+                    // k0 + kk < L: m ≤ L and L a multiple of KB (padding rows of F are zero)
+                    let c = dj * col[(k0 + kk) % L];
+                    for (o, &x) in a.iter_mut().zip(col) {
+                        *o = fmadd::<T, FMA>(x, c, *o);
+                    }
                 }
             }
-            a.copy_from_slice(&acc);
-        } else {
-            a.fill(T::zero());
-            for (col, &dj) in f.chunks_exact(ld).zip(d) {
-                let c = dj * col[k];
-                for (o, &x) in a.iter_mut().zip(col) {
-                    *o = fmadd::<T, FMA>(x, c, *o);
+            for (kk, a) in acc.iter().enumerate().take(m - k0) {
+                let k = k0 + kk;
+                for i in 0..=k {
+                    let v = r[i + k * m] + a[i];
+                    s[i + k * m] = v;
+                    s[k + i * m] = v;
                 }
+            }
+        }
+        return;
+    }
+    for k in 0..m {
+        a.fill(T::zero());
+        for (col, &dj) in f.chunks_exact(ld).zip(d) {
+            let c = dj * col[k];
+            for (o, &x) in a.iter_mut().zip(col) {
+                *o = fmadd::<T, FMA>(x, c, *o);
             }
         }
         for i in 0..=k {
