@@ -173,6 +173,8 @@ fn update_body<T: Real, const FMA: bool>(
     let (lambda, rest) = rest.split_at_mut(ld);
     let alpha = &mut rest[..n + 1];
     alpha[0] = r;
+    // the running α in a register (through the array, each step would wait for a store)
+    let mut alpha_j = r;
     // f = Uᵀ hᵀ (U unit upper triangular): f_j = h_j + Σ_{k<j} U_kj h_k, summed in LANES
     // lanes (k mod LANES) as `kernels::dot` does; the partial block masked
     for (j, col) in u.chunks_exact(ld).enumerate() {
@@ -199,7 +201,8 @@ fn update_body<T: Real, const FMA: bool>(
         // v_j = d_j f_j, α_j = α_{j−1} + f_j v_j
         let vj = d[j] * fj;
         v[j] = vj;
-        alpha[j + 1] = fmadd::<T, FMA>(fj, vj, alpha[j]);
+        alpha_j = fmadd::<T, FMA>(fj, vj, alpha_j);
+        alpha[j + 1] = alpha_j;
     }
     // D̄_j = d_j (α_{j−1}/α_j) and λ_j = −f_j/α_{j−1}, element-wise (independent divisions)
     v[n..].fill(T::zero());

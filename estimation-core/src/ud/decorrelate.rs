@@ -99,3 +99,98 @@ pub(super) fn decorrelate_rows<T: Real>(y: &mut [T], l: &[T], rows: usize, m: us
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use crate::EstimationError;
+    use crate::filter::{Filter, Gate};
+    use crate::ud::Ud;
+    use nalgebra::{DMatrix, DVector};
+
+    /// A filter with a full covariance (4 states).
+    fn filter() -> Ud<f64, nalgebra::Dyn> {
+        let a = DMatrix::from_fn(4, 4, |i, j| ((i * 4 + j) as f64 * 0.37).sin());
+        let p0 = &a * a.transpose() + DMatrix::identity(4, 4);
+        Ud::new(DVector::from_fn(4, |i, _| i as f64 * 0.1), p0).unwrap()
+    }
+
+    /// The update of a copy without any kept `R` or `H̃` (a clone starts with none).
+    fn fresh(
+        ud: &Ud<f64, nalgebra::Dyn>,
+        nu: &DVector<f64>,
+        h: &DMatrix<f64>,
+        r: &DMatrix<f64>,
+    ) -> Ud<f64, nalgebra::Dyn> {
+        let mut f = ud.clone();
+        f.correct(nu, h, r, Gate::None).unwrap();
+        f
+    }
+
+    fn bits(ud: &Ud<f64, nalgebra::Dyn>) -> Vec<u64> {
+        let (x, u, d) = (ud.state(), ud.u(), ud.d());
+        x.iter()
+            .chain(u.iter())
+            .chain(d.iter())
+            .map(|v| v.to_bits())
+            .collect()
+    }
+
+    #[test]
+    fn kept_noise_and_rows_give_the_bits_of_a_fresh_update_and_a_changed_r_is_checked_again() {
+        let h = DMatrix::from_fn(2, 4, |i, j| 1.0 + (i + 2 * j) as f64 * 0.25);
+        let h2 = DMatrix::from_fn(2, 4, |i, j| 0.5 - (i * j) as f64 * 0.3);
+        let r = DMatrix::from_row_slice(2, 2, &[0.5, 0.1, 0.1, 0.3]);
+        let r_diag = DMatrix::from_row_slice(2, 2, &[0.5, 0.0, 0.0, 0.3]);
+        let nu = DVector::from_row_slice(&[0.2, -0.1]);
+        let mut ud = filter();
+        // every step equals the same step of a copy that keeps nothing
+        for (h, r) in [
+            (&h, &r),
+            (&h, &r),
+            (&h2, &r),
+            (&h2, &r_diag),
+            (&h, &r_diag),
+            (&h, &r),
+        ] {
+            let expected = fresh(&ud, &nu, h, r);
+            ud.correct(&nu, h, r, Gate::None).unwrap();
+            assert_eq!(bits(&ud), bits(&expected));
+        }
+        // a changed R that is not positive definite is an error and changes nothing
+        let before = bits(&ud);
+        let not_pd = DMatrix::from_row_slice(2, 2, &[1.0, 2.0, 2.0, 1.0]);
+        let err = ud.correct(&nu, &h, &not_pd, Gate::None).unwrap_err();
+        assert!(
+            matches!(err, EstimationError::NotPositiveDefinite { index: 1, .. }),
+            "{err}"
+        );
+        assert_eq!(bits(&ud), before);
+        let bad_diag = DMatrix::from_row_slice(2, 2, &[0.5, 0.0, 0.0, -0.3]);
+        let err = ud.correct(&nu, &h, &bad_diag, Gate::None).unwrap_err();
+        assert!(
+            matches!(err, EstimationError::NotPositiveDefinite { index: 1, .. }),
+            "{err}"
+        );
+        assert_eq!(bits(&ud), before);
+        // a NaN in a kept-looking R fails the comparison and the checks
+        let mut nan_r = r.clone();
+        nan_r[(0, 1)] = f64::NAN;
+        assert!(ud.correct(&nu, &h, &nan_r, Gate::None).is_err());
+        assert_eq!(bits(&ud), before);
+        // then the good R again: the same bits as a fresh update
+        let expected = fresh(&ud, &nu, &h, &r);
+        ud.correct(&nu, &h, &r, Gate::None).unwrap();
+        assert_eq!(bits(&ud), bits(&expected));
+        // a rejected update (gate) leaves the filter as it was, the kept R in play
+        let before = bits(&ud);
+        let report = ud
+            .correct(&(nu.clone() * 1e3), &h, &r, Gate::Threshold(1.0))
+            .unwrap();
+        assert!(!report.accepted);
+        assert_eq!(bits(&ud), before);
+        // and the next accepted one is again a fresh one's
+        let expected = fresh(&ud, &nu, &h, &r);
+        ud.correct(&nu, &h, &r, Gate::None).unwrap();
+        assert_eq!(bits(&ud), bits(&expected));
+    }
+}
