@@ -18,7 +18,9 @@ use nalgebra::{DefaultAllocator, Dim, OMatrix, OVector, U1, allocator::Allocator
 ///
 /// - Measurement update: [`bierman_update`](super::bierman_update) on each scalar measurement; a vector
 ///   measurement with correlated `R = L Lᵀ` is first decorrelated (`L⁻¹ z`, `L⁻¹ H`, unit
-///   noise) by triangular solves with [`Cholesky`]. No matrix is inverted.
+///   noise) by triangular solves with [`Cholesky`](crate::linalg::Cholesky). No matrix is inverted.
+///   A constant `R` is checked and factored once (the last `R` that passed is kept with
+///   its factor), and a constant `H` decorrelated once (the rows of the last `H̃`).
 /// - Time update: [`thornton_update`](super::thornton_update) (MWGS) of `Φ U D Uᵀ Φᵀ + G Q Gᵀ`; through the
 ///   [`Filter`] trait a full `Q` is UD-factored first (once
 ///   for a constant `Q`: the factors of the last `Q` are kept), [`Ud::propagate_diagonal`] takes
@@ -48,7 +50,7 @@ where
     /// belief (ignored by `==`).
     q_cache: Option<CachedNoise<T, N>>,
     /// Scratch reused by every step (no allocation per step). Not part of the belief.
-    work: UdWorkspace<T>,
+    work: Box<UdWorkspace<T>>,
 }
 
 /// The scratch of the filter's steps, kept between them so that a step does not allocate:
@@ -160,7 +162,7 @@ where
             u: self.u.clone(),
             d: self.d.clone(),
             q_cache: self.q_cache.clone(),
-            work: UdWorkspace::default(),
+            work: Box::default(),
         }
     }
 
@@ -202,7 +204,7 @@ where
             u: f.u,
             d: f.d,
             q_cache: None,
-            work: UdWorkspace::default(),
+            work: Box::default(),
         })
     }
 
@@ -216,7 +218,7 @@ where
             u: f.u,
             d: f.d,
             q_cache: None,
-            work: UdWorkspace::default(),
+            work: Box::default(),
         })
     }
 
@@ -479,7 +481,7 @@ where
             bierman,
             noise,
             ..
-        } = &mut self.work;
+        } = &mut *self.work;
         // decorrelate: R = L Lᵀ, z̃ = L⁻¹ z, H̃ = L⁻¹ H, R̃ = I; a diagonal R is used as is
         if !known_h {
             // the rows of H as the padded columns of Hᵀ (ld × m)
