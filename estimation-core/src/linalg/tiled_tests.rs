@@ -343,97 +343,60 @@ fn the_arithmetic_flag_is_fused_or_unfused_as_defined() {
     }
 }
 
-/// The 512-bit `f64` tiles of [`super::wide`] against the portable ones, bit for bit, in
-/// both products of the time update and the four of the Joseph update, for every size with
-/// whole tiles (n = 8…26: overlapping last blocks, narrow outputs of 1–7 columns). Needs a
-/// CPU with AVX-512F; elsewhere the wide tiles are never selected and the test says so.
-#[test]
-fn wide_tiles_give_the_portable_tiles_bits() {
-    if !has_avx512f() {
-        eprintln!("no AVX-512F on this CPU: the wide tiles are not selected here");
-        return;
-    }
-    const S: bool = tiled::FMA_STATIC;
-    let mut g = SplitMix64::new(2027);
-    for n in 8..=26 {
-        let (phi, p, q) = (uniform(&mut g, n, n), spd(&mut g, n), spd(&mut g, n));
-        let (phi_s, p_s, q_s) = (phi.as_slice(), p.as_slice(), q.as_slice());
-        let mut tmp = DMatrix::zeros(n, n);
-        let (mut portable, mut wide) = (DMatrix::zeros(n, n), DMatrix::zeros(n, n));
-        tiled::congruence_plus::<f64, S, false, 8>(
-            portable.as_mut_slice(),
-            tmp.as_mut_slice(),
-            phi_s,
-            p_s,
-            q_s,
-            n,
-        );
-        tiled::congruence_plus::<f64, S, true, 8>(
-            wide.as_mut_slice(),
-            tmp.as_mut_slice(),
-            phi_s,
-            p_s,
-            q_s,
-            n,
-        );
-        assert_eq!(wide, portable, "Φ P Φᵀ + Q, n = {n}");
-        for m in 1..=9 {
-            let (k, h, r) = (uniform(&mut g, n, m), uniform(&mut g, m, n), spd(&mut g, m));
-            let pht = &p * h.transpose();
-            let (k_s, pht_s, h_s, r_s) = (k.as_slice(), pht.as_slice(), h.as_slice(), r.as_slice());
-            let run = |out: &mut DMatrix<f64>, wide: bool| {
-                let (mut mb, mut kr, mut wb) = (
-                    DMatrix::zeros(n, n),
-                    DMatrix::zeros(n, m),
-                    DMatrix::zeros(n, m),
-                );
-                let (o, mb, kr, wb) = (
-                    out.as_mut_slice(),
-                    mb.as_mut_slice(),
-                    kr.as_mut_slice(),
-                    wb.as_mut_slice(),
-                );
-                if wide {
-                    tiled::joseph_stabilized::<f64, S, true, 8>(
-                        o, mb, kr, wb, p_s, k_s, pht_s, h_s, r_s, n, m,
-                    )
-                } else {
-                    tiled::joseph_stabilized::<f64, S, false, 8>(
-                        o, mb, kr, wb, p_s, k_s, pht_s, h_s, r_s, n, m,
-                    )
-                }
-            };
-            run(&mut portable, false);
-            run(&mut wide, true);
-            assert_eq!(wide, portable, "Joseph, n = {n}, m = {m}");
-            let (mut f_portable, mut f_wide) = (DMatrix::zeros(n, m), DMatrix::zeros(n, m));
-            tiled::gemm_nt::<f64, S, false, 8>(f_portable.as_mut_slice(), None, p_s, h_s, n, n, m);
-            tiled::gemm_nt::<f64, S, true, 8>(f_wide.as_mut_slice(), None, p_s, h_s, n, n, m);
-            assert_eq!(f_wide, f_portable, "P Hᵀ, n = {n}, m = {m}");
-        }
-    }
-}
-
-/// Whichever clone the CPU selects (AVX-512, AVX2 or baseline), the dispatched functions
-/// compute with the build's arithmetic ([`tiled::FMA_STATIC`]) in the untiled kernels'
-/// order: the same bits as [`kernels`] on every x86-64 CPU.
+/// Whichever clone the CPU selects (AVX-512 with the 512-bit `f64` tiles of
+/// [`super::wide`], AVX2 or baseline), the dispatched functions compute with the build's
+/// arithmetic ([`tiled::FMA_STATIC`]) in the untiled kernels' order: the same bits as
+/// [`kernels`] on every x86-64 CPU, for every size up to 26 (n ≥ 8: whole tiles,
+/// overlapping last blocks, narrow outputs of 1–7 columns) in `Φ P Φᵀ + Q`, `P Hᵀ`,
+/// `R + H P Hᵀ` and the Joseph update. (The dispatched kernels are the ones compiled anyway;
+/// testing the wide tiles through them adds no instantiation to this binary.)
 #[test]
 fn dispatch_gives_the_untiled_kernels_bits_on_any_cpu() {
+    use dispatch::by_type;
+    if has_avx512f() {
+        eprintln!("AVX-512F: the dispatched f64 kernels run the 512-bit tiles here");
+    }
     let mut g = SplitMix64::new(11);
-    for (n, m) in [(3, 2), (9, 3), (15, 6), (21, 6)] {
+    for n in 1..=26 {
         let (phi, p, q) = (uniform(&mut g, n, n), spd(&mut g, n), spd(&mut g, n));
-        let (h, r) = (uniform(&mut g, m, n), spd(&mut g, m));
         let mut want = DMatrix::zeros(n, n);
         let mut tmp = DMatrix::zeros(n, n);
         let (o, t) = (want.as_mut_slice(), tmp.as_mut_slice());
         let (phi_s, p_s, q_s) = (phi.as_slice(), p.as_slice(), q.as_slice());
         kernels::congruence_plus(o, t, phi_s, p_s, q_s, n);
-        assert_eq!(dispatch::congruence_plus(&phi, &p, &q), want, "n = {n}");
+        assert_eq!(by_type::congruence_plus(&phi, &p, &q), want, "n = {n}");
         let exact = &phi * &p * phi.transpose() + &q;
         assert!((&want - &exact).norm() < 1e-13 * exact.norm());
-        let (pht, s) = dispatch::innovation_terms(&p, &h, &r);
-        assert!((&pht - &p * h.transpose()).norm() < 1e-13 * pht.norm());
-        assert!((&s - (&h * &p * h.transpose() + &r)).norm() < 1e-13 * s.norm());
+        for m in 1..=9 {
+            let (k, h, r) = (uniform(&mut g, n, m), uniform(&mut g, m, n), spd(&mut g, m));
+            let (h_s, r_s) = (h.as_slice(), r.as_slice());
+            let mut f_old = DMatrix::zeros(n, m);
+            kernels::gemm_nt_acc(f_old.as_mut_slice(), None, 1.0, p_s, h_s, n, n, m);
+            let mut s_old = r.clone();
+            kernels::gemm_nn_acc(s_old.as_mut_slice(), h_s, f_old.as_slice(), m, n, m);
+            let (pht, s) = by_type::innovation_terms(&p, &h, &r);
+            assert_eq!(pht, f_old, "P Hᵀ, n = {n}, m = {m}");
+            assert_eq!(s, s_old, "R + H P Hᵀ, n = {n}, m = {m}");
+            let (mut old, mut mb, mut wb) = (
+                DMatrix::zeros(n, n),
+                DMatrix::zeros(n, n),
+                DMatrix::zeros(n, m),
+            );
+            kernels::joseph_stabilized(
+                old.as_mut_slice(),
+                mb.as_mut_slice(),
+                wb.as_mut_slice(),
+                p_s,
+                k.as_slice(),
+                pht.as_slice(),
+                h_s,
+                r_s,
+                n,
+                m,
+            );
+            let joseph = by_type::joseph_update(&p, &k, &h, &r, &pht);
+            assert_eq!(joseph, old, "Joseph, n = {n}, m = {m}");
+        }
     }
 }
 
