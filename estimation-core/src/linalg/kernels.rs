@@ -343,6 +343,14 @@ pub fn dot<T: Real>(a: &[T], b: &[T]) -> T {
     for (l, (&x, &y)) in ra.iter().zip(rb).enumerate() {
         acc[l] = mul_add(x, y, acc[l]);
     }
+    lane_sum(&acc)
+}
+
+/// The sum of eight lanes in the fixed order of [`dot`]:
+/// `((a0 + a4) + (a1 + a5)) + ((a2 + a6) + (a3 + a7))` (kernels that sum in eight lanes and
+/// must give `dot`'s bits reduce with it).
+#[inline(always)]
+pub fn lane_sum<T: Real>(acc: &[T; 8]) -> T {
     ((acc[0] + acc[4]) + (acc[1] + acc[5])) + ((acc[2] + acc[6]) + (acc[3] + acc[7]))
 }
 

@@ -31,6 +31,7 @@
 //! Every element gets the operations of the textbook loop in the same order (the same bits:
 //! tested against it).
 
+use crate::linalg::kernels;
 use crate::linalg::tiled::{FMA_STATIC, fmadd};
 use crate::{EstimationError, Real, Result};
 use nalgebra::{DefaultAllocator, Dim, OMatrix, OVector, allocator::Allocator};
@@ -145,13 +146,6 @@ const LIVE: [[bool; LANES]; LANES + 1] = {
     t
 };
 
-/// `((a0 + a4) + (a1 + a5)) + ((a2 + a6) + (a3 + a7))`: the reduction of
-/// [`kernels::dot`](crate::linalg::kernels::dot).
-#[inline(always)]
-fn reduce<T: Real>(a: &[T; LANES]) -> T {
-    ((a[0] + a[4]) + (a[1] + a[5])) + ((a[2] + a[6]) + (a[3] + a[7]))
-}
-
 /// [`scalar_update`] for one arithmetic (`FMA`: fused multiply-adds).
 #[inline(always)]
 fn update_body<T: Real, const FMA: bool>(
@@ -195,7 +189,7 @@ fn update_body<T: Real, const FMA: bool>(
                 acc[l] = if LIVE[live][l] { t } else { acc[l] };
             }
         }
-        let fj = h[j] + reduce(&acc);
+        let fj = h[j] + kernels::lane_sum(&acc);
         f[j] = fj;
         // the recursion as f_j arrives (the only chain, it overlaps the next columns):
         // v_j = d_j f_j, α_j = α_{j−1} + f_j v_j
@@ -253,7 +247,7 @@ fn update_body<T: Real, const FMA: bool>(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::linalg::kernels;
+    use crate::problems::SplitMix64;
     use crate::ud::UdFactors;
     use nalgebra::{Matrix3, Vector3};
 
@@ -308,27 +302,17 @@ mod tests {
         alpha
     }
 
-    /// A deterministic pseudo-random number in [−1, 1) (SplitMix64).
-    fn next(state: &mut u64) -> f64 {
-        *state = state.wrapping_add(0x9e37_79b9_7f4a_7c15);
-        let mut z = *state;
-        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
-        z ^= z >> 31;
-        (z >> 11) as f64 / (1u64 << 52) as f64 - 1.0
-    }
-
     /// The blocked kernel against the textbook loop, every size 1..=26, bit for bit (with
     /// zero entries of `D` and `h`, and garbage in the padding, which must not matter).
     fn blocked_matches_textbook<T: Real>() {
-        let mut s = 7u64;
+        let mut s = SplitMix64::new(7);
         for n in 1..=26 {
             let ld = padded(n);
             let mut u = vec![T::zero(); n * n];
             for j in 0..n {
                 u[j + j * n] = T::one();
                 for i in 0..j {
-                    u[i + j * n] = T::of(next(&mut s));
+                    u[i + j * n] = T::of(s.uniform());
                 }
             }
             let d: Vec<T> = (0..n)
@@ -336,7 +320,7 @@ mod tests {
                     if i % 5 == 3 {
                         T::zero()
                     } else {
-                        T::of(next(&mut s) + 1.5)
+                        T::of(s.uniform() + 1.5)
                     }
                 })
                 .collect();
@@ -345,11 +329,11 @@ mod tests {
                     if i % 7 == 2 {
                         T::zero()
                     } else {
-                        T::of(next(&mut s))
+                        T::of(s.uniform())
                     }
                 })
                 .collect();
-            let x: Vec<T> = (0..n).map(|_| T::of(next(&mut s))).collect();
+            let x: Vec<T> = (0..n).map(|_| T::of(s.uniform())).collect();
             let (r, nu) = (T::of(0.3), T::of(0.7));
             let (mut u0, mut d0, mut x0) = (u.clone(), d.clone(), x.clone());
             let a0 = textbook(&mut x0, &mut u0, &mut d0, &h, r, nu);
@@ -398,17 +382,17 @@ mod tests {
 
     #[test]
     fn public_update_matches_the_textbook_loop() {
-        let mut s = 11u64;
+        let mut s = SplitMix64::new(11);
         let n = 13;
         let mut u = nalgebra::DMatrix::<f64>::identity(n, n);
         for j in 0..n {
             for i in 0..j {
-                u[(i, j)] = next(&mut s);
+                u[(i, j)] = s.uniform();
             }
         }
-        let d = nalgebra::DVector::from_fn(n, |_, _| next(&mut s) + 1.5);
-        let h = nalgebra::DVector::from_fn(n, |_, _| next(&mut s));
-        let x = nalgebra::DVector::from_fn(n, |_, _| next(&mut s));
+        let d = nalgebra::DVector::from_fn(n, |_, _| s.uniform() + 1.5);
+        let h = nalgebra::DVector::from_fn(n, |_, _| s.uniform());
+        let x = nalgebra::DVector::from_fn(n, |_, _| s.uniform());
         let (mut u0, mut d0, mut x0) = (u.clone(), d.clone(), x.clone());
         let a0 = textbook(
             x0.as_mut_slice(),

@@ -3,7 +3,7 @@
 //! Bierman's update takes scalars with independent noise. A correlated `R = L Lᵀ` is
 //! removed first: `z̃ = L⁻¹ z`, `H̃ = L⁻¹ H`, `R̃ = I` (Bierman 1977, §V.3; Grewal &
 //! Andrews §6.5); a diagonal `R` is used as is. A constant `R` (the usual case) is checked,
-//! and its Cholesky factor formed, at the first update only: [`CheckedNoise`] keeps the last
+//! and its Cholesky factor formed, at the first update only: [`FactoredNoise`] keeps the last
 //! `R` that passed with what was derived from it, and later updates only compare `R` with
 //! the kept copy (a NaN or any change fails the comparison and runs the checks again).
 
@@ -12,9 +12,11 @@ use crate::linalg::Cholesky;
 use crate::{EstimationError, Real, Result};
 use nalgebra::{DefaultAllocator, Dim, OMatrix, allocator::Allocator};
 
-/// The last measurement noise `R` that passed the checks, with its factor.
+/// The last measurement noise `R` that passed the checks, with its factor: what
+/// `filter::validate::CheckedNoise` does for `Q`, for an `R` whose size is a type parameter of
+/// each update rather than of the filter (so kept as slices), plus the factor.
 #[derive(Debug)]
-pub(super) struct CheckedNoise<T> {
+pub(super) struct FactoredNoise<T> {
     /// `R` (column-major, `m × m`); empty when no `R` is kept.
     r: Vec<T>,
     /// Whether `R` is diagonal (then it is used as is and `l` is empty).
@@ -23,7 +25,7 @@ pub(super) struct CheckedNoise<T> {
     pub(super) l: Vec<T>,
 }
 
-impl<T> Default for CheckedNoise<T> {
+impl<T> Default for FactoredNoise<T> {
     fn default() -> Self {
         Self {
             r: Vec::new(),
@@ -33,7 +35,7 @@ impl<T> Default for CheckedNoise<T> {
     }
 }
 
-impl<T: Real> CheckedNoise<T> {
+impl<T: Real> FactoredNoise<T> {
     /// Whether `r` is the kept `R` (which passed every check).
     pub(super) fn holds(&self, r: &[T]) -> bool {
         !self.r.is_empty() && same_elements(&self.r, r)

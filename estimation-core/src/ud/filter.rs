@@ -1,7 +1,7 @@
 //! The UD filter: Bierman measurement update, Thornton time update, one `Filter` trait.
 
 use super::bierman::{pad_columns, padded, scalar_update, scratch_len, unpad_columns};
-use super::decorrelate::{CheckedNoise, decorrelate_rows};
+use super::decorrelate::{FactoredNoise, decorrelate_rows};
 use super::mwgs::SweepWork;
 use super::{UdFactors, agee_turner_update, factor::reconstruct};
 use crate::filter::validate::{
@@ -71,7 +71,7 @@ struct UdWorkspace<T> {
     h_key: Option<(usize, Vec<T>)>,
     bierman: Vec<T>,
     innovation: Vec<T>,
-    noise: CheckedNoise<T>,
+    noise: FactoredNoise<T>,
 }
 
 impl<T> Clone for UdWorkspace<T> {
@@ -93,7 +93,7 @@ impl<T> Default for UdWorkspace<T> {
             h_key: None,
             bierman: Vec::new(),
             innovation: Vec::new(),
-            noise: CheckedNoise::default(),
+            noise: FactoredNoise::default(),
         }
     }
 }
