@@ -105,3 +105,38 @@ proptest! {
         run(n, seed, 2000)?;
     }
 }
+
+/// A time update that overflows fails and leaves the filter as it was; the next, finite one
+/// gives the bits of a filter that never saw the failure (the sweep's kept workspace, which
+/// the failed update left holding non-finite values, does not leak into it). n = 21 and
+/// 13: the workspace's columns have padding rows.
+#[test]
+fn an_overflowing_time_update_fails_and_the_next_one_is_unaffected() {
+    for n in [21, 13] {
+        let mut rng = Rng::new(404 + n as u64);
+        let p0 = random_spd(&mut rng, n, 1.0);
+        let q = random_spd(&mut rng, n, 0.01);
+        let phi = DMatrix::identity(n, n) + DMatrix::from_fn(n, n, |_, _| 0.05 * rng.normal());
+        let huge = &phi * 1e200;
+        let x = DVector::zeros(n);
+        let mut ud = Ud::new(x.clone(), p0.clone()).unwrap();
+        let before = ud.clone();
+        assert!(ud.propagate(x.clone(), &huge, &q).is_err(), "n = {n}");
+        assert_eq!(ud.u(), before.u(), "n = {n}: a failed update changed U");
+        assert_eq!(ud.d(), before.d(), "n = {n}: a failed update changed D");
+        ud.propagate(x.clone(), &phi, &q).unwrap();
+        let mut clean = Ud::new(x.clone(), p0).unwrap();
+        clean.propagate(x, &phi, &q).unwrap();
+        let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+        assert_eq!(
+            bits(ud.u().as_slice()),
+            bits(clean.u().as_slice()),
+            "n = {n}"
+        );
+        assert_eq!(
+            bits(ud.d().as_slice()),
+            bits(clean.d().as_slice()),
+            "n = {n}"
+        );
+    }
+}

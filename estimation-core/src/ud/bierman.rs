@@ -31,6 +31,7 @@
 //! Every element gets the operations of the textbook loop in the same order (the same bits:
 //! tested against it).
 
+use super::columns::{pad_columns, unpad_columns};
 use crate::linalg::kernels;
 use crate::linalg::tiled::{FMA_STATIC, fmadd};
 use crate::{EstimationError, Real, Result};
@@ -86,27 +87,6 @@ where
     unpad_columns(u.as_mut_slice(), up, n, ld);
     x.as_mut_slice().copy_from_slice(&xp[..n]);
     Ok(alpha)
-}
-
-/// Copies the column-major `n × n` matrix `a` into `out`, columns `ld` long (the rows
-/// `n..ld` of each column are left as they are).
-pub(super) fn pad_columns<T: Copy>(out: &mut [T], a: &[T], n: usize, ld: usize) {
-    if n == 0 {
-        return;
-    }
-    for (o, c) in out.chunks_exact_mut(ld).zip(a.chunks_exact(n)) {
-        o[..n].copy_from_slice(c);
-    }
-}
-
-/// The inverse of [`pad_columns`]: the first `n` rows of each padded column into `a`.
-pub(super) fn unpad_columns<T: Copy>(a: &mut [T], padded: &[T], n: usize, ld: usize) {
-    if n == 0 {
-        return;
-    }
-    for (c, p) in a.chunks_exact_mut(n).zip(padded.chunks_exact(ld)) {
-        c.copy_from_slice(&p[..n]);
-    }
 }
 
 crate::linalg::dispatch::simd_dispatch! {

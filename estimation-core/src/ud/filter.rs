@@ -1,6 +1,7 @@
 //! The UD filter: Bierman measurement update, Thornton time update, one `Filter` trait.
 
-use super::bierman::{pad_columns, padded, scalar_update, scratch_len, unpad_columns};
+use super::bierman::{padded, scalar_update, scratch_len};
+use super::columns::{pad_columns, unpad_columns};
 use super::decorrelate::{FactoredNoise, decorrelate_rows};
 use super::mwgs::SweepWork;
 use super::{UdFactors, agee_turner_update, factor::reconstruct};

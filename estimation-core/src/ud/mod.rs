@@ -17,6 +17,7 @@
 
 mod agee_turner;
 mod bierman;
+mod columns;
 mod decorrelate;
 pub(crate) mod factor;
 mod filter;

@@ -57,6 +57,7 @@
 //! The scratch (`W`, the padded `Φ`, `D̃`, the block's broadcast panel) is a [`SweepWork`]
 //! the filter keeps between steps: a time update allocates nothing.
 
+use super::columns::{copy_column, pad_columns};
 use super::wide::Avx512;
 use crate::Real;
 use crate::linalg::tiled::{FMA_STATIC, fmadd};
@@ -195,16 +196,19 @@ fn run<T: Real, const FMA: bool>(
     let (phi_p, rest) = rest.split_at_mut(ldr * n);
     let (weights, rest) = rest.split_at_mut(cols);
     let panel = &mut rest[..LANES * cols];
-    weights[..p].copy_from_slice(q);
-    weights[p..].copy_from_slice(d);
-    // W = [G  Φ U]
-    for (dst, src) in w.chunks_exact_mut(ldr).zip(g.chunks_exact(n)) {
-        dst[..n].copy_from_slice(src);
+    copy_column(weights, q);
+    copy_column(&mut weights[p..], d);
+    // the padding rows zero (a sweep that overflowed may have left non-finite values in
+    // them, and a padding row's value multiplies its zero coefficient in a projection),
+    // then W = [G  Φ U] over the rows 0..n
+    if ldr != n {
+        let zero = [T::zero(); LANES];
+        for col in w.chunks_exact_mut(ldr) {
+            copy_column(&mut col[ldr - LANES..], &zero);
+        }
     }
-    for (dst, src) in phi_p.chunks_exact_mut(ldr).zip(phi.chunks_exact(n)) {
-        dst[..n].copy_from_slice(src);
-    }
-    phi_times_upper::<T, FMA>(&mut w[p * ldr..], phi_p, u, n, ldr, wide);
+    pad_columns(w, g, n, ldr);
+    phi_times_upper::<T, FMA>(&mut w[p * ldr..], phi, phi_p, u, n, ldr, wide);
     // a lower bound on the first non-zero column of each row (the Gram–Schmidt step
     // w_i ← w_i − c w_j keeps it a bound when lowered to min(first_i, first_j)): from the
     // structure of an upper triangular G (row i zero left of column i), else scanned
@@ -279,21 +283,21 @@ fn block_mgs<T: Real, const FMA: bool>(
     for jl in (0..=last).rev() {
         let j = j0 + jl;
         let sigma = a[jl];
-        let mut c = [T::zero(); LANES];
         let column = &mut u_out[j * n + j0..j * n + j];
         // (a non-finite σ from overflow passes on to D̄ and is caught by the caller)
-        if sigma.is_finite() && sigma <= T::zero() {
+        let c = if sigma.is_finite() && sigma <= T::zero() {
             // zero weighted norm: D̄_j = 0, column j of Ū stays e_j, no update
             d_out[j] = T::zero();
-            column.fill(T::zero());
+            copy_column(column, &zero[..jl]);
+            zero
         } else {
             d_out[j] = sigma;
-            for ((o, cl), &al) in column.iter_mut().zip(c.iter_mut()).zip(&a) {
-                let uij = al / sigma;
-                *o = uij;
-                *cl = -uij;
-            }
-        }
+            // all lanes at once (one vector division; the lanes from the pivot's on are
+            // not used: their coefficients are zero)
+            let uj: [T; LANES] = std::array::from_fn(|l| a[l] / sigma);
+            copy_column(column, &uj[..jl]);
+            std::array::from_fn(|l| if l < jl { -uj[l] } else { T::zero() })
+        };
         if jl == 0 {
             break;
         }
@@ -406,8 +410,11 @@ fn project_rows_above<T: Real, const FMA: bool>(
         .zip(w.chunks_exact(ldr))
         .zip(weights)
     {
-        for (o, &v) in pk.iter_mut().zip(&col[j0..j0 + LANES]) {
-            *o = dk * v;
+        if let (Some(pk), Some(v)) = (
+            pk.first_chunk_mut::<LANES>(),
+            col[j0..].first_chunk::<LANES>(),
+        ) {
+            *pk = v.map(|v| dk * v);
         }
     }
     for i0 in (0..j0).step_by(LANES) {
@@ -464,52 +471,145 @@ fn axpy_block<T: Real, const FMA: bool>(a: &mut [T; LANES], x: &[T], b: T, wide:
     }
 }
 
-/// `out = Φ U` (`U` upper triangular: only `U_lk`, `l ≤ k`, is read), with `Φ` padded to
-/// the stride `ldr` and `out` of stride `ldr`: column `k` is `Σ_{l ≤ k} Φ[:, l] U_lk`, in
-/// increasing `l`, up to three vector blocks of rows at a time (independent chains).
+/// `out = Φ U` (`U` upper triangular: only `U_lk`, `l ≤ k`, is read), `out` of stride
+/// `ldr`: column `k` is `Σ_{l ≤ k} Φ[:, l] U_lk`, in increasing `l`, up to three vector
+/// blocks of rows at a time (independent chains).
+///
+/// For `n ≥ 8`, `Φ` is read in place (stride `n`): the blocks start at rows `0, 8, …` and
+/// the last one at row `n − 8`, so that it ends at the last row instead of in the padding.
+/// It overlaps the block before it; the rows they share get the same values from both (the
+/// same operations in the same order), and the padding rows of `out` are not written. For
+/// `n < 8`, `Φ` is first copied into `phi_p` (stride `ldr`, zero padding).
 #[inline(always)]
+#[allow(clippy::too_many_arguments)] // the operands, the output and the scratch
 fn phi_times_upper<T: Real, const FMA: bool>(
     out: &mut [T],
-    phi_p: &[T],
+    phi: &[T],
+    phi_p: &mut [T],
     u: &[T],
     n: usize,
     ldr: usize,
     wide: Option<Avx512>,
 ) {
+    let (src, stride, last) = if n >= LANES {
+        (phi, n, n - LANES)
+    } else {
+        pad_columns(phi_p, phi, n, ldr);
+        (&*phi_p, ldr, 0)
+    };
     let blocks = ldr / LANES;
+    let at = |b: usize| (b * LANES).min(last);
     let mut b = 0;
     while b < blocks {
         match blocks - b {
-            1 => product_tile::<T, FMA, 1>(out, phi_p, u, n, ldr, b * LANES, wide),
-            2 => product_tile::<T, FMA, 2>(out, phi_p, u, n, ldr, b * LANES, wide),
-            _ => product_tile::<T, FMA, 3>(out, phi_p, u, n, ldr, b * LANES, wide),
+            1 => product_tile::<T, FMA, 1>(out, src, stride, u, n, ldr, [at(b)], wide),
+            2 => {
+                product_tile::<T, FMA, 2>(out, src, stride, u, n, ldr, [at(b), at(b + 1)], wide);
+            }
+            _ => product_tile::<T, FMA, 3>(
+                out,
+                src,
+                stride,
+                u,
+                n,
+                ldr,
+                [at(b), at(b + 1), at(b + 2)],
+                wide,
+            ),
         }
         b += 3;
     }
 }
 
-/// Rows `i0 .. i0 + B·LANES` of [`phi_times_upper`].
+/// The row blocks starting at `rows` of [`phi_times_upper`] (`src`: `Φ`, columns `stride`
+/// apart).
 #[inline(always)]
+#[allow(clippy::too_many_arguments)] // the operands, the output and the blocks
 fn product_tile<T: Real, const FMA: bool, const B: usize>(
     out: &mut [T],
-    phi_p: &[T],
+    src: &[T],
+    stride: usize,
     u: &[T],
     n: usize,
     ldr: usize,
-    i0: usize,
+    rows: [usize; B],
     wide: Option<Avx512>,
 ) {
     for (k, col) in out.chunks_exact_mut(ldr).take(n).enumerate() {
         let mut a = [[T::zero(); LANES]; B];
-        for (src, &ulk) in phi_p.chunks_exact(ldr).zip(&u[k * n..k * n + k + 1]) {
-            for (bb, ab) in a.iter_mut().enumerate() {
-                let o = i0 + bb * LANES;
-                axpy_block::<T, FMA>(ab, &src[o..o + LANES], ulk, wide);
+        for (l, &ulk) in u[k * n..k * n + k + 1].iter().enumerate() {
+            let column = &src[l * stride..];
+            for (ab, &o) in a.iter_mut().zip(&rows) {
+                axpy_block::<T, FMA>(ab, &column[o..o + LANES], ulk, wide);
             }
         }
-        for (bb, ab) in a.iter().enumerate() {
-            let o = i0 + bb * LANES;
+        for (ab, &o) in a.iter().zip(&rows) {
             col[o..o + LANES].copy_from_slice(ab);
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::problems::SplitMix64;
+
+    /// A seeded time update of size `n` (`G = U_q` unit upper triangular, `p = n`), column
+    /// major: `(Φ, U, D, U_q, q)`, the entries of `Φ` scaled by `scale`.
+    fn case(rng: &mut SplitMix64, n: usize, scale: f64) -> [Vec<f64>; 5] {
+        // (uniform in [−a/2, a/2))
+        let mut v = |a: f64| 0.5 * a * rng.uniform();
+        let phi = (0..n * n)
+            .map(|i| scale * (f64::from(u8::from(i % (n + 1) == 0)) + v(0.6)))
+            .collect();
+        let upper = |v: &mut dyn FnMut(f64) -> f64| -> Vec<f64> {
+            (0..n * n)
+                .map(|i| match (i % n).cmp(&(i / n)) {
+                    std::cmp::Ordering::Less => v(2.0),
+                    std::cmp::Ordering::Equal => 1.0,
+                    std::cmp::Ordering::Greater => 0.0,
+                })
+                .collect()
+        };
+        let u = upper(&mut v);
+        let g = upper(&mut v);
+        let d = (0..n).map(|_| 0.6 + v(1.0)).collect();
+        let q = (0..n).map(|_| 0.6 + v(1.0)).collect();
+        [phi, u, d, g, q]
+    }
+
+    /// `(U, D)` of one sweep of `c` with `work`.
+    fn run_with(work: &mut SweepWork<f64>, c: &[Vec<f64>; 5]) -> (Vec<f64>, Vec<f64>) {
+        let n = c[2].len();
+        let mut u = vec![0.0; n * n];
+        for j in 0..n {
+            u[j * n + j] = 1.0;
+        }
+        let mut d = vec![0.0; n];
+        work.sweep(&c[0], &c[1], &c[2], &c[3], &c[4], true, &mut u, &mut d);
+        (u, d)
+    }
+
+    #[test]
+    fn a_kept_workspace_gives_a_fresh_ones_bits_after_an_overflow_and_a_change_of_size() {
+        let mut rng = SplitMix64::new(31);
+        let mut work = SweepWork::default();
+        for n in [21, 9, 21, 13, 3, 16, 21] {
+            // an overflowing sweep first (its workspace is left holding non-finite values,
+            // the padding rows included), then a finite one on the same workspace
+            let (_, d_bad) = run_with(&mut work, &case(&mut rng, n, 1e200));
+            assert!(d_bad.iter().any(|v| !v.is_finite()), "n = {n}: no overflow");
+            let c = case(&mut rng, n, 1.0);
+            let kept = run_with(&mut work, &c);
+            let fresh = run_with(&mut SweepWork::default(), &c);
+            assert!(
+                kept.1.iter().all(|v| v.is_finite() && *v > 0.0),
+                "n = {n}: {:?}",
+                kept.1
+            );
+            let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+            assert_eq!(bits(&kept.0), bits(&fresh.0), "n = {n}: U");
+            assert_eq!(bits(&kept.1), bits(&fresh.1), "n = {n}: D");
         }
     }
 }
