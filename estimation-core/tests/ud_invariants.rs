@@ -140,3 +140,38 @@ fn an_overflowing_time_update_fails_and_the_next_one_is_unaffected() {
         );
     }
 }
+
+/// The same for the measurement update: one whose `H` overflows fails and leaves the filter
+/// as it was, and the next, finite one gives the bits of a filter that never failed (the
+/// kept Bierman workspace, the kept `R` and the kept decorrelated `H` included).
+#[test]
+fn an_overflowing_measurement_update_fails_and_the_next_one_is_unaffected() {
+    for (n, m) in [(21, 3), (13, 6), (9, 1)] {
+        let mut rng = Rng::new(505 + n as u64);
+        let p0 = random_spd(&mut rng, n, 1.0);
+        let r = random_spd(&mut rng, m, 0.1);
+        let h = DMatrix::from_fn(m, n, |_, _| rng.normal());
+        let nu = DVector::from_fn(m, |_, _| rng.normal());
+        let x = DVector::from_fn(n, |_, _| rng.normal());
+        let mut ud = Ud::new(x.clone(), p0.clone()).unwrap();
+        // a first update with this H and R, so that both are kept when the bad one comes
+        ud.correct(&nu, &h, &r, Gate::None).unwrap();
+        let mut clean = ud.clone();
+        let before = ud.clone();
+        let huge = &h * 1e200;
+        assert!(
+            ud.correct(&nu, &huge, &r, Gate::None).is_err(),
+            "(n, m) = ({n}, {m}): an overflowing H was accepted"
+        );
+        assert_eq!(ud.state(), before.state(), "({n}, {m}): x changed");
+        assert_eq!(ud.u(), before.u(), "({n}, {m}): U changed");
+        assert_eq!(ud.d(), before.d(), "({n}, {m}): D changed");
+        for ud in [&mut ud, &mut clean] {
+            ud.correct(&nu, &h, &r, Gate::None).unwrap();
+        }
+        let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+        assert_eq!(bits(ud.state().as_slice()), bits(clean.state().as_slice()));
+        assert_eq!(bits(ud.u().as_slice()), bits(clean.u().as_slice()));
+        assert_eq!(bits(ud.d().as_slice()), bits(clean.d().as_slice()));
+    }
+}
