@@ -54,7 +54,8 @@
 //! use explicit 512-bit vectors ([`wide`](super::wide), the same operations and bits). For
 //! `n ≤ 8` there is one block, and the sweep is the unblocked MGS.
 //!
-//! The scratch (`W`, the padded `Φ`, `D̃`, the block's broadcast panel) is a [`SweepWork`]
+//! The scratch (`W`, `Φ` padded when `n < 8`, `D̃`, the block's broadcast panel) is a
+//! [`SweepWork`]
 //! the filter keeps between steps: a time update allocates nothing.
 
 use super::columns::{copy_column, pad_columns};
@@ -67,7 +68,7 @@ use std::any::Any;
 pub(super) const LANES: usize = 8;
 
 /// The scratch of one sweep, kept between calls (by the filter) so that a time update does
-/// not allocate: `buf` holds `W`, the padded `Φ`, `D̃` and the block panel, `first` the
+/// not allocate: `buf` holds `W`, the padded `Φ` (`n < 8`), `D̃` and the block panel, `first` the
 /// bounds on the first non-zero column of each row. Resized (zeroed) when the sizes change.
 pub(super) struct SweepWork<T> {
     buf: Vec<T>,
@@ -135,15 +136,21 @@ impl<T: Real> SweepWork<T> {
 fn scratch_len(n: usize, p: usize) -> usize {
     let ldr = n.div_ceil(LANES) * LANES;
     let cols = p + n;
-    ldr * cols + ldr * n + cols + LANES * cols
+    ldr * cols + padded_phi_len(n, ldr) + cols + LANES * cols
+}
+
+/// The length of the padded copy of `Φ`: only `n < 8` needs one ([`phi_times_upper`]).
+fn padded_phi_len(n: usize, ldr: usize) -> usize {
+    if n < LANES { ldr * n } else { 0 }
 }
 
 crate::linalg::dispatch::simd_dispatch! {
 /// Writes the UD factors of `Φ U D Uᵀ Φᵀ + G diag(q) Gᵀ` into `u_out` (strict upper
 /// triangle; the rest must already be the identity's) and `d_out`, on the best SIMD target
 /// of the CPU. All matrices column-major: `phi`, `u` (`n × n`), `g` (`n × p`); `buf` of
-/// [`scratch_len`] (zeroed when made; the values of its padding rows never reach a state
-/// row: every operation is per row), `first` of `n`; `g_upper` as in
+/// [`scratch_len`] (its padding rows are zeroed by every sweep: a padding row's value is
+/// multiplied by a zero coefficient in the projections, so a non-finite one left by an
+/// overflowing sweep would reach the state rows), `first` of `n`; `g_upper` as in
 /// [`SweepWork::sweep`].
 #[allow(clippy::too_many_arguments)] // the operands, the outputs and the scratch
 fn thornton_sweep<T: Real>(
@@ -193,14 +200,14 @@ fn run<T: Real, const FMA: bool>(
     // W, Φ padded to the stride ldr, D̃, one block of rows transposed, its weights, the
     // weighted pivot row, the block's broadcast panel (the caller's scratch)
     let (w, rest) = buf.split_at_mut(ldr * cols);
-    let (phi_p, rest) = rest.split_at_mut(ldr * n);
+    let (phi_p, rest) = rest.split_at_mut(padded_phi_len(n, ldr));
     let (weights, rest) = rest.split_at_mut(cols);
     let panel = &mut rest[..LANES * cols];
     copy_column(weights, q);
     copy_column(&mut weights[p..], d);
-    // the padding rows zero (a sweep that overflowed may have left non-finite values in
-    // them, and a padding row's value multiplies its zero coefficient in a projection),
-    // then W = [G  Φ U] over the rows 0..n
+    // zero the padding rows of W (a sweep that overflowed may have left non-finite values
+    // in them, and a padding row's value multiplies its zero coefficient in a projection),
+    // then write W = [G  Φ U] over the rows 0..n
     if ldr != n {
         let zero = [T::zero(); LANES];
         for col in w.chunks_exact_mut(ldr) {
