@@ -4,7 +4,7 @@
 //! A column of a navigation filter is 9 to 30 numbers long. `copy_from_slice` of such a
 //! column is a call of the C library's `memcpy` (its length is known at run time only),
 //! which costs more than the copy: at `n = 21` the per-column calls of one UD step were
-//! about a tenth of its time. Here a column is moved by fixed blocks of 8 (4, 2) elements,
+//! about 8 % of its time. Here a column is moved by fixed blocks of 8 (4, 2) elements,
 //! which the compiler keeps as vector moves in line; a length that is not a multiple of
 //! the block copies its last block again, overlapping the one before (the same values).
 

@@ -8,6 +8,7 @@
 //! chains: one column alone is a chain of `n` dependent multiply-adds); a larger `m` runs
 //! the same sums with run-time lengths. Every element's sum is in the same order either way.
 
+use super::columns::pad_columns;
 use crate::Real;
 use crate::linalg::tiled::{FMA_STATIC, fmadd};
 
@@ -90,9 +91,7 @@ fn products<T: Real, const FMA: bool, const L: usize>(
     let (hp, rest) = buf.split_at_mut(ld * n);
     let (f, a) = rest.split_at_mut(ld * n);
     if !h_kept {
-        for (j, col) in hp.chunks_exact_mut(ld).enumerate() {
-            col[..m].copy_from_slice(&h[j * m..(j + 1) * m]);
-        }
+        pad_columns(hp, h, m, ld);
     }
     if L > 0 {
         // the same sums, accumulated in registers (an array of L lanes), not through memory,

@@ -55,8 +55,7 @@
 //! `n ≤ 8` there is one block, and the sweep is the unblocked MGS.
 //!
 //! The scratch (`W`, `Φ` padded when `n < 8`, `D̃`, the block's broadcast panel) is a
-//! [`SweepWork`]
-//! the filter keeps between steps: a time update allocates nothing.
+//! [`SweepWork`] the filter keeps between steps: a time update allocates nothing.
 
 use super::columns::{copy_column, pad_columns};
 use super::wide::Avx512;
@@ -68,8 +67,8 @@ use std::any::Any;
 pub(super) const LANES: usize = 8;
 
 /// The scratch of one sweep, kept between calls (by the filter) so that a time update does
-/// not allocate: `buf` holds `W`, the padded `Φ` (`n < 8`), `D̃` and the block panel, `first` the
-/// bounds on the first non-zero column of each row. Resized (zeroed) when the sizes change.
+/// not allocate: `buf` holds `W`, the padded `Φ` (`n < 8`), `D̃` and the block panel,
+/// `first` the bounds on the first non-zero column of each row. Resized (zeroed) when the sizes change.
 pub(super) struct SweepWork<T> {
     buf: Vec<T>,
     first: Vec<usize>,
@@ -197,8 +196,8 @@ fn run<T: Real, const FMA: bool>(
     }
     let ldr = n.div_ceil(LANES) * LANES;
     let cols = p + n;
-    // W, Φ padded to the stride ldr, D̃, one block of rows transposed, its weights, the
-    // weighted pivot row, the block's broadcast panel (the caller's scratch)
+    // W, Φ padded to the stride ldr (n < 8 only), D̃, the block's broadcast panel (the
+    // caller's scratch)
     let (w, rest) = buf.split_at_mut(ldr * cols);
     let (phi_p, rest) = rest.split_at_mut(padded_phi_len(n, ldr));
     let (weights, rest) = rest.split_at_mut(cols);
