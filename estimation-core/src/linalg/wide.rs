@@ -17,6 +17,36 @@
 
 use super::tiled::{TILE_ROWS, portable_tile};
 
+/// A proof that the CPU supports AVX-512F: made only by [`Avx512::detect`], after the
+/// run-time check. The explicit 512-bit kernels of the UD sweep (`ud::wide`) take one, so
+/// every intrinsic they reach runs on a CPU that has it (safe by construction).
+#[cfg(target_arch = "x86_64")]
+#[doc(hidden)]
+#[derive(Clone, Copy, Debug)]
+pub struct Avx512(());
+
+#[cfg(target_arch = "x86_64")]
+impl Avx512 {
+    /// `Some` when the CPU supports AVX-512F (the check is cached by `std`).
+    pub fn detect() -> Option<Self> {
+        std::arch::is_x86_feature_detected!("avx512f").then_some(Self(()))
+    }
+}
+
+/// No AVX-512 off x86-64: `Option<Avx512>` is always `None`.
+#[cfg(not(target_arch = "x86_64"))]
+#[doc(hidden)]
+#[derive(Clone, Copy, Debug)]
+pub enum Avx512 {}
+
+#[cfg(not(target_arch = "x86_64"))]
+impl Avx512 {
+    /// Always `None`.
+    pub fn detect() -> Option<Self> {
+        None
+    }
+}
+
 /// A float type's tile of [`TILE_ROWS`] rows for the AVX-512 clone: explicit 512-bit vectors
 /// for `f64`, the portable tile for `f32` (whose 8 rows are one 256-bit vector already).
 /// Implemented for `f32` and `f64` (a supertrait of [`Real`](crate::Real)).
@@ -45,6 +75,33 @@ pub trait WideTile: crate::linalg::dispatch::DenseKernels {
     {
         portable_tile::<Self, FMA, TILE_ROWS, JB>(out, init, a, rows, inner, i0, j0, coef)
     }
+
+    /// One step of the UD sweep's modified Gram–Schmidt pass for a block of 8 rows, on
+    /// explicit 512-bit vectors (`ud::wide`): `x = w + c · w[pl]` stored into `w`,
+    /// `a += x · (dk · x[tl])`, with the operations of the portable step in its order (the
+    /// same bits; fused when the build's arithmetic is). Returns `false` and does nothing
+    /// for a type without such a path (`f32`, whose 8 lanes are one 256-bit vector
+    /// already): the caller then runs its portable step.
+    #[inline(always)]
+    fn wide_mgs_step(
+        wide: Avx512,
+        w: &mut [Self; 8],
+        c: &[Self; 8],
+        lanes: (usize, usize),
+        dk: Self,
+        a: &mut [Self; 8],
+    ) -> bool {
+        let _ = (wide, w, c, lanes, dk, a);
+        false
+    }
+
+    /// `a += x · b` for 8 lanes on explicit 512-bit vectors, as
+    /// [`wide_mgs_step`](Self::wide_mgs_step): `false` (nothing done) without such a path.
+    #[inline(always)]
+    fn wide_axpy(wide: Avx512, a: &mut [Self; 8], x: &[Self; 8], b: Self) -> bool {
+        let _ = (wide, a, x, b);
+        false
+    }
 }
 
 impl WideTile for f32 {}
@@ -68,6 +125,25 @@ impl WideTile for f64 {
         }
         #[cfg(not(target_arch = "x86_64"))]
         portable_tile::<f64, FMA, TILE_ROWS, JB>(out, init, a, rows, inner, i0, j0, coef)
+    }
+
+    #[inline(always)]
+    fn wide_mgs_step(
+        wide: Avx512,
+        w: &mut [f64; 8],
+        c: &[f64; 8],
+        lanes: (usize, usize),
+        dk: f64,
+        a: &mut [f64; 8],
+    ) -> bool {
+        wide.fused8(w, c, lanes, dk, a);
+        true
+    }
+
+    #[inline(always)]
+    fn wide_axpy(wide: Avx512, a: &mut [f64; 8], x: &[f64; 8], b: f64) -> bool {
+        wide.axpy8(a, x, b);
+        true
     }
 }
 

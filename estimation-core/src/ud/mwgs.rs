@@ -61,7 +61,6 @@ use super::columns::{copy_column, pad_columns};
 use super::wide::Avx512;
 use crate::Real;
 use crate::linalg::tiled::{FMA_STATIC, fmadd};
-use std::any::Any;
 
 /// Rows per vector block (one 512-bit or two 256-bit vectors of `f64`).
 pub(super) const LANES: usize = 8;
@@ -354,7 +353,8 @@ fn fused_pass<T: Real, const FMA: bool>(
 
 /// One column of [`fused_pass`]: `x = block + c · block[pl]` (stored), `a += x · D̃_k x[tl]`;
 /// for `f64` with `wide` (the AVX-512 clone), in explicit 512-bit vectors with the same
-/// operations.
+/// operations (reached through [`WideTile::wide_mgs_step`](crate::linalg::wide::WideTile),
+/// which `f32` does not take).
 #[inline(always)]
 fn fused_step<T: Real, const FMA: bool>(
     block: &mut [T],
@@ -364,17 +364,11 @@ fn fused_step<T: Real, const FMA: bool>(
     a: &mut [T; LANES],
     wide: Option<Avx512>,
 ) {
-    if let Some(wide) = wide.filter(|_| FMA == FMA_STATIC) {
-        let bf = <&mut [T; LANES]>::try_from(&mut *block)
-            .ok()
-            .and_then(|x| (x as &mut dyn Any).downcast_mut::<[f64; LANES]>());
-        let cf = (c as &dyn Any).downcast_ref::<[f64; LANES]>();
-        let df = (&dk as &dyn Any).downcast_ref::<f64>();
-        let af = (&mut *a as &mut dyn Any).downcast_mut::<[f64; LANES]>();
-        if let (Some(bf), Some(cf), Some(&df), Some(af)) = (bf, cf, df, af) {
-            wide.fused8(bf, cf, (pl, tl), df, af);
-            return;
-        }
+    if let Some(wide) = wide.filter(|_| FMA == FMA_STATIC)
+        && let Ok(w8) = <&mut [T; LANES]>::try_from(&mut *block)
+        && T::wide_mgs_step(wide, w8, c, (pl, tl), dk, a)
+    {
+        return;
     }
     let pk = block[pl];
     for (o, &cl) in block.iter_mut().zip(c) {
@@ -458,19 +452,14 @@ fn project_rows_above<T: Real, const FMA: bool>(
     }
 }
 
-/// `a += x · b` for one block of rows (`wide`: as in [`update`]).
+/// `a += x · b` for one block of rows (`wide`: as in [`fused_step`]).
 #[inline(always)]
 fn axpy_block<T: Real, const FMA: bool>(a: &mut [T; LANES], x: &[T], b: T, wide: Option<Avx512>) {
-    if let Some(wide) = wide.filter(|_| FMA == FMA_STATIC) {
-        let xf = <&[T; LANES]>::try_from(x)
-            .ok()
-            .and_then(|x| (x as &dyn Any).downcast_ref::<[f64; LANES]>());
-        let bf = (&b as &dyn Any).downcast_ref::<f64>();
-        let af = (&mut *a as &mut dyn Any).downcast_mut::<[f64; LANES]>();
-        if let (Some(xf), Some(&bf), Some(af)) = (xf, bf, af) {
-            wide.axpy8(af, xf, bf);
-            return;
-        }
+    if let Some(wide) = wide.filter(|_| FMA == FMA_STATIC)
+        && let Ok(x8) = <&[T; LANES]>::try_from(x)
+        && T::wide_axpy(wide, a, x8, b)
+    {
+        return;
     }
     for (s, &xl) in a.iter_mut().zip(x) {
         *s = fmadd::<T, FMA>(xl, b, *s);

@@ -8,25 +8,19 @@
 //!
 //! Safe by construction: an [`Avx512`] value exists only after the run-time check that the
 //! CPU has AVX-512F, and every intrinsic is reached only through a method that takes one.
+//! Generic code reaches these methods through
+//! [`WideTile`](crate::linalg::wide::WideTile) (`f64` takes them, `f32` does not), not by
+//! downcasting.
 
 use crate::linalg::tiled::FMA_STATIC;
-
-/// A proof that the CPU supports AVX-512F (made only by [`Avx512::detect`]).
-#[cfg(target_arch = "x86_64")]
-#[derive(Clone, Copy, Debug)]
-pub(super) struct Avx512(());
+pub(crate) use crate::linalg::wide::Avx512;
 
 #[cfg(target_arch = "x86_64")]
 impl Avx512 {
-    /// `Some` when the CPU supports AVX-512F (the check is cached by `std`).
-    pub(super) fn detect() -> Option<Self> {
-        std::arch::is_x86_feature_detected!("avx512f").then_some(Self(()))
-    }
-
     /// `x = w + c · w[pl]` (stored into `w`), `a += x · (dk · x[tl])`, for 8 lanes
     /// (`pl`, `tl` < 8).
     #[inline(always)]
-    pub(super) fn fused8(
+    pub(crate) fn fused8(
         self,
         w: &mut [f64; 8],
         c: &[f64; 8],
@@ -42,7 +36,7 @@ impl Avx512 {
 
     /// `a += x · b` for 8 lanes.
     #[inline(always)]
-    pub(super) fn axpy8(self, a: &mut [f64; 8], x: &[f64; 8], b: f64) {
+    pub(crate) fn axpy8(self, a: &mut [f64; 8], x: &[f64; 8], b: f64) {
         // SAFETY: as in `update8`
         unsafe { axpy8_avx512(a, x, b) }
     }
@@ -115,19 +109,11 @@ unsafe fn fused8_avx512(
     }
 }
 
-/// No wide path off x86-64 (`Option<Avx512>` is then always `None`).
-#[cfg(not(target_arch = "x86_64"))]
-#[derive(Clone, Copy, Debug)]
-pub(super) enum Avx512 {}
-
+/// No wide path off x86-64 (`Avx512` has no values there).
 #[cfg(not(target_arch = "x86_64"))]
 impl Avx512 {
-    pub(super) fn detect() -> Option<Self> {
-        None
-    }
-
     #[inline(always)]
-    pub(super) fn fused8(
+    pub(crate) fn fused8(
         self,
         _: &mut [f64; 8],
         _: &[f64; 8],
@@ -139,7 +125,7 @@ impl Avx512 {
     }
 
     #[inline(always)]
-    pub(super) fn axpy8(self, _: &mut [f64; 8], _: &[f64; 8], _: f64) {
+    pub(crate) fn axpy8(self, _: &mut [f64; 8], _: &[f64; 8], _: f64) {
         match self {}
     }
 }
