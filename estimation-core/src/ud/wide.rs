@@ -37,7 +37,7 @@ impl Avx512 {
     /// `a += x · b` for 8 lanes.
     #[inline(always)]
     pub(crate) fn axpy8(self, a: &mut [f64; 8], x: &[f64; 8], b: f64) {
-        // SAFETY: as in `update8`
+        // SAFETY: as in `fused8`
         unsafe { axpy8_avx512(a, x, b) }
     }
 }
