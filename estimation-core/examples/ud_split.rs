@@ -1,20 +1,22 @@
 //! Where the UD filter's time goes on the peers' problem: thread-CPU time per call of each
 //! part of one predict + update step (`Ud<f64, Const<N>>`), in the steady state: the 4th
 //! smallest of 61 batches of 300 calls (a low order statistic, robust on a loaded machine).
-//! `thornton` is `thornton_update` alone, `propagate` the whole `Filter::propagate` (cached
-//! `Q` factors), `correct` the whole `Filter::correct` (m scalar Bierman updates, the
-//! decorrelation of `R`, the report's `S`), `factor(Q)` what a changing `Q` would add;
+//! `thornton` is `thornton_update` alone (a scratch allocated per call; in parentheses the
+//! same update through a kept [`ThorntonWorkspace`]), `propagate` the whole
+//! `Filter::propagate` (cached `Q` factors), `correct` the whole `Filter::correct` (m scalar Bierman updates, the
+//! decorrelation of `R`, the report's `S`), `one bierman` one `bierman_update`, `factor(Q)` what a changing `Q` would add;
 //! then whole steps of UD and of `Kalman<Joseph>` with the same statistic, in the same run.
 //!
 //! Each line ends with a fingerprint of the belief's bits after the warm-up (equal across two
-//! builds: the same arithmetic). `UD_SPLIT_PROFILE=ud` (or `joseph`) only runs whole steps,
+//! builds: the same arithmetic). `UD_SPLIT_PROFILE=ud` (or `joseph`) only runs whole steps
+//! (`thornton`: the time update alone, through a kept workspace),
 //! for a profiler (`UD_SPLIT_SIZE=21x3`, `UD_SPLIT_STEPS=400000` by default).
 //!
 //! `RUSTFLAGS="-C target-cpu=native" cargo run --release -p estimation-core --example ud_split`
 
 use estimation_core::filter::{Filter, Gate, Joseph, Kalman};
 use estimation_core::problems::{NZ, PeerProblem, peer_problem_static};
-use estimation_core::ud::{Ud, UdFactors, bierman_update, thornton_update};
+use estimation_core::ud::{ThorntonWorkspace, Ud, UdFactors, bierman_update, thornton_update};
 use nalgebra::{Const, SMatrix, SVector};
 use std::hint::black_box;
 
@@ -90,13 +92,36 @@ fn split<const N: usize, const M: usize>() {
     let iters = 300;
     let t_thornton = median_ns(
         || {
-            black_box(thornton_update(
-                black_box(&p.phi),
-                black_box(&u),
-                black_box(&d),
-                black_box(&qf.u),
-                black_box(&qf.d),
-            ));
+            black_box(
+                thornton_update(
+                    black_box(&p.phi),
+                    black_box(&u),
+                    black_box(&d),
+                    black_box(&qf.u),
+                    black_box(&qf.d),
+                )
+                .unwrap(),
+            );
+        },
+        iters,
+    );
+    // the same update with a kept workspace (no allocation per call)
+    let mut thornton_work = ThorntonWorkspace::new();
+    let (mut uw, mut dw) = (u, d);
+    let t_thornton_kept = median_ns(
+        || {
+            uw.copy_from(&u);
+            dw.copy_from(&d);
+            thornton_work
+                .update(
+                    &mut uw,
+                    &mut dw,
+                    black_box(&p.phi),
+                    black_box(&qf.u),
+                    black_box(&qf.d),
+                )
+                .unwrap();
+            black_box((&uw, &dw));
         },
         iters,
     );
@@ -151,13 +176,13 @@ fn split<const N: usize, const M: usize>() {
     let t_step_ud = median_ns(|| step(&mut kf4, &p, &mut k), iters);
     let t_step_joseph = median_ns(|| step(&mut joseph, &p, &mut k), iters);
     println!(
-        "n {N:2} m {M}: thornton {t_thornton:6.0}  propagate {t_prop:6.0}  correct {:6.0}  one bierman {t_bierman:5.0}  factor(Q) {t_factor:5.0}  | step: UD {t_step_ud:6.0}  Joseph {t_step_joseph:6.0}  UD/Joseph {:.2}  (ns)  bits {fingerprint:016x}",
+        "n {N:2} m {M}: thornton {t_thornton:6.0} (kept workspace {t_thornton_kept:6.0})  propagate {t_prop:6.0}  correct {:6.0}  one bierman {t_bierman:5.0}  factor(Q) {t_factor:5.0}  | step: UD {t_step_ud:6.0}  Joseph {t_step_joseph:6.0}  UD/Joseph {:.2}  (ns)  bits {fingerprint:016x}",
         t_corr - t_clone,
         t_step_ud / t_step_joseph
     );
 }
 
-/// `UD_SPLIT_PROFILE=ud|joseph`: only whole steps at `UD_SPLIT_N` × `UD_SPLIT_M` (21 × 3 by
+/// `UD_SPLIT_PROFILE=ud|joseph|thornton`: only whole steps (or the time update alone) at `UD_SPLIT_N` × `UD_SPLIT_M` (21 × 3 by
 /// default) for about three seconds, for a profiler (`perf record`, `valgrind`).
 fn profile<const N: usize, const M: usize>(form: &str) {
     let p = peer_problem_static::<N, M>();
@@ -169,6 +194,20 @@ fn profile<const N: usize, const M: usize>(form: &str) {
     if form == "joseph" {
         let mut kf = Kalman::new(SVector::<f64, N>::zeros(), SMatrix::identity(), Joseph).unwrap();
         (0..steps).for_each(|_| step(&mut kf, &p, &mut k));
+    } else if form == "thornton" {
+        // the time update alone through a kept workspace, from a steady-state belief
+        let mut kf = Ud::new(SVector::<f64, N>::zeros(), SMatrix::identity()).unwrap();
+        (0..2000).for_each(|_| step(&mut kf, &p, &mut k));
+        let qf = UdFactors::factor(&p.q, "Q").unwrap();
+        let mut work = ThorntonWorkspace::new();
+        let (mut u, mut d) = (*kf.u(), *kf.d());
+        for _ in 0..steps {
+            u.copy_from(kf.u());
+            d.copy_from(kf.d());
+            work.update(&mut u, &mut d, black_box(&p.phi), &qf.u, &qf.d)
+                .unwrap();
+            black_box((&u, &d));
+        }
     } else {
         let mut kf = Ud::new(SVector::<f64, N>::zeros(), SMatrix::identity()).unwrap();
         (0..steps).for_each(|_| step(&mut kf, &p, &mut k));

@@ -46,6 +46,9 @@ macro_rules! simd_dispatch {
             "x86_64+avx512f+avx512vl+avx2+fma",
             "x86_64+avx2+fma",
         ))]
+        // a build for a CPU with these features (`-C target-cpu=native` here) calls the
+        // best clone directly, and the other clones are then never used
+        #[cfg_attr(target_feature = "avx2", allow(dead_code))]
         $($item)*
     };
 }

@@ -32,8 +32,8 @@
 //! tested against it).
 
 use super::columns::{pad_columns, unpad_columns};
-use crate::linalg::kernels;
 use crate::linalg::tiled::{FMA_STATIC, fmadd};
+use crate::linalg::{ensure_shape, kernels};
 use crate::{EstimationError, Real, Result};
 use nalgebra::{DefaultAllocator, Dim, OMatrix, OVector, allocator::Allocator};
 
@@ -54,7 +54,9 @@ pub(super) fn scratch_len(n: usize) -> usize {
 ///
 /// `h` is the measurement row (as a column vector `hᵀ`), `r` the noise variance (must be
 /// positive and finite) and `nu` the innovation `z − h x̂(−)`. Returns the innovation
-/// variance `α = h P(−) hᵀ + r`. On error nothing is modified.
+/// variance `α = h P(−) hᵀ + r`. On error nothing is modified: a non-positive or
+/// non-finite `r` ([`EstimationError::NotPositiveDefinite`]), or `u`, `x`, `h` of another size
+/// than `d` ([`EstimationError::DimensionMismatch`]).
 pub fn bierman_update<T: Real, N: Dim>(
     x: &mut OVector<T, N>,
     u: &mut OMatrix<T, N, N>,
@@ -74,6 +76,9 @@ where
         });
     }
     let n = d.nrows();
+    ensure_shape("factor U", u, n, n)?;
+    ensure_shape("state", x, n, 1)?;
+    ensure_shape("measurement row h", h, n, 1)?;
     let ld = padded(n);
     // the padded copies of U, x and h, then the kernel's scratch
     let mut buf = vec![T::zero(); ld * n + 2 * ld + scratch_len(n)];
@@ -386,5 +391,34 @@ mod tests {
         let a1 = bierman_update(&mut x1, &mut u1, &mut d1, &h, 0.2, -0.4).unwrap();
         assert_eq!(a0.to_bits(), a1.to_bits());
         assert_eq!((x0, u0, d0), (x1, u1, d1));
+    }
+
+    #[test]
+    fn operands_of_another_size_are_an_error_that_changes_nothing() {
+        let n = 6;
+        let u0 = nalgebra::DMatrix::<f64>::identity(n, n);
+        let d0 = nalgebra::DVector::from_element(n, 2.0);
+        let x0 = nalgebra::DVector::from_element(n, 0.5);
+        let h = nalgebra::DVector::from_element(n, 1.0);
+        let short = nalgebra::DVector::from_element(n - 1, 1.0);
+        let cases: [(&str, _, _, _); 3] = [
+            (
+                "factor U",
+                nalgebra::DMatrix::identity(n + 1, n + 1),
+                &x0,
+                &h,
+            ),
+            ("state", u0.clone(), &short, &h),
+            ("measurement row h", u0.clone(), &x0, &short),
+        ];
+        for (what, u_in, x_in, h_in) in cases {
+            let (mut u, mut d, mut x) = (u_in.clone(), d0.clone(), x_in.clone());
+            let e = bierman_update(&mut x, &mut u, &mut d, h_in, 0.2, 0.1).unwrap_err();
+            assert!(
+                matches!(e, EstimationError::DimensionMismatch { what: w, .. } if w == what),
+                "{what}: {e}"
+            );
+            assert_eq!((&u, &d, &x), (&u_in, &d0, x_in), "{what}: changed");
+        }
     }
 }

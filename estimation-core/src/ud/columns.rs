@@ -44,6 +44,7 @@ fn copy_block<T: Copy, const B: usize>(dst: &mut [T], src: &[T]) {
 
 /// Copies the column-major matrix `a` (columns `n` long) into `out`, columns `ld` long, as
 /// many columns as both hold (the rows `n..ld` of each column are left as they are).
+#[inline(always)]
 pub(super) fn pad_columns<T: Copy>(out: &mut [T], a: &[T], n: usize, ld: usize) {
     if n == 0 {
         return;
@@ -54,6 +55,7 @@ pub(super) fn pad_columns<T: Copy>(out: &mut [T], a: &[T], n: usize, ld: usize) 
 }
 
 /// The inverse of [`pad_columns`]: the first `n` rows of each padded column into `a`.
+#[inline(always)]
 pub(super) fn unpad_columns<T: Copy>(a: &mut [T], padded: &[T], n: usize, ld: usize) {
     if n == 0 {
         return;

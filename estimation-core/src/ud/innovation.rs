@@ -11,6 +11,7 @@
 use super::columns::pad_columns;
 use crate::Real;
 use crate::linalg::tiled::{FMA_STATIC, fmadd};
+use crate::linalg::wide::Avx512;
 
 /// Lanes of one padded column of `F` (the `m ≤ LANES` fast path).
 const LANES: usize = 8;
@@ -20,8 +21,13 @@ crate::linalg::dispatch::simd_dispatch! {
 /// upper triangle mirrored); `u` is `n × n`, `h` and `r` column-major.
 #[allow(clippy::too_many_arguments)] // the operands and the scratch
 fn dispatched<T: Real>(u: &[T], d: &[T], h: &[T], r: &[T], s: &mut [T], buf: &mut [T], h_kept: bool) {
-    // the build's arithmetic in every clone (the clones differ in vector width only)
-    body::<T, FMA_STATIC>(u, d, h, r, s, buf, h_kept)
+    // the build's arithmetic in every clone (the clones differ in vector width only); the
+    // AVX-512 clone sums f64 columns of 8 lanes in explicit 512-bit vectors (same bits)
+    let wide = multiversion::target::match_target! {
+        "x86_64+avx512f" => Avx512::detect(),
+        _ => None,
+    };
+    body::<T, FMA_STATIC>(u, d, h, r, s, buf, h_kept, wide)
 }
 }
 
@@ -61,12 +67,13 @@ fn body<T: Real, const FMA: bool>(
     s: &mut [T],
     buf: &mut [T],
     h_kept: bool,
+    wide: Option<Avx512>,
 ) {
     let m = r.len().isqrt();
     if m <= LANES {
-        products::<T, FMA, LANES>(u, d, h, r, s, m, buf, h_kept);
+        products::<T, FMA, LANES>(u, d, h, r, s, m, buf, h_kept, wide);
     } else {
-        products::<T, FMA, 0>(u, d, h, r, s, m, buf, h_kept);
+        products::<T, FMA, 0>(u, d, h, r, s, m, buf, h_kept, wide);
     }
 }
 
@@ -83,6 +90,7 @@ fn products<T: Real, const FMA: bool, const L: usize>(
     m: usize,
     buf: &mut [T],
     h_kept: bool,
+    wide: Option<Avx512>,
 ) {
     let n = d.len();
     let ld = if L > 0 { L } else { m };
@@ -104,22 +112,14 @@ fn products<T: Real, const FMA: bool, const L: usize>(
             }
             let next = (j + 1 < n).then(|| &u[(j + 1) * n..(j + 1) * n + j + 1]);
             for (l, src) in hp.chunks_exact(L).take(j).enumerate() {
-                let ulj = u[l + j * n];
-                for (o, &x) in acc[0].iter_mut().zip(src) {
-                    *o = fmadd::<T, FMA>(x, ulj, *o);
-                }
+                axpy::<T, FMA, L>(&mut acc[0], src, u[l + j * n], wide);
                 if let Some(un) = next {
-                    for (o, &x) in acc[1].iter_mut().zip(src) {
-                        *o = fmadd::<T, FMA>(x, un[l], *o);
-                    }
+                    axpy::<T, FMA, L>(&mut acc[1], src, un[l], wide);
                 }
             }
             if let Some(un) = next {
                 // the last term of column j + 1: H[:, j] U_{j, j+1}
-                let src = &hp[j * L..(j + 1) * L];
-                for (o, &x) in acc[1].iter_mut().zip(src) {
-                    *o = fmadd::<T, FMA>(x, un[j], *o);
-                }
+                axpy::<T, FMA, L>(&mut acc[1], &hp[j * L..(j + 1) * L], un[j], wide);
             }
             for (a, col) in acc.iter().zip(cols.chunks_exact_mut(L)) {
                 col.copy_from_slice(a);
@@ -144,10 +144,7 @@ fn products<T: Real, const FMA: bool, const L: usize>(
             for (col, &dj) in f.chunks_exact(L).zip(d) {
                 for (kk, a) in acc.iter_mut().enumerate() {
                     // k0 + kk < L: m ≤ L and L a multiple of KB (padding rows of F are zero)
-                    let c = dj * col[(k0 + kk) % L];
-                    for (o, &x) in a.iter_mut().zip(col) {
-                        *o = fmadd::<T, FMA>(x, c, *o);
-                    }
+                    axpy::<T, FMA, L>(a, col, dj * col[(k0 + kk) % L], wide);
                 }
             }
             for (kk, a) in acc.iter().enumerate().take(m - k0) {
@@ -174,5 +171,32 @@ fn products<T: Real, const FMA: bool, const L: usize>(
             s[i + k * m] = v;
             s[k + i * m] = v;
         }
+    }
+}
+
+/// `a += x · b` over `L` lanes: for `f64` with `wide` (the AVX-512 clone, `L = 8`), one
+/// 512-bit multiply-add through [`WideTile::wide_axpy`](crate::linalg::wide::WideTile),
+/// else the portable loop (the same operations: the same bits). Explicit, because LLVM's
+/// vectorization of the portable loop here depends on the surrounding code: a change
+/// elsewhere in the crate once turned it into scalar multiply-adds and doubled the time of
+/// `S` (session 11).
+#[inline(always)]
+fn axpy<T: Real, const FMA: bool, const L: usize>(
+    a: &mut [T; L],
+    x: &[T],
+    b: T,
+    wide: Option<Avx512>,
+) {
+    if let Some(wide) = wide.filter(|_| FMA == FMA_STATIC)
+        && let (Ok(a8), Ok(x8)) = (
+            <&mut [T; LANES]>::try_from(&mut a[..]),
+            <&[T; LANES]>::try_from(x),
+        )
+        && T::wide_axpy(wide, a8, x8, b)
+    {
+        return;
+    }
+    for (o, &xl) in a.iter_mut().zip(x) {
+        *o = fmadd::<T, FMA>(xl, b, *o);
     }
 }

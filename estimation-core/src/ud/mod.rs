@@ -30,4 +30,4 @@ pub use agee_turner::agee_turner_update;
 pub use bierman::bierman_update;
 pub use factor::UdFactors;
 pub use filter::Ud;
-pub use thornton::thornton_update;
+pub use thornton::{ThorntonWorkspace, thornton_update};

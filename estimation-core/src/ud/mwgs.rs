@@ -532,8 +532,9 @@ fn product_tile<T: Real, const FMA: bool, const B: usize>(
 ) {
     for (k, col) in out.chunks_exact_mut(ldr).take(n).enumerate() {
         let mut a = [[T::zero(); LANES]; B];
-        for (l, &ulk) in u[k * n..k * n + k + 1].iter().enumerate() {
-            let column = &src[l * stride..];
+        // (whole columns of Φ, `stride` long: the bound of each block's slice is the same in
+        // every iteration, and the optimizer hoists it)
+        for (column, &ulk) in src.chunks_exact(stride).zip(&u[k * n..k * n + k + 1]) {
             for (ab, &o) in a.iter_mut().zip(&rows) {
                 axpy_block::<T, FMA>(ab, &column[o..o + LANES], ulk, wide);
             }

@@ -18,14 +18,17 @@
 //! negative. A row with `\bar d_j = 0` (semi-definite `P(−)`) leaves column `j` of `Ū` as
 //! the unit vector.
 
+use super::UdFactors;
 use super::mwgs::SweepWork;
-use crate::Real;
-use nalgebra::{DefaultAllocator, Dim, OMatrix, OVector, allocator::Allocator};
+use crate::filter::validate::ensure_finite_fast;
+use crate::linalg::{ensure_finite, ensure_shape, kernels};
+use crate::{EstimationError, Real, Result};
+use nalgebra::{DefaultAllocator, Dim, OMatrix, OVector, U1, allocator::Allocator};
 
 /// Returns the UD factors of `Φ U D Uᵀ Φᵀ + G diag(q) Gᵀ`.
 ///
 /// `g` is `G U_q` when the process noise is given in UD form, `G` when it is diagonal; `q`
-/// is the diagonal `D_q` (non-negative, checked by the caller).
+/// is the diagonal `D_q`. Only the upper triangle of `u` (with its diagonal) is read.
 ///
 /// `W = [G  Φ U]` is built column-major (rows padded to a multiple of 8) and swept by the
 /// private `mwgs` module in blocks of 8 rows (block modified Gram–Schmidt): inside a block,
@@ -33,21 +36,26 @@ use nalgebra::{DefaultAllocator, Dim, OMatrix, OVector, allocator::Allocator};
 /// inner products, as vector operations along the state index; the rows above a finished
 /// block are projected against it by two matrix products. On the best SIMD target of the
 /// CPU (runtime dispatch).
-#[must_use]
+///
+/// This allocates a scratch per call; [`ThorntonWorkspace`] keeps one across calls.
+///
+/// # Errors
+/// As [`ThorntonWorkspace::update`].
 pub fn thornton_update<T: Real, N: Dim, P: Dim>(
     phi: &OMatrix<T, N, N>,
     u: &OMatrix<T, N, N>,
     d: &OVector<T, N>,
     g: &OMatrix<T, N, P>,
     q: &OVector<T, P>,
-) -> (OMatrix<T, N, N>, OVector<T, N>)
+) -> Result<UdFactors<T, N>>
 where
     DefaultAllocator: Allocator<N, N> + Allocator<N> + Allocator<N, P> + Allocator<P>,
 {
+    check_operands(u, d, phi, g, q)?;
     let (nn, _) = phi.shape_generic();
     let mut u_new = OMatrix::<T, N, N>::identity_generic(nn, nn);
-    let mut d_new = OVector::<T, N>::zeros_generic(nn, nalgebra::Const::<1>);
-    // (a one-off scratch; the filter keeps one between steps)
+    let mut d_new = OVector::<T, N>::zeros_generic(nn, U1);
+    // (a one-off scratch; the filter and `ThorntonWorkspace` keep one between calls)
     SweepWork::default().sweep(
         phi.as_slice(),
         u.as_slice(),
@@ -58,7 +66,144 @@ where
         u_new.as_mut_slice(),
         d_new.as_mut_slice(),
     );
-    (u_new, d_new)
+    check_result::<T, N>(nn, u_new.as_slice(), d_new.as_slice())?;
+    Ok(UdFactors { u: u_new, d: d_new })
+}
+
+/// The scratch of Thornton's time update, kept across calls by a caller that runs the
+/// update itself (outside a [`Ud`](super::Ud) filter, which keeps its own): after the first
+/// call at a size, [`update`](Self::update) allocates nothing.
+///
+/// It holds no state between calls that changes a result: a kept workspace gives the bits
+/// of a fresh one, also after a failed call or a change of size.
+#[derive(Debug)]
+pub struct ThorntonWorkspace<T> {
+    sweep: SweepWork<T>,
+    u: Vec<T>,
+    d: Vec<T>,
+}
+
+impl<T> Default for ThorntonWorkspace<T> {
+    fn default() -> Self {
+        Self {
+            sweep: SweepWork::default(),
+            u: Vec::new(),
+            d: Vec::new(),
+        }
+    }
+}
+
+impl<T: Real> ThorntonWorkspace<T> {
+    /// An empty workspace (sized on first use).
+    #[must_use]
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// Replaces the factors `(u, d)` of `P` by those of `Φ P Φᵀ + G diag(q) Gᵀ`, as
+    /// [`thornton_update`] computes them (the same bits). `g` is `G U_q` when the process
+    /// noise is given in UD form, `G` when it is diagonal. Only the upper triangle of `u`
+    /// (with its diagonal) is read; the new `u` is unit upper triangular.
+    ///
+    /// # Errors
+    /// [`EstimationError::DimensionMismatch`] unless `u` and `phi` are `n × n`, `d` has `n`
+    /// entries and `g` is `n × p` for the `p` entries of `q`;
+    /// [`EstimationError::NotFinite`] for a non-finite input, or when the new factors are
+    /// not finite (overflow: "predicted factor U" / "predicted factor D");
+    /// [`EstimationError::NotPositiveDefinite`] for a negative entry of `d` or `q` (with
+    /// its index). On error `u` and `d` are left as they were.
+    pub fn update<N: Dim, P: Dim>(
+        &mut self,
+        u: &mut OMatrix<T, N, N>,
+        d: &mut OVector<T, N>,
+        phi: &OMatrix<T, N, N>,
+        g: &OMatrix<T, N, P>,
+        q: &OVector<T, P>,
+    ) -> Result<()>
+    where
+        DefaultAllocator: Allocator<N, N> + Allocator<N> + Allocator<N, P> + Allocator<P>,
+    {
+        check_operands(u, d, phi, g, q)?;
+        let n = d.nrows();
+        // the next U is the identity where the sweep does not write (on and below the
+        // diagonal): set when the size changes, kept otherwise
+        if self.u.len() != n * n {
+            self.u.clear();
+            self.u.resize(n * n, T::zero());
+            for i in 0..n {
+                self.u[i + i * n] = T::one();
+            }
+        }
+        self.d.resize(n, T::zero());
+        self.sweep.sweep(
+            phi.as_slice(),
+            u.as_slice(),
+            d.as_slice(),
+            g.as_slice(),
+            q.as_slice(),
+            false,
+            &mut self.u,
+            &mut self.d,
+        );
+        let (nn, _) = u.shape_generic();
+        check_result::<T, N>(nn, &self.u, &self.d)?;
+        u.as_mut_slice().copy_from_slice(&self.u);
+        d.as_mut_slice().copy_from_slice(&self.d);
+        Ok(())
+    }
+}
+
+/// The checks of [`ThorntonWorkspace::update`] on its operands, in the order its errors list.
+fn check_operands<T: Real, N: Dim, P: Dim>(
+    u: &OMatrix<T, N, N>,
+    d: &OVector<T, N>,
+    phi: &OMatrix<T, N, N>,
+    g: &OMatrix<T, N, P>,
+    q: &OVector<T, P>,
+) -> Result<()>
+where
+    DefaultAllocator: Allocator<N, N> + Allocator<N> + Allocator<N, P> + Allocator<P>,
+{
+    let n = d.nrows();
+    ensure_shape("factor U", u, n, n)?;
+    ensure_shape("transition matrix Φ", phi, n, n)?;
+    ensure_shape("noise input matrix G", g, n, q.nrows())?;
+    ensure_finite_fast("factor U", u)?;
+    ensure_finite_fast("factor D", d)?;
+    ensure_finite_fast("transition matrix Φ", phi)?;
+    ensure_finite_fast("noise input matrix G", g)?;
+    ensure_finite_fast("process noise q", q)?;
+    first_negative("factor D", d.as_slice())?;
+    first_negative("process noise q", q.as_slice())
+}
+
+/// [`EstimationError::NotFinite`] at the first non-finite entry of the new factors
+/// (column-major `u`, `d` of `nn` states): an overflow in the sweep.
+fn check_result<T: Real, N: Dim>(nn: N, u: &[T], d: &[T]) -> Result<()>
+where
+    DefaultAllocator: Allocator<N, N> + Allocator<N>,
+{
+    if !kernels::all_finite(u) {
+        let bad = OMatrix::<T, N, N>::from_column_slice_generic(nn, nn, u);
+        ensure_finite("predicted factor U", &bad)?;
+    }
+    if !kernels::all_finite(d) {
+        let bad = OVector::<T, N>::from_column_slice_generic(nn, U1, d);
+        ensure_finite("predicted factor D", &bad)?;
+    }
+    Ok(())
+}
+
+/// [`EstimationError::NotPositiveDefinite`] at the first negative entry of `v`.
+fn first_negative<T: Real>(what: &'static str, v: &[T]) -> Result<()> {
+    match v.iter().position(|&x| x < T::zero()) {
+        Some(index) => Err(EstimationError::NotPositiveDefinite {
+            what,
+            index,
+            pivot: v[index].to_f64_lossless(),
+        }),
+        None => Ok(()),
+    }
 }
 
 #[cfg(test)]
@@ -75,7 +220,7 @@ mod tests {
         let g = Matrix3x2::new(1.0, 0.0, 0.5, 1.0, 0.0, 2.0);
         let q = Vector2::new(0.2, 0.05);
         let f = UdFactors::factor(&p, "P").unwrap();
-        let (u, d) = thornton_update(&phi, &f.u, &f.d, &g, &q);
+        let UdFactors { u, d } = thornton_update(&phi, &f.u, &f.d, &g, &q).unwrap();
         let expected = phi * p * phi.transpose() + g * Matrix2::from_diagonal(&q) * g.transpose();
         let rec = crate::ud::factor::reconstruct(&u, &d);
         assert!((rec - expected).norm() < 1e-13);
@@ -175,7 +320,8 @@ mod tests {
             for (p, triangular) in [(n, true), (n, false), (3.min(n), false), (0, false)] {
                 for zeros in [0, 2] {
                     let (phi, u, d, g, q) = case(&mut rng, n, p, triangular, zeros);
-                    let (u_b, d_b) = thornton_update(&phi, &u, &d, &g, &q);
+                    let UdFactors { u: u_b, d: d_b } =
+                        thornton_update(&phi, &u, &d, &g, &q).unwrap();
                     let (u_t, d_t) = textbook(&phi, &u, &d, &g, &q);
                     let scale_d = max_abs(d_t.iter().copied()).max(f64::MIN_POSITIVE);
                     let scale_u = max_abs(u_t.iter().copied()).max(1.0);
@@ -214,11 +360,131 @@ mod tests {
         let (mut phi, u, d, mut g, q) = case(&mut rng, n, n, false, 0);
         phi.row_mut(5).fill(0.0);
         g.row_mut(5).fill(0.0);
-        let (u_b, d_b) = thornton_update(&phi, &u, &d, &g, &q);
+        let UdFactors { u: u_b, d: d_b } = thornton_update(&phi, &u, &d, &g, &q).unwrap();
         assert_eq!(d_b[5], 0.0);
         for i in 0..n {
             assert_eq!(u_b[(i, 5)], if i == 5 { 1.0 } else { 0.0 });
         }
         assert!(d_b.iter().enumerate().all(|(j, &v)| j == 5 || v > 0.0));
+    }
+
+    #[test]
+    fn a_kept_workspace_gives_the_free_functions_bits_across_sizes_and_failures() {
+        let mut rng = SplitMix64::new(41);
+        let mut work = ThorntonWorkspace::new();
+        for (n, p) in [(21, 21), (9, 3), (21, 0), (1, 1), (16, 16), (13, 5)] {
+            let (phi, u, d, g, q) = case(&mut rng, n, p, false, 0);
+            // an overflowing update first: refused, the factors left as they were
+            let (mut u_w, mut d_w) = (u.clone(), d.clone());
+            let err = work
+                .update(&mut u_w, &mut d_w, &(&phi * 1e200), &g, &q)
+                .unwrap_err();
+            assert!(
+                matches!(err, EstimationError::NotFinite { what, .. } if what.starts_with("predicted factor")),
+                "n {n}: {err}"
+            );
+            assert_eq!((&u_w, &d_w), (&u, &d), "n {n}: changed by a failed update");
+            work.update(&mut u_w, &mut d_w, &phi, &g, &q).unwrap();
+            let UdFactors { u: u_f, d: d_f } = thornton_update(&phi, &u, &d, &g, &q).unwrap();
+            let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+            assert_eq!(bits(u_w.as_slice()), bits(u_f.as_slice()), "n {n}: U");
+            assert_eq!(bits(d_w.as_slice()), bits(d_f.as_slice()), "n {n}: D");
+        }
+    }
+
+    #[test]
+    fn bad_operands_are_errors_that_name_them_and_change_nothing() {
+        let mut rng = SplitMix64::new(43);
+        let (phi, u, d, g, q) = case(&mut rng, 5, 3, false, 0);
+        let mut work = ThorntonWorkspace::new();
+        let run = |work: &mut ThorntonWorkspace<f64>,
+                   phi: &DMatrix<f64>,
+                   d: &DVector<f64>,
+                   g: &DMatrix<f64>,
+                   q: &DVector<f64>| {
+            let (mut u_w, mut d_w) = (u.clone(), d.clone());
+            let r = work.update(&mut u_w, &mut d_w, phi, g, q);
+            assert_eq!((&u_w, &d_w), (&u, d), "changed by a refused update");
+            r.unwrap_err()
+        };
+        // shapes (the Dyn sizes a caller can get wrong)
+        let e = run(&mut work, &DMatrix::zeros(4, 4), &d, &g, &q);
+        assert!(
+            matches!(
+                e,
+                EstimationError::DimensionMismatch {
+                    what: "transition matrix Φ",
+                    ..
+                }
+            ),
+            "{e}"
+        );
+        let e = run(&mut work, &phi, &d, &g, &DVector::zeros(2));
+        assert!(
+            matches!(
+                e,
+                EstimationError::DimensionMismatch {
+                    what: "noise input matrix G",
+                    ..
+                }
+            ),
+            "{e}"
+        );
+        let e = run(&mut work, &phi, &DVector::from_element(4, 1.0), &g, &q);
+        assert!(
+            matches!(
+                e,
+                EstimationError::DimensionMismatch {
+                    what: "factor U",
+                    ..
+                }
+            ),
+            "{e}"
+        );
+        // values
+        let mut nan_phi = phi.clone();
+        nan_phi[(2, 3)] = f64::NAN;
+        let e = run(&mut work, &nan_phi, &d, &g, &q);
+        assert!(
+            matches!(
+                e,
+                EstimationError::NotFinite {
+                    what: "transition matrix Φ",
+                    index: 17,
+                    ..
+                }
+            ),
+            "{e}"
+        );
+        let mut neg_q = q.clone();
+        neg_q[1] = -1e-9;
+        let e = run(&mut work, &phi, &d, &g, &neg_q);
+        assert!(
+            matches!(
+                e,
+                EstimationError::NotPositiveDefinite {
+                    what: "process noise q",
+                    index: 1,
+                    ..
+                }
+            ),
+            "{e}"
+        );
+        let mut neg_d = d.clone();
+        neg_d[4] = -2.0;
+        let e = run(&mut work, &phi, &neg_d, &g, &q);
+        assert!(
+            matches!(
+                e,
+                EstimationError::NotPositiveDefinite {
+                    what: "factor D",
+                    index: 4,
+                    ..
+                }
+            ),
+            "{e}"
+        );
+        // and the free function reports the same
+        assert!(thornton_update(&nan_phi, &u, &d, &g, &q).is_err());
     }
 }
