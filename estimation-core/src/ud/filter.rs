@@ -3,7 +3,7 @@
 use super::bierman::{padded, scalar_update, scratch_len};
 use super::columns::{pad_columns, unpad_columns};
 use super::decorrelate::{FactoredNoise, decorrelate_rows};
-use super::mwgs::SweepWork;
+use super::mwgs::{SweepWork, size_outputs};
 use super::{UdFactors, agee_turner_update, factor::reconstruct};
 use crate::filter::validate::{
     ensure_finite_fast, same_elements, same_matrix, validate_covariance,
@@ -109,14 +109,7 @@ impl<T: Real> UdWorkspace<T> {
     /// Sizes the next factors for `n` states (`u` the identity when its size changes: the
     /// sweep and the updates write its strict upper triangle only).
     fn size_factors(&mut self, n: usize) {
-        if self.u.len() != n * n {
-            self.u.clear();
-            self.u.resize(n * n, T::zero());
-            for i in 0..n {
-                self.u[i + i * n] = T::one();
-            }
-        }
-        self.d.resize(n, T::zero());
+        size_outputs(&mut self.u, &mut self.d, n);
     }
 
     /// Sizes the measurement update's buffers for `n` states and `m` scalars (the padding

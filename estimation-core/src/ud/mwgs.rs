@@ -130,6 +130,20 @@ impl<T: Real> SweepWork<T> {
     }
 }
 
+/// Sizes a sweep's outputs for `n` states: `u` becomes the `n × n` identity when its size
+/// changes and is kept otherwise (a sweep writes only the strict upper triangle of `u`, so
+/// the rest stays the identity's from one sweep to the next), `d` gets `n` entries.
+pub(super) fn size_outputs<T: Real>(u: &mut Vec<T>, d: &mut Vec<T>, n: usize) {
+    if u.len() != n * n {
+        u.clear();
+        u.resize(n * n, T::zero());
+        for i in 0..n {
+            u[i + i * n] = T::one();
+        }
+    }
+    d.resize(n, T::zero());
+}
+
 /// The length of the sweep's scratch for `n` states and `p` noise columns.
 fn scratch_len(n: usize, p: usize) -> usize {
     let ldr = n.div_ceil(LANES) * LANES;

@@ -19,7 +19,7 @@
 //! the unit vector.
 
 use super::UdFactors;
-use super::mwgs::SweepWork;
+use super::mwgs::{SweepWork, size_outputs};
 use crate::filter::validate::ensure_finite_fast;
 use crate::linalg::{ensure_finite, ensure_shape, kernels};
 use crate::{EstimationError, Real, Result};
@@ -51,22 +51,16 @@ pub fn thornton_update<T: Real, N: Dim, P: Dim>(
 where
     DefaultAllocator: Allocator<N, N> + Allocator<N> + Allocator<N, P> + Allocator<P>,
 {
-    check_operands(u, d, phi, g, q)?;
-    let (nn, _) = phi.shape_generic();
+    let (nn, _) = d.shape_generic();
     let mut u_new = OMatrix::<T, N, N>::identity_generic(nn, nn);
     let mut d_new = OVector::<T, N>::zeros_generic(nn, U1);
     // (a one-off scratch; the filter and `ThorntonWorkspace` keep one between calls)
-    SweepWork::default().sweep(
-        phi.as_slice(),
-        u.as_slice(),
-        d.as_slice(),
-        g.as_slice(),
-        q.as_slice(),
-        false,
+    checked_sweep(
+        &mut SweepWork::default(),
+        (u, d, phi, g, q),
         u_new.as_mut_slice(),
         d_new.as_mut_slice(),
-    );
-    check_result::<T, N>(nn, u_new.as_slice(), d_new.as_slice())?;
+    )?;
     Ok(UdFactors { u: u_new, d: d_new })
 }
 
@@ -123,43 +117,31 @@ impl<T: Real> ThorntonWorkspace<T> {
     where
         DefaultAllocator: Allocator<N, N> + Allocator<N> + Allocator<N, P> + Allocator<P>,
     {
-        check_operands(u, d, phi, g, q)?;
-        let n = d.nrows();
-        // the next U is the identity where the sweep does not write (on and below the
-        // diagonal): set when the size changes, kept otherwise
-        if self.u.len() != n * n {
-            self.u.clear();
-            self.u.resize(n * n, T::zero());
-            for i in 0..n {
-                self.u[i + i * n] = T::one();
-            }
-        }
-        self.d.resize(n, T::zero());
-        self.sweep.sweep(
-            phi.as_slice(),
-            u.as_slice(),
-            d.as_slice(),
-            g.as_slice(),
-            q.as_slice(),
-            false,
-            &mut self.u,
-            &mut self.d,
-        );
-        let (nn, _) = u.shape_generic();
-        check_result::<T, N>(nn, &self.u, &self.d)?;
+        size_outputs(&mut self.u, &mut self.d, d.nrows());
+        checked_sweep(&mut self.sweep, (u, d, phi, g, q), &mut self.u, &mut self.d)?;
         u.as_mut_slice().copy_from_slice(&self.u);
         d.as_mut_slice().copy_from_slice(&self.d);
         Ok(())
     }
 }
 
-/// The checks of [`ThorntonWorkspace::update`] on its operands, in the order its errors list.
-fn check_operands<T: Real, N: Dim, P: Dim>(
-    u: &OMatrix<T, N, N>,
-    d: &OVector<T, N>,
-    phi: &OMatrix<T, N, N>,
-    g: &OMatrix<T, N, P>,
-    q: &OVector<T, P>,
+/// The operands of one time update: `(U, D, Φ, G, q)`.
+type Operands<'a, T, N, P> = (
+    &'a OMatrix<T, N, N>,
+    &'a OVector<T, N>,
+    &'a OMatrix<T, N, N>,
+    &'a OMatrix<T, N, P>,
+    &'a OVector<T, P>,
+);
+
+/// The checks of [`ThorntonWorkspace::update`] on its operands (in the order its errors
+/// list), the sweep into `u_out` (strict upper triangle; the rest must be the identity's)
+/// and `d_out`, then the check of the result.
+fn checked_sweep<T: Real, N: Dim, P: Dim>(
+    work: &mut SweepWork<T>,
+    (u, d, phi, g, q): Operands<'_, T, N, P>,
+    u_out: &mut [T],
+    d_out: &mut [T],
 ) -> Result<()>
 where
     DefaultAllocator: Allocator<N, N> + Allocator<N> + Allocator<N, P> + Allocator<P>,
@@ -174,7 +156,19 @@ where
     ensure_finite_fast("noise input matrix G", g)?;
     ensure_finite_fast("process noise q", q)?;
     first_negative("factor D", d.as_slice())?;
-    first_negative("process noise q", q.as_slice())
+    first_negative("process noise q", q.as_slice())?;
+    work.sweep(
+        phi.as_slice(),
+        u.as_slice(),
+        d.as_slice(),
+        g.as_slice(),
+        q.as_slice(),
+        false,
+        u_out,
+        d_out,
+    );
+    let (nn, _) = d.shape_generic();
+    check_result::<T, N>(nn, u_out, d_out)
 }
 
 /// [`EstimationError::NotFinite`] at the first non-finite entry of the new factors
@@ -407,83 +401,52 @@ mod tests {
             assert_eq!((&u_w, &d_w), (&u, d), "changed by a refused update");
             r.unwrap_err()
         };
-        // shapes (the Dyn sizes a caller can get wrong)
-        let e = run(&mut work, &DMatrix::zeros(4, 4), &d, &g, &q);
-        assert!(
-            matches!(
-                e,
-                EstimationError::DimensionMismatch {
-                    what: "transition matrix Φ",
-                    ..
-                }
-            ),
-            "{e}"
-        );
-        let e = run(&mut work, &phi, &d, &g, &DVector::zeros(2));
-        assert!(
-            matches!(
-                e,
-                EstimationError::DimensionMismatch {
-                    what: "noise input matrix G",
-                    ..
-                }
-            ),
-            "{e}"
-        );
-        let e = run(&mut work, &phi, &DVector::from_element(4, 1.0), &g, &q);
-        assert!(
-            matches!(
-                e,
-                EstimationError::DimensionMismatch {
-                    what: "factor U",
-                    ..
-                }
-            ),
-            "{e}"
-        );
-        // values
+        // (the variant, the operand named and the index reported)
+        let described = |e: EstimationError| match e {
+            EstimationError::DimensionMismatch { what, .. } => ("DimensionMismatch", what, None),
+            EstimationError::NotFinite { what, index, .. } => ("NotFinite", what, Some(index)),
+            EstimationError::NotPositiveDefinite { what, index, .. } => {
+                ("NotPositiveDefinite", what, Some(index))
+            }
+            other => panic!("unexpected error {other}"),
+        };
         let mut nan_phi = phi.clone();
         nan_phi[(2, 3)] = f64::NAN;
-        let e = run(&mut work, &nan_phi, &d, &g, &q);
-        assert!(
-            matches!(
-                e,
-                EstimationError::NotFinite {
-                    what: "transition matrix Φ",
-                    index: 17,
-                    ..
-                }
-            ),
-            "{e}"
-        );
         let mut neg_q = q.clone();
         neg_q[1] = -1e-9;
-        let e = run(&mut work, &phi, &d, &g, &neg_q);
-        assert!(
-            matches!(
-                e,
-                EstimationError::NotPositiveDefinite {
-                    what: "process noise q",
-                    index: 1,
-                    ..
-                }
-            ),
-            "{e}"
-        );
         let mut neg_d = d.clone();
         neg_d[4] = -2.0;
-        let e = run(&mut work, &phi, &neg_d, &g, &q);
-        assert!(
-            matches!(
-                e,
-                EstimationError::NotPositiveDefinite {
-                    what: "factor D",
-                    index: 4,
-                    ..
-                }
+        let cases = [
+            // shapes (the Dyn sizes a caller can get wrong)
+            (
+                (&DMatrix::zeros(4, 4), &d, &q),
+                ("DimensionMismatch", "transition matrix Φ", None),
             ),
-            "{e}"
-        );
+            (
+                (&phi, &d, &DVector::zeros(2)),
+                ("DimensionMismatch", "noise input matrix G", None),
+            ),
+            (
+                (&phi, &DVector::from_element(4, 1.0), &q),
+                ("DimensionMismatch", "factor U", None),
+            ),
+            // values
+            (
+                (&nan_phi, &d, &q),
+                ("NotFinite", "transition matrix Φ", Some(17)),
+            ),
+            (
+                (&phi, &d, &neg_q),
+                ("NotPositiveDefinite", "process noise q", Some(1)),
+            ),
+            (
+                (&phi, &neg_d, &q),
+                ("NotPositiveDefinite", "factor D", Some(4)),
+            ),
+        ];
+        for ((phi_c, d_c, q_c), expected) in cases {
+            assert_eq!(described(run(&mut work, phi_c, d_c, &g, q_c)), expected);
+        }
         // and the free function reports the same
         assert!(thornton_update(&nan_phi, &u, &d, &g, &q).is_err());
     }
