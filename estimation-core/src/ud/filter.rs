@@ -4,6 +4,7 @@ use super::bierman::{padded, scalar_update, scratch_len};
 use super::columns::{pad_columns, unpad_columns};
 use super::decorrelate::{FactoredNoise, decorrelate_rows};
 use super::mwgs::{SweepWork, size_outputs};
+use super::thornton::{check_predicted_factors, first_negative};
 use super::{UdFactors, agee_turner_update, factor::reconstruct};
 use crate::filter::validate::{
     ensure_finite_fast, same_elements, same_matrix, validate_covariance,
@@ -250,14 +251,7 @@ where
     /// Takes the workspace's new factors (checked finite) and `x` as the belief.
     fn commit_work(&mut self, x: OVector<T, N>) -> Result<()> {
         let (nn, _) = self.u.shape_generic();
-        if !kernels::all_finite(&self.work.u) {
-            let u = OMatrix::<T, N, N>::from_column_slice_generic(nn, nn, &self.work.u);
-            ensure_finite("predicted factor U", &u)?;
-        }
-        if !kernels::all_finite(&self.work.d) {
-            let d = OVector::<T, N>::from_column_slice_generic(nn, U1, &self.work.d);
-            ensure_finite("predicted factor D", &d)?;
-        }
+        check_predicted_factors::<T, N>(nn, &self.work.u, &self.work.d)?;
         self.x = x;
         self.u.as_mut_slice().copy_from_slice(&self.work.u);
         self.d.as_mut_slice().copy_from_slice(&self.work.d);
@@ -289,13 +283,7 @@ where
         ensure_shape("noise input matrix G", g, self.x.nrows(), q.nrows())?;
         ensure_finite("noise input matrix G", g)?;
         ensure_finite("process noise q", q)?;
-        if let Some(i) = (0..q.nrows()).find(|&i| q[i] < T::zero()) {
-            return Err(EstimationError::NotPositiveDefinite {
-                what: "process noise q",
-                index: i,
-                pivot: q[i].to_f64_lossless(),
-            });
-        }
+        first_negative("process noise q", q.as_slice())?;
         self.work.time_update(
             phi.as_slice(),
             self.u.as_slice(),

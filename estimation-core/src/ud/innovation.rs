@@ -9,9 +9,9 @@
 //! the same sums with run-time lengths. Every element's sum is in the same order either way.
 
 use super::columns::pad_columns;
+use super::wide::{Avx512, axpy_lanes};
 use crate::Real;
 use crate::linalg::tiled::{FMA_STATIC, fmadd};
-use crate::linalg::wide::Avx512;
 
 /// Lanes of one padded column of `F` (the `m ≤ LANES` fast path).
 const LANES: usize = 8;
@@ -112,14 +112,14 @@ fn products<T: Real, const FMA: bool, const L: usize>(
             }
             let next = (j + 1 < n).then(|| &u[(j + 1) * n..(j + 1) * n + j + 1]);
             for (l, src) in hp.chunks_exact(L).take(j).enumerate() {
-                axpy::<T, FMA, L>(&mut acc[0], src, u[l + j * n], wide);
+                axpy_lanes::<T, FMA, L>(&mut acc[0], src, u[l + j * n], wide);
                 if let Some(un) = next {
-                    axpy::<T, FMA, L>(&mut acc[1], src, un[l], wide);
+                    axpy_lanes::<T, FMA, L>(&mut acc[1], src, un[l], wide);
                 }
             }
             if let Some(un) = next {
                 // the last term of column j + 1: H[:, j] U_{j, j+1}
-                axpy::<T, FMA, L>(&mut acc[1], &hp[j * L..(j + 1) * L], un[j], wide);
+                axpy_lanes::<T, FMA, L>(&mut acc[1], &hp[j * L..(j + 1) * L], un[j], wide);
             }
             for (a, col) in acc.iter().zip(cols.chunks_exact_mut(L)) {
                 col.copy_from_slice(a);
@@ -144,7 +144,7 @@ fn products<T: Real, const FMA: bool, const L: usize>(
             for (col, &dj) in f.chunks_exact(L).zip(d) {
                 for (kk, a) in acc.iter_mut().enumerate() {
                     // k0 + kk < L: m ≤ L and L a multiple of KB (padding rows of F are zero)
-                    axpy::<T, FMA, L>(a, col, dj * col[(k0 + kk) % L], wide);
+                    axpy_lanes::<T, FMA, L>(a, col, dj * col[(k0 + kk) % L], wide);
                 }
             }
             for (kk, a) in acc.iter().enumerate().take(m - k0) {
@@ -171,32 +171,5 @@ fn products<T: Real, const FMA: bool, const L: usize>(
             s[i + k * m] = v;
             s[k + i * m] = v;
         }
-    }
-}
-
-/// `a += x · b` over `L` lanes: for `f64` with `wide` (the AVX-512 clone, `L = 8`), one
-/// 512-bit multiply-add through [`WideTile::wide_axpy`](crate::linalg::wide::WideTile),
-/// else the portable loop (the same operations: the same bits). Explicit, because LLVM's
-/// vectorization of the portable loop here depends on the surrounding code: a change
-/// elsewhere in the crate once turned it into scalar multiply-adds and doubled the time of
-/// `S` (session 11).
-#[inline(always)]
-fn axpy<T: Real, const FMA: bool, const L: usize>(
-    a: &mut [T; L],
-    x: &[T],
-    b: T,
-    wide: Option<Avx512>,
-) {
-    if let Some(wide) = wide.filter(|_| FMA == FMA_STATIC)
-        && let (Ok(a8), Ok(x8)) = (
-            <&mut [T; LANES]>::try_from(&mut a[..]),
-            <&[T; LANES]>::try_from(x),
-        )
-        && T::wide_axpy(wide, a8, x8, b)
-    {
-        return;
-    }
-    for (o, &xl) in a.iter_mut().zip(x) {
-        *o = fmadd::<T, FMA>(xl, b, *o);
     }
 }

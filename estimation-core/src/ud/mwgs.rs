@@ -58,7 +58,7 @@
 //! [`SweepWork`] the filter keeps between steps: a time update allocates nothing.
 
 use super::columns::{copy_column, pad_columns};
-use super::wide::Avx512;
+use super::wide::{Avx512, axpy_lanes};
 use crate::Real;
 use crate::linalg::tiled::{FMA_STATIC, fmadd};
 
@@ -437,7 +437,7 @@ fn project_rows_above<T: Real, const FMA: bool>(
         for (col, pk) in w.chunks_exact(ldr).zip(panel.chunks_exact(LANES)) {
             let x: [T; LANES] = std::array::from_fn(|l| col[i0 + l]);
             for (aj, &sk) in a.iter_mut().zip(pk) {
-                axpy_block::<T, FMA>(aj, &x, sk, wide);
+                axpy_lanes::<T, FMA, LANES>(aj, &x, sk, wide);
             }
         }
         // −Ū_ij, zero for a zero pivot (as inside the block) and for the block's padding
@@ -459,24 +459,10 @@ fn project_rows_above<T: Real, const FMA: bool>(
         for col in w.chunks_exact_mut(ldr) {
             let mut x: [T; LANES] = std::array::from_fn(|l| col[i0 + l]);
             for (cj, &v) in c.iter().zip(&col[j0..j0 + LANES]).rev() {
-                axpy_block::<T, FMA>(&mut x, cj, v, wide);
+                axpy_lanes::<T, FMA, LANES>(&mut x, cj, v, wide);
             }
             col[i0..i0 + LANES].copy_from_slice(&x);
         }
-    }
-}
-
-/// `a += x · b` for one block of rows (`wide`: as in [`fused_step`]).
-#[inline(always)]
-fn axpy_block<T: Real, const FMA: bool>(a: &mut [T; LANES], x: &[T], b: T, wide: Option<Avx512>) {
-    if let Some(wide) = wide.filter(|_| FMA == FMA_STATIC)
-        && let Ok(x8) = <&[T; LANES]>::try_from(x)
-        && T::wide_axpy(wide, a, x8, b)
-    {
-        return;
-    }
-    for (s, &xl) in a.iter_mut().zip(x) {
-        *s = fmadd::<T, FMA>(xl, b, *s);
     }
 }
 
@@ -550,7 +536,7 @@ fn product_tile<T: Real, const FMA: bool, const B: usize>(
         // every iteration, and the optimizer hoists it)
         for (column, &ulk) in src.chunks_exact(stride).zip(&u[k * n..k * n + k + 1]) {
             for (ab, &o) in a.iter_mut().zip(&rows) {
-                axpy_block::<T, FMA>(ab, &column[o..o + LANES], ulk, wide);
+                axpy_lanes::<T, FMA, LANES>(ab, &column[o..o + LANES], ulk, wide);
             }
         }
         for (ab, &o) in a.iter().zip(&rows) {

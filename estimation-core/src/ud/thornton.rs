@@ -168,12 +168,13 @@ where
         d_out,
     );
     let (nn, _) = d.shape_generic();
-    check_result::<T, N>(nn, u_out, d_out)
+    check_predicted_factors::<T, N>(nn, u_out, d_out)
 }
 
 /// [`EstimationError::NotFinite`] at the first non-finite entry of the new factors
-/// (column-major `u`, `d` of `nn` states): an overflow in the sweep.
-fn check_result<T: Real, N: Dim>(nn: N, u: &[T], d: &[T]) -> Result<()>
+/// (column-major `u`, `d` of `nn` states): an overflow in the sweep. (The filter's time
+/// updates check their factors with it too.)
+pub(super) fn check_predicted_factors<T: Real, N: Dim>(nn: N, u: &[T], d: &[T]) -> Result<()>
 where
     DefaultAllocator: Allocator<N, N> + Allocator<N>,
 {
@@ -189,7 +190,7 @@ where
 }
 
 /// [`EstimationError::NotPositiveDefinite`] at the first negative entry of `v`.
-fn first_negative<T: Real>(what: &'static str, v: &[T]) -> Result<()> {
+pub(super) fn first_negative<T: Real>(what: &'static str, v: &[T]) -> Result<()> {
     match v.iter().position(|&x| x < T::zero()) {
         Some(index) => Err(EstimationError::NotPositiveDefinite {
             what,

@@ -12,7 +12,8 @@
 //! [`WideTile`](crate::linalg::wide::WideTile) (`f64` takes them, `f32` does not), not by
 //! downcasting.
 
-use crate::linalg::tiled::FMA_STATIC;
+use crate::Real;
+use crate::linalg::tiled::{FMA_STATIC, fmadd};
 pub(crate) use crate::linalg::wide::Avx512;
 
 #[cfg(target_arch = "x86_64")]
@@ -127,6 +128,31 @@ impl Avx512 {
     #[inline(always)]
     pub(crate) fn axpy8(self, _: &mut [f64; 8], _: &[f64; 8], _: f64) {
         match self {}
+    }
+}
+
+/// `a += x · b` over `L` lanes, for the UD kernels (the sweep's tile products, `Φ U`, the
+/// report's `S`): for `f64` with `wide` (the AVX-512 clone, `L = 8`), one 512-bit
+/// multiply-add through [`WideTile::wide_axpy`](crate::linalg::wide::WideTile), else the
+/// portable loop (the same operations: the same bits). Explicit, because LLVM's
+/// vectorization of the portable loop depends on the surrounding code: a change elsewhere
+/// in the crate once turned it into scalar multiply-adds in `S` and doubled its time
+/// (session 11).
+#[inline(always)]
+pub(super) fn axpy_lanes<T: Real, const FMA: bool, const L: usize>(
+    a: &mut [T; L],
+    x: &[T],
+    b: T,
+    wide: Option<Avx512>,
+) {
+    if let Some(wide) = wide.filter(|_| FMA == FMA_STATIC)
+        && let (Ok(a8), Ok(x8)) = (<&mut [T; 8]>::try_from(&mut a[..]), <&[T; 8]>::try_from(x))
+        && T::wide_axpy(wide, a8, x8, b)
+    {
+        return;
+    }
+    for (o, &xl) in a.iter_mut().zip(x) {
+        *o = fmadd::<T, FMA>(xl, b, *o);
     }
 }
 
