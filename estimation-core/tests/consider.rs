@@ -3,10 +3,12 @@
 //! considered. Monte Carlo (seeded) evidence that
 //! - the consider covariance is never smaller than the optimal filter's (`P_c − P_opt ⪰ 0`),
 //! - it is the true error covariance: the NEES of the full state averages `n = 2`,
-//! - ignoring the bias instead (a one-state filter) is overconfident (NEES of `a` ≫ 1).
+//! - ignoring the bias instead (a one-state filter) is overconfident (NEES of `a` ≫ 1);
+//! - the UD consider filter (`ud::UdConsider`) gives the same estimates and covariances.
 
 use estimation_core::filter::{Consider, Filter, Gate, Joseph, Kalman};
 use estimation_core::problems::SplitMix64;
+use estimation_core::ud::UdConsider;
 use nalgebra::{Matrix1, Matrix1x2, Matrix2, SymmetricEigen, Vector1, Vector2};
 
 const Q_A: f64 = 0.01;
@@ -30,6 +32,7 @@ fn consider_covariance_is_conservative_and_consistent() {
     for _ in 0..RUNS {
         let (mut a, b) = (P_A0.sqrt() * g.normal(), P_B0.sqrt() * g.normal());
         let mut cons = Consider::new(Vector2::zeros(), p0, &[1]).unwrap();
+        let mut ud_cons = UdConsider::new(Vector2::zeros(), p0, &[1]).unwrap();
         let mut opt = Kalman::new(Vector2::zeros(), p0, Joseph).unwrap();
         // the bias ignored: a one-state filter of z = a + v
         let mut naive = Kalman::new(Vector1::zeros(), Matrix1::new(P_A0), Joseph).unwrap();
@@ -44,6 +47,9 @@ fn consider_covariance_is_conservative_and_consistent() {
                 .unwrap();
             let nu = Vector1::new(z) - h * cons.state();
             cons.correct(&nu, &h, &r, Gate::None).unwrap();
+            ud_cons.propagate(phi * ud_cons.state(), &phi, &q).unwrap();
+            let nu = Vector1::new(z) - h * ud_cons.state();
+            ud_cons.correct(&nu, &h, &r, Gate::None).unwrap();
             let nu = Vector1::new(z) - h * opt.state();
             opt.correct(&nu, &h, &r, Gate::None).unwrap();
             let nu = Vector1::new(z - naive.state()[0]);
@@ -58,6 +64,10 @@ fn consider_covariance_is_conservative_and_consistent() {
             // the bias block is never reduced
             assert_eq!(cons.covariance()[(1, 1)], P_B0);
             assert_eq!(cons.state()[1], 0.0);
+            // the UD form: the same filter (the bias block restored to rounding)
+            assert_eq!(ud_cons.state()[1], 0.0);
+            assert!((ud_cons.covariance() - cons.covariance()).norm() < 1e-13);
+            assert!((ud_cons.state() - cons.state()).norm() < 1e-12);
 
             let p = cons.covariance();
             let e = Vector2::new(a, b) - cons.state();

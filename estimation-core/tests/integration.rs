@@ -17,6 +17,7 @@ mod psd_property;
 mod sleep;
 mod ud_common;
 mod ud_conformance;
+mod ud_consider;
 mod ud_factor;
 mod ud_ill_conditioned;
 mod ud_invariants;

@@ -9,7 +9,8 @@
 
 use crate::error::CliError;
 use clap::ValueEnum;
-use estimation_core::filter::{AnyFilter, Filter, FilterKind, Gate, UpdateReport};
+use estimation_core::filter::{AnyFilter, Consider, Filter, FilterKind, Gate, UpdateReport};
+use estimation_core::ud::UdConsider;
 use estimation_core::{EstimationError, Real};
 use nalgebra::{DMatrix, DVector, Dyn};
 
@@ -133,4 +134,47 @@ pub fn build<T: Real>(
     };
     let filter = AnyFilter::new(choice.kind(), x0, p0).map_err(start)?;
     Ok(Box::new(filter))
+}
+
+/// Builds the Schmidt–Kalman (consider) form of `choice`, in which the states with the
+/// indices in `considered` are modelled but never updated: [`Consider`] (covariance, Joseph
+/// form) for `joseph`, [`UdConsider`] for `ud`. With no considered state it is [`build`].
+///
+/// Fails with [`CliError::Option`] (`--consider`) for an index out of range or another
+/// filter, and with [`CliError::FilterStart`] for a rejected initial belief.
+pub fn build_consider<T: Real>(
+    choice: FilterChoice,
+    x0: DVector<T>,
+    p0: DMatrix<T>,
+    considered: &[usize],
+) -> Result<Box<dyn RuntimeFilter<T>>, CliError> {
+    if considered.is_empty() {
+        return build(choice, x0, p0);
+    }
+    if let Some(i) = considered.iter().find(|&&i| i >= x0.len()) {
+        return Err(CliError::Option {
+            option: "--consider",
+            reason: format!(
+                "state index {i} is out of range: the state has {} components, indexed from 0",
+                x0.len()
+            ),
+        });
+    }
+    let start = |source| CliError::FilterStart {
+        filter: choice.name(),
+        source,
+    };
+    match choice {
+        FilterChoice::Joseph => Ok(Box::new(Consider::new(x0, p0, considered).map_err(start)?)),
+        FilterChoice::Ud => Ok(Box::new(
+            UdConsider::new(x0, p0, considered).map_err(start)?,
+        )),
+        other => Err(CliError::Option {
+            option: "--consider",
+            reason: format!(
+                "the consider (Schmidt–Kalman) filter exists for --filter joseph and --filter ud, not {}",
+                other.name()
+            ),
+        }),
+    }
 }

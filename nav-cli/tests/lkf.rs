@@ -163,3 +163,46 @@ fn gate_rejects_exactly_above_the_chi_square_quantile() {
     }
     assert!(gated > 0, "a 50 % gate rejects some of 18 measurements");
 }
+
+/// `--consider 3` (the example's second velocity, 0-based) with the covariance and the UD
+/// consider filters: the same run, and the considered state is only ever propagated.
+#[test]
+fn consider_runs_the_schmidt_kalman_filter_in_covariance_and_ud_form() {
+    let path = example_path();
+    let run = |filter: &str| {
+        let out = nav(&[
+            "lkf",
+            path.to_str().unwrap(),
+            "--filter",
+            filter,
+            "--consider",
+            "3",
+        ]);
+        assert!(out.status.success(), "{}", stderr(&out));
+        records(&stdout(&out))
+    };
+    let (joseph, ud) = (run("joseph"), run("ud"));
+    let problem = example();
+    let (f, b) = (matrix(&problem["F"]), matrix(&problem["B"]));
+    let us = problem["u"].as_array().unwrap();
+    let mut x_prev = vector(&problem["x0"]);
+    let mut updated = 0;
+    for (k, (j, u)) in joseph.iter().zip(&ud).enumerate() {
+        let (xj, xu) = (vector(&j["x"]), vector(&u["x"]));
+        assert!(max_relative_difference(xu.as_slice(), xj.as_slice()) <= 1e-12);
+        let (pj, pu) = (matrix(&j["P"]), matrix(&u["P"]));
+        assert!(max_relative_difference(pu.as_slice(), pj.as_slice()) <= 1e-12);
+        // the considered state: the prediction F x̂ + B u, whether or not z_k was used
+        let predicted = &f * &x_prev + &b * vector(&us[k]);
+        assert!((xj[3] - predicted[3]).abs() <= 1e-12 * predicted[3].abs().max(1.0));
+        if !j["nis"].is_null() {
+            updated += 1;
+            assert!(
+                (xj[1] - predicted[1]).abs() > 0.0,
+                "step {k}: x1 is updated"
+            );
+        }
+        x_prev = xj;
+    }
+    assert!(updated > 0);
+}

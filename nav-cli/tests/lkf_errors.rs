@@ -144,6 +144,16 @@ fn unknown_keys_and_bad_options_are_rejected() {
     // clap rejects an unknown filter name with its usage error status
     let unknown = nav(&["lkf", p, "--filter", "kalman"]);
     assert_eq!(unknown.status.code(), Some(2));
+    // the consider filter: a form that has none, an index out of range
+    let conventional = nav(&["lkf", p, "--filter", "conventional", "--consider", "1"]);
+    assert_eq!(conventional.status.code(), Some(1));
+    assert!(stderr(&conventional).contains("--consider"));
+    assert!(stderr(&conventional).contains("conventional"));
+    let out_of_range = nav(&["lkf", p, "--filter", "ud", "--consider", "0,2"]);
+    assert_eq!(out_of_range.status.code(), Some(1));
+    assert!(stderr(&out_of_range).contains("--consider"));
+    assert!(stderr(&out_of_range).contains("state index 2 is out of range"));
+    assert!(stdout(&out_of_range).is_empty());
     let missing = nav(&["lkf", "/nonexistent/problem.json"]);
     assert!(!missing.status.success());
     assert!(stderr(&missing).contains("/nonexistent/problem.json"));

@@ -68,6 +68,45 @@ pub fn bierman_update<T: Real, N: Dim>(
 where
     DefaultAllocator: Allocator<N, N> + Allocator<N>,
 {
+    checked_update(x, u, d, h, r, nu, None)
+}
+
+/// [`bierman_update`], also returning the unnormalized gain `b = P(−) hᵀ` (the gain is
+/// `K = b / α`): `(α, b)`. The same bits in `x`, `u`, `d` and `α`, and the same errors.
+///
+/// `b` is what a caller needs to modify the update: the UD consider filter
+/// ([`UdConsider`](super::UdConsider)) restores the considered states' covariance with
+/// the rank-one terms `b_c b_cᵀ / α`.
+pub fn bierman_update_with_gain<T: Real, N: Dim>(
+    x: &mut OVector<T, N>,
+    u: &mut OMatrix<T, N, N>,
+    d: &mut OVector<T, N>,
+    h: &OVector<T, N>,
+    r: T,
+    nu: T,
+) -> Result<(T, OVector<T, N>)>
+where
+    DefaultAllocator: Allocator<N, N> + Allocator<N>,
+{
+    let mut b = h.clone();
+    let alpha = checked_update(x, u, d, h, r, nu, Some(b.as_mut_slice()))?;
+    Ok((alpha, b))
+}
+
+/// The checks and the padded copies of [`bierman_update`], then the kernel; the
+/// unnormalized gain into `gain` when given (`n` long).
+fn checked_update<T: Real, N: Dim>(
+    x: &mut OVector<T, N>,
+    u: &mut OMatrix<T, N, N>,
+    d: &mut OVector<T, N>,
+    h: &OVector<T, N>,
+    r: T,
+    nu: T,
+    gain: Option<&mut [T]>,
+) -> Result<T>
+where
+    DefaultAllocator: Allocator<N, N> + Allocator<N>,
+{
     if !r.is_finite() || r <= T::zero() {
         return Err(EstimationError::NotPositiveDefinite {
             what: "measurement noise variance r",
@@ -91,8 +130,15 @@ where
     let alpha = scalar_update(xp, up, d.as_mut_slice(), hp, r, nu, scratch);
     unpad_columns(u.as_mut_slice(), up, n, ld);
     x.as_mut_slice().copy_from_slice(&xp[..n]);
+    if let Some(gain) = gain {
+        gain.copy_from_slice(&scratch[GAIN * ld..GAIN * ld + n]);
+    }
     Ok(alpha)
 }
+
+/// Where the kernel leaves the unnormalized gain `b` in its scratch: the block `GAIN` of
+/// `padded(n)` entries (after `f` and `v`; see the split at the top of [`update_body`]).
+const GAIN: usize = 2;
 
 crate::linalg::dispatch::simd_dispatch! {
 /// The body of [`bierman_update`] on slices, on the best SIMD target of the CPU. `d` holds
@@ -145,7 +191,8 @@ fn update_body<T: Real, const FMA: bool>(
     let n = d.len();
     let ld = padded(n);
     let (u, x, h) = (&mut u[..ld * n], &mut x[..ld], &h[..ld]);
-    // scratch: f, v, b, λ (ld each), α_0..α_n (every entry read is written first)
+    // scratch: f, v, b, λ (ld each; b is block GAIN), α_0..α_n (every entry read is
+    // written first)
     let (f, rest) = scratch.split_at_mut(ld);
     let (v, rest) = rest.split_at_mut(ld);
     let (b, rest) = rest.split_at_mut(ld);

@@ -258,7 +258,14 @@ where
         Ok(())
     }
 
-    fn commit(&mut self, x: OVector<T, N>, u: OMatrix<T, N, N>, d: OVector<T, N>) -> Result<()> {
+    /// Takes `x`, `u`, `d` as the belief after checking the factors finite (else an error
+    /// and nothing changed).
+    pub(super) fn commit(
+        &mut self,
+        x: OVector<T, N>,
+        u: OMatrix<T, N, N>,
+        d: OVector<T, N>,
+    ) -> Result<()> {
         ensure_finite_fast("predicted factor U", &u)?;
         ensure_finite_fast("predicted factor D", &d)?;
         self.x = x;
@@ -351,7 +358,7 @@ where
 
 /// `S = H U D Uᵀ Hᵀ + R` (for the report), by the dispatched kernel of the private
 /// `innovation` module.
-fn innovation_covariance<T: Real, N: Dim, M: Dim>(
+pub(super) fn innovation_covariance<T: Real, N: Dim, M: Dim>(
     u: &OMatrix<T, N, N>,
     d: &OVector<T, N>,
     h: &OMatrix<T, M, N>,

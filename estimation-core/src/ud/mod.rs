@@ -14,10 +14,12 @@
 //! | [`thornton_update`] | Thornton's MWGS time update `Φ U D Uᵀ Φᵀ + G Q Gᵀ` |
 //! | [`agee_turner_update`] | Agee–Turner rank-one update `U D Uᵀ + c a aᵀ` |
 //! | [`Ud`] | the filter, implementing [`Filter`](crate::filter::Filter) |
+//! | [`UdConsider`] | the Schmidt–Kalman (consider) filter in UD form: Bierman, then Agee–Turner |
 
 mod agee_turner;
 mod bierman;
 mod columns;
+mod consider;
 mod decorrelate;
 pub(crate) mod factor;
 mod filter;
@@ -27,7 +29,8 @@ mod thornton;
 mod wide;
 
 pub use agee_turner::agee_turner_update;
-pub use bierman::bierman_update;
+pub use bierman::{bierman_update, bierman_update_with_gain};
+pub use consider::UdConsider;
 pub use factor::UdFactors;
 pub use filter::Ud;
 pub use thornton::{ThorntonWorkspace, thornton_update};

@@ -12,7 +12,7 @@ mod step_record;
 pub use problem::Problem;
 
 use crate::error::CliError;
-use crate::filters::{FilterChoice, Precision, build};
+use crate::filters::{FilterChoice, Precision, build_consider};
 use crate::health::Health;
 use estimation_core::Real;
 use estimation_core::filter::{Gate, chi_square_quantile};
@@ -36,6 +36,11 @@ pub struct Args {
     /// Reject a measurement whose NIS exceeds the chi-square quantile of this probability.
     #[arg(long, value_name = "PROB")]
     pub gate: Option<f64>,
+    /// Consider these states (0-based indices, comma separated): a Schmidt–Kalman filter that
+    /// propagates them and lets their uncertainty enter every gain, but never updates them.
+    /// With `--filter joseph` (covariance form) or `--filter ud` (UD form).
+    #[arg(long, value_name = "I,J,...", value_delimiter = ',')]
+    pub consider: Vec<usize>,
     /// Write the steps to this file instead of standard output.
     #[arg(long, value_name = "FILE")]
     pub output: Option<PathBuf>,
@@ -66,8 +71,8 @@ pub fn run(args: Args) -> Result<(), CliError> {
     };
     let mut out = std::io::BufWriter::new(sink);
     let result = match args.precision {
-        Precision::F64 => run_steps::<f64>(&problem, args.filter, args.gate, &mut out, &target),
-        Precision::F32 => run_steps::<f32>(&problem, args.filter, args.gate, &mut out, &target),
+        Precision::F64 => run_steps::<f64>(&problem, &args, &mut out, &target),
+        Precision::F32 => run_steps::<f32>(&problem, &args, &mut out, &target),
     }
     .and_then(|()| {
         out.flush().map_err(|source| CliError::Write {
@@ -136,8 +141,7 @@ fn narrow_vector<T: Real>(
 /// Runs every step of `problem` in precision `T` and writes one record per step.
 fn run_steps<T: Real>(
     problem: &Problem,
-    choice: FilterChoice,
-    gate: Option<f64>,
+    args: &Args,
     out: &mut impl Write,
     target: &str,
 ) -> Result<(), CliError> {
@@ -153,8 +157,10 @@ fn run_steps<T: Real>(
         Some((b, _)) => Some(narrow::<T>("B", None, b)?),
         None => None,
     };
-    let gate = gate.map_or(Gate::None, |p| Gate::Probability(T::of(p)));
-    let mut filter = build::<T>(choice, x0, p0)?;
+    let gate = args
+        .gate
+        .map_or(Gate::None, |p| Gate::Probability(T::of(p)));
+    let mut filter = build_consider::<T>(args.filter, x0, p0, &args.consider)?;
     for (k, zk) in problem.z.iter().enumerate() {
         let step_error = |stage| {
             move |source| CliError::Step {
