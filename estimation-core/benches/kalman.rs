@@ -2,7 +2,9 @@
 //! (`estimation_core::problems`, identical to `../shared/peers/common.py`), for
 //! n = 9, 15, 21 and m = 3, 6: the Joseph (`O(n² m)` update), De Vries, conventional and
 //! explicit-congruence Joseph forms, and the UD filter (`Ud<f64, Const<N>>`, Bierman +
-//! Thornton, through the same `Filter` calls with the same full `Q` and `R`).
+//! Thornton, through the same `Filter` calls with the same full `Q` and `R`). The group
+//! `consider` times the two consider (Schmidt–Kalman) filters on the same problem with the
+//! last third of the states considered: `Consider` (Joseph) and `UdConsider`.
 //!
 //! Each iteration is exactly the peers' timed step: `x = F x`, `P = F P Fᵀ + Q`, then the
 //! update with `z[k & 1023]`, continuing one long run (as the peers do), so the covariance is
@@ -13,10 +15,11 @@
 use criterion::measurement::WallTime;
 use criterion::{BenchmarkGroup, Criterion, criterion_group, criterion_main};
 use estimation_core::filter::{
-    Conventional, CovarianceUpdate, DeVries, Filter, Gate, Joseph, JosephCongruence, Kalman,
+    Consider, Conventional, CovarianceUpdate, DeVries, Filter, Gate, Joseph, JosephCongruence,
+    Kalman,
 };
 use estimation_core::problems::{NZ, peer_problem_static};
-use estimation_core::ud::Ud;
+use estimation_core::ud::{Ud, UdConsider};
 use nalgebra::{Const, SMatrix, SVector};
 use std::hint::black_box;
 use std::time::{Duration, Instant};
@@ -138,8 +141,38 @@ fn ud_sizes(c: &mut Criterion) {
     g.finish();
 }
 
+/// The indices of the last third of `n` states (the considered ones of the `consider` group).
+fn last_third(n: usize) -> Vec<usize> {
+    (n - n / 3..n).collect()
+}
+
+fn consider<const N: usize>() -> Consider<f64, Const<N>> {
+    let (x0, p0) = prior::<N>();
+    Consider::new(x0, p0, &last_third(N)).expect("valid initial belief")
+}
+
+fn ud_consider<const N: usize>() -> UdConsider<f64, Const<N>> {
+    let (x0, p0) = prior::<N>();
+    UdConsider::new(x0, p0, &last_third(N)).expect("valid initial belief")
+}
+
+fn consider_sizes(c: &mut Criterion) {
+    let mut g = c.benchmark_group("kalman_consider");
+    bench_case::<9, 3, _>(&mut g, consider::<9>());
+    bench_case::<15, 3, _>(&mut g, consider::<15>());
+    bench_case::<15, 6, _>(&mut g, consider::<15>());
+    bench_case::<21, 3, _>(&mut g, consider::<21>());
+    g.finish();
+    let mut g = c.benchmark_group("kalman_ud_consider");
+    bench_case::<9, 3, _>(&mut g, ud_consider::<9>());
+    bench_case::<15, 3, _>(&mut g, ud_consider::<15>());
+    bench_case::<15, 6, _>(&mut g, ud_consider::<15>());
+    bench_case::<21, 3, _>(&mut g, ud_consider::<21>());
+    g.finish();
+}
+
 /// `SEXTANT_BENCH_FORMS` (comma separated, default all) picks the groups to run:
-/// `joseph`, `ud`, `devries`, `conventional`, `joseph-congruence`.
+/// `joseph`, `ud`, `devries`, `conventional`, `joseph-congruence`, `consider`.
 fn wanted(name: &str) -> bool {
     std::env::var("SEXTANT_BENCH_FORMS")
         .map(|v| v.split(',').any(|f| f.trim() == name))
@@ -161,6 +194,9 @@ fn all(c: &mut Criterion) {
     }
     if wanted("joseph-congruence") {
         sizes(c, JosephCongruence);
+    }
+    if wanted("consider") {
+        consider_sizes(c);
     }
 }
 
