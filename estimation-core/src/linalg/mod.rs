@@ -10,6 +10,7 @@ pub mod tiled;
 #[cfg(test)]
 mod tiled_tests;
 pub mod wide;
+mod wide_lanes;
 
 pub use checks::{ensure_finite, ensure_shape, max_asymmetry, symmetrize};
 pub use cholesky::Cholesky;

@@ -18,8 +18,8 @@
 use super::tiled::{TILE_ROWS, portable_tile};
 
 /// A proof that the CPU supports AVX-512F: made only by [`Avx512::detect`], after the
-/// run-time check. The explicit 512-bit kernels of the UD sweep (`ud::wide`) take one, so
-/// every intrinsic they reach runs on a CPU that has it (safe by construction).
+/// run-time check. The explicit 512-bit kernels of the UD sweep (`linalg::wide_lanes`) take
+/// one, so every intrinsic they reach runs on a CPU that has it (safe by construction).
 #[cfg(target_arch = "x86_64")]
 #[doc(hidden)]
 #[derive(Clone, Copy, Debug)]
@@ -77,7 +77,7 @@ pub trait WideTile: crate::linalg::dispatch::DenseKernels {
     }
 
     /// One step of the UD sweep's modified Gram–Schmidt pass for a block of 8 rows, on
-    /// explicit 512-bit vectors (`ud::wide`): `x = w + c · w[pl]` stored into `w`,
+    /// explicit 512-bit vectors (`linalg::wide_lanes`): `x = w + c · w[pl]` stored into `w`,
     /// `a += x · (dk · x[tl])`, with the operations of the portable step in its order (the
     /// same bits; fused when the build's arithmetic is). Returns `false` and does nothing
     /// for a type without such a path (`f32`, whose 8 lanes are one 256-bit vector
