@@ -45,20 +45,9 @@ where
     /// Fails with [`EstimationError::InvalidParameter`] when an index is out of range, and
     /// like [`Kalman::new`] on a bad belief.
     pub fn new(x0: OVector<T, N>, p0: OMatrix<T, N, N>, considered: &[usize]) -> Result<Self> {
-        let n = x0.nrows();
-        if considered.iter().any(|&i| i >= n) {
-            return Err(EstimationError::InvalidParameter {
-                what: "considered state index",
-                reason: "must be below the state dimension",
-            });
-        }
-        let filter = Kalman::new(x0, p0, Joseph)?;
-        let mut mask = vec![false; n];
-        for &i in considered {
-            mask[i] = true;
-        }
+        let mask = considered_mask(x0.nrows(), considered)?;
         Ok(Self {
-            filter,
+            filter: Kalman::new(x0, p0, Joseph)?,
             considered: mask,
         })
     }
@@ -72,6 +61,22 @@ where
     pub fn covariance_ref(&self) -> &OMatrix<T, N, N> {
         self.filter.covariance_ref()
     }
+}
+
+/// The mask of the considered states among `n` (shared with the UD form), or
+/// [`EstimationError::InvalidParameter`] for an index `≥ n`.
+pub(crate) fn considered_mask(n: usize, considered: &[usize]) -> Result<Vec<bool>> {
+    if considered.iter().any(|&i| i >= n) {
+        return Err(EstimationError::InvalidParameter {
+            what: "considered state index",
+            reason: "must be below the state dimension",
+        });
+    }
+    let mut mask = vec![false; n];
+    for &i in considered {
+        mask[i] = true;
+    }
+    Ok(mask)
 }
 
 impl<T: Real, N: Dim> Filter<T, N> for Consider<T, N>

@@ -20,7 +20,7 @@
 
 mod any;
 mod belief;
-mod consider;
+pub(crate) mod consider;
 mod extended;
 mod form;
 mod gating;

@@ -29,10 +29,11 @@ use super::bierman_update_with_gain;
 use super::decorrelate::{FactoredNoise, decorrelate_rows};
 use super::filter::innovation_covariance;
 use super::{Ud, UdFactors, agee_turner_update};
+use crate::filter::consider::considered_mask;
 use crate::filter::validate::validate_correct_inputs;
 use crate::filter::{Filter, Gate, UpdateReport};
 use crate::linalg::{ensure_finite, kernels};
-use crate::{EstimationError, Real, Result};
+use crate::{Real, Result};
 use nalgebra::{DefaultAllocator, Dim, OMatrix, OVector, U1, allocator::Allocator};
 
 /// A UD filter in which some states are *considered*: modelled and propagated, entering
@@ -67,8 +68,8 @@ where
     /// A filter with initial belief `N(x0, P0)` (`P0` is UD-factored) in which the states
     /// with the indices in `considered` (0-based) are considered, not estimated.
     ///
-    /// Fails with [`EstimationError::InvalidParameter`] when an index is out of range, and
-    /// like [`Ud::new`] on a bad belief.
+    /// Fails with [`EstimationError::InvalidParameter`](crate::EstimationError::InvalidParameter)
+    /// when an index is out of range, and like [`Ud::new`] on a bad belief.
     pub fn new(x0: OVector<T, N>, p0: OMatrix<T, N, N>, considered: &[usize]) -> Result<Self> {
         let mask = considered_mask(x0.nrows(), considered)?;
         Ok(Self {
@@ -99,21 +100,6 @@ where
     pub fn ud(&self) -> &Ud<T, N> {
         &self.filter
     }
-}
-
-/// The mask of the considered states, or an error for an index `≥ n`.
-fn considered_mask(n: usize, considered: &[usize]) -> Result<Vec<bool>> {
-    if considered.iter().any(|&i| i >= n) {
-        return Err(EstimationError::InvalidParameter {
-            what: "considered state index",
-            reason: "must be below the state dimension",
-        });
-    }
-    let mut mask = vec![false; n];
-    for &i in considered {
-        mask[i] = true;
-    }
-    Ok(mask)
 }
 
 impl<T: Real, N: Dim> Filter<T, N> for UdConsider<T, N>
@@ -225,6 +211,7 @@ where
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::EstimationError;
     use nalgebra::{Matrix1, Matrix1x2, Matrix2, Vector1, Vector2};
 
     /// The covariance filter's closed form (`filter::consider`): `x = [a, b]`, `z = a + b +

@@ -3,8 +3,7 @@
 use super::bierman::{padded, scalar_update, scratch_len};
 use super::columns::{pad_columns, unpad_columns};
 use super::decorrelate::{FactoredNoise, decorrelate_rows};
-use super::mwgs::{SweepWork, size_outputs};
-use super::thornton::{check_predicted_factors, first_negative};
+use super::thornton::{ThorntonWorkspace, check_predicted_factors, first_negative};
 use super::{UdFactors, agee_turner_update, factor::reconstruct};
 use crate::filter::validate::{
     ensure_finite_fast, same_elements, same_matrix, validate_covariance,
@@ -56,16 +55,14 @@ where
 }
 
 /// The scratch of the filter's steps, kept between them so that a step does not allocate:
-/// the sweep's `W` and vectors, the next factors (`u`: `n × n` column-major, the identity
-/// below the strict upper triangle; `d`), the measurement update's working factors (`mu`:
+/// the time update's (a [`ThorntonWorkspace`]: the sweep's `W` and vectors, the next
+/// factors), the measurement update's working factors (`mu`:
 /// the columns of `U` padded to [`padded`]`(n)` rows; `md`) and state change `dx`, the rows
 /// of `H̃` (padded columns of `H̃ᵀ`) and the `n` and `H` they were formed from (under the
 /// kept `R`), Bierman's and the innovation covariance's scratch, and the last checked `R`. A clone starts with an empty one (it is resized on first use);
 /// `==` ignores it.
 struct UdWorkspace<T> {
-    sweep: SweepWork<T>,
-    u: Vec<T>,
-    d: Vec<T>,
+    thornton: ThorntonWorkspace<T>,
     mu: Vec<T>,
     md: Vec<T>,
     dx: Vec<T>,
@@ -85,9 +82,7 @@ impl<T> Clone for UdWorkspace<T> {
 impl<T> Default for UdWorkspace<T> {
     fn default() -> Self {
         Self {
-            sweep: SweepWork::default(),
-            u: Vec::new(),
-            d: Vec::new(),
+            thornton: ThorntonWorkspace::default(),
             mu: Vec::new(),
             md: Vec::new(),
             dx: Vec::new(),
@@ -107,12 +102,6 @@ impl<T> std::fmt::Debug for UdWorkspace<T> {
 }
 
 impl<T: Real> UdWorkspace<T> {
-    /// Sizes the next factors for `n` states (`u` the identity when its size changes: the
-    /// sweep and the updates write its strict upper triangle only).
-    fn size_factors(&mut self, n: usize) {
-        size_outputs(&mut self.u, &mut self.d, n);
-    }
-
     /// Sizes the measurement update's buffers for `n` states and `m` scalars (the padding
     /// rows zero when a size changes: they are never written) and copies the factors into
     /// the working ones.
@@ -135,12 +124,11 @@ impl<T: Real> UdWorkspace<T> {
         self.bierman.resize(scratch_len(n), T::zero());
     }
 
-    /// The factors of `Φ U D Uᵀ Φᵀ + G diag(q) Gᵀ` into `self.u`, `self.d`.
+    /// The factors of `Φ U D Uᵀ Φᵀ + G diag(q) Gᵀ` into the kept ones of `self.thornton`
+    /// (the operands checked by the caller).
     #[allow(clippy::too_many_arguments)] // one time update's operands
     fn time_update(&mut self, phi: &[T], u: &[T], d: &[T], g: &[T], q: &[T], g_upper: bool) {
-        self.size_factors(d.len());
-        self.sweep
-            .sweep(phi, u, d, g, q, g_upper, &mut self.u, &mut self.d);
+        self.thornton.sweep_unchecked(phi, u, d, g, q, g_upper);
     }
 }
 
@@ -251,10 +239,11 @@ where
     /// Takes the workspace's new factors (checked finite) and `x` as the belief.
     fn commit_work(&mut self, x: OVector<T, N>) -> Result<()> {
         let (nn, _) = self.u.shape_generic();
-        check_predicted_factors::<T, N>(nn, &self.work.u, &self.work.d)?;
+        let (u, d) = self.work.thornton.kept();
+        check_predicted_factors::<T, N>(nn, u, d)?;
         self.x = x;
-        self.u.as_mut_slice().copy_from_slice(&self.work.u);
-        self.d.as_mut_slice().copy_from_slice(&self.work.d);
+        self.u.as_mut_slice().copy_from_slice(u);
+        self.d.as_mut_slice().copy_from_slice(d);
         Ok(())
     }
 

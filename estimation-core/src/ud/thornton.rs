@@ -123,6 +123,29 @@ impl<T: Real> ThorntonWorkspace<T> {
         d.as_mut_slice().copy_from_slice(&self.d);
         Ok(())
     }
+
+    /// The sweep of [`update`](Self::update) on slices whose shapes, finiteness and signs
+    /// the caller has checked (the filter's time updates), into the kept factors
+    /// ([`kept`](Self::kept)); `g_upper` as in `SweepWork::sweep`. The result is not checked.
+    #[allow(clippy::too_many_arguments)] // one time update's operands
+    pub(super) fn sweep_unchecked(
+        &mut self,
+        phi: &[T],
+        u: &[T],
+        d: &[T],
+        g: &[T],
+        q: &[T],
+        g_upper: bool,
+    ) {
+        size_outputs(&mut self.u, &mut self.d, d.len());
+        self.sweep
+            .sweep(phi, u, d, g, q, g_upper, &mut self.u, &mut self.d);
+    }
+
+    /// The factors of the last sweep: `U` (column-major, `n × n`) and the diagonal of `D`.
+    pub(super) fn kept(&self) -> (&[T], &[T]) {
+        (&self.u, &self.d)
+    }
 }
 
 /// The operands of one time update: `(U, D, Φ, G, q)`.
