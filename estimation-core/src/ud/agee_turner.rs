@@ -19,7 +19,8 @@ use nalgebra::{DefaultAllocator, Dim, OMatrix, OVector, allocator::Allocator};
 ///
 /// `c` must be non-negative and finite (a downdate `c < 0` can destroy definiteness and is
 /// refused with [`EstimationError::InvalidParameter`]); `a` must be finite. On error nothing
-/// is modified.
+/// is modified; so is a `u` or `a` of another size than `d`
+/// ([`EstimationError::DimensionMismatch`]).
 pub fn agee_turner_update<T: Real, N: Dim>(
     u: &mut OMatrix<T, N, N>,
     d: &mut OVector<T, N>,
@@ -35,6 +36,7 @@ where
             reason: "must be finite and non-negative",
         });
     }
+    crate::linalg::ensure_shape("factor U", u, d.nrows(), d.nrows())?;
     crate::linalg::ensure_shape("rank-one vector a", a, d.nrows(), 1)?;
     crate::linalg::ensure_finite("rank-one vector a", a)?;
     let n = d.nrows();
@@ -83,6 +85,26 @@ mod tests {
         agee_turner_update(&mut u, &mut d, 0.7, &a).unwrap();
         let rec = crate::ud::factor::reconstruct(&u, &d);
         assert!((rec - (p + a * a.transpose() * 0.7)).norm() < 1e-13);
+    }
+
+    #[test]
+    fn operands_of_another_size_are_an_error_that_changes_nothing() {
+        use nalgebra::{DMatrix, DVector};
+        let mut u = DMatrix::<f64>::identity(3, 3);
+        let mut d = DVector::from_element(3, 2.0);
+        let (u0, d0) = (u.clone(), d.clone());
+        let mut small_u = DMatrix::<f64>::identity(2, 2);
+        let a = DVector::from_element(3, 1.0);
+        assert!(matches!(
+            agee_turner_update(&mut small_u, &mut d, 1.0, &a),
+            Err(EstimationError::DimensionMismatch { .. })
+        ));
+        let short = DVector::from_element(2, 1.0);
+        assert!(matches!(
+            agee_turner_update(&mut u, &mut d, 1.0, &short),
+            Err(EstimationError::DimensionMismatch { .. })
+        ));
+        assert_eq!((u, d), (u0, d0));
     }
 
     #[test]
