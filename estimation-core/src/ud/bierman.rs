@@ -88,7 +88,8 @@ pub fn bierman_update_with_gain<T: Real, N: Dim>(
 where
     DefaultAllocator: Allocator<N, N> + Allocator<N>,
 {
-    let mut b = h.clone();
+    let (nn, _) = h.shape_generic();
+    let mut b = OVector::<T, N>::zeros_generic(nn, nalgebra::U1);
     let alpha = checked_update(x, u, d, h, r, nu, Some(b.as_mut_slice()))?;
     Ok((alpha, b))
 }

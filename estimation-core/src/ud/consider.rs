@@ -190,8 +190,8 @@ where
         let report = UpdateReport::decide(innovation, s, nis, threshold);
         if report.accepted {
             // P_cc restored: + Σ_k (E_c b_k)(E_c b_k)ᵀ / α_k (Agee–Turner, positive weights)
+            // (agee_turner_update checks b finite: an overflow is an error, nothing changed)
             for (c, b) in &restore {
-                ensure_finite("considered part of the gain", b)?;
                 agee_turner_update(&mut u, &mut d, *c, b)?;
             }
             let x = OVector::<T, N>::from_fn_generic(nn, U1, |i, _| {
