@@ -4,7 +4,7 @@
 //! tiles, overlapping last tiles, short tails, and the untiled fallback) and 1 to 9
 //! columns, on matrices from one seeded splitmix64 stream.
 
-use super::{dispatch, kernels};
+use super::dispatch;
 use crate::problems::SplitMix64;
 use nalgebra::{DMatrix, Dyn};
 
@@ -111,6 +111,60 @@ mod tiled {
     }
 }
 
+/// The untiled kernels of [`super::kernels`] (the reference), each behind one wrapper that
+/// is never inlined, for the same reason: inlined into the two test functions that call
+/// them, they made this test module take five minutes of the library's unit-test build at
+/// opt-level 1 (session 13). Only `f64` is referenced.
+mod reference {
+    use crate::linalg::kernels as kernel;
+
+    #[inline(never)]
+    pub fn congruence_plus(
+        out: &mut [f64],
+        tmp: &mut [f64],
+        phi: &[f64],
+        p: &[f64],
+        q: &[f64],
+        n: usize,
+    ) {
+        kernel::congruence_plus(out, tmp, phi, p, q, n)
+    }
+
+    #[inline(never)]
+    #[allow(clippy::too_many_arguments)]
+    pub fn joseph_stabilized(
+        out: &mut [f64],
+        m_buf: &mut [f64],
+        w_buf: &mut [f64],
+        p: &[f64],
+        k: &[f64],
+        pht: &[f64],
+        h: &[f64],
+        r: &[f64],
+        n: usize,
+        m: usize,
+    ) {
+        kernel::joseph_stabilized(out, m_buf, w_buf, p, k, pht, h, r, n, m)
+    }
+
+    /// `a bᵀ` (`a` is `r × k`, `b` is `c × k`).
+    #[inline(never)]
+    pub fn gemm_nt(out: &mut [f64], a: &[f64], b: &[f64], r: usize, k: usize, c: usize) {
+        kernel::gemm_nt_acc(out, None, 1.0, a, b, r, k, c)
+    }
+
+    /// `out += a b` (`a` is `r × k`, `b` is `k × c`).
+    #[inline(never)]
+    pub fn gemm_nn_acc(out: &mut [f64], a: &[f64], b: &[f64], r: usize, k: usize, c: usize) {
+        kernel::gemm_nn_acc(out, a, b, r, k, c)
+    }
+
+    #[inline(never)]
+    pub fn right_solve_cholesky(b: &mut [f64], l: &[f64], n: usize, m: usize) {
+        kernel::right_solve_cholesky(b, l, n, m)
+    }
+}
+
 /// Whether this CPU runs the 512-bit tiles of [`super::wide`] (the `WIDE` variants).
 fn has_avx512f() -> bool {
     #[cfg(target_arch = "x86_64")]
@@ -156,7 +210,7 @@ fn tiled_kernels_match_the_untiled_kernels_bit_for_bit() {
         let mut old = DMatrix::zeros(n, n);
         let mut tmp = DMatrix::zeros(n, n);
         let (phi_s, p_s, q_s) = (phi.as_slice(), p.as_slice(), q.as_slice());
-        kernels::congruence_plus(old.as_mut_slice(), tmp.as_mut_slice(), phi_s, p_s, q_s, n);
+        reference::congruence_plus(old.as_mut_slice(), tmp.as_mut_slice(), phi_s, p_s, q_s, n);
         for jb in [4, 8] {
             let mut new = DMatrix::zeros(n, n);
             let o = new.as_mut_slice();
@@ -189,7 +243,7 @@ fn tiled_kernels_match_the_untiled_kernels_bit_for_bit() {
                 DMatrix::zeros(n, m),
             );
             let (k_s, pht_s, h_s, r_s) = (k.as_slice(), pht.as_slice(), h.as_slice(), r.as_slice());
-            kernels::joseph_stabilized(
+            reference::joseph_stabilized(
                 old.as_mut_slice(),
                 mb.as_mut_slice(),
                 wb.as_mut_slice(),
@@ -219,12 +273,12 @@ fn tiled_kernels_match_the_untiled_kernels_bit_for_bit() {
             assert_eq!(new, old, "Joseph, n = {n}, m = {m}");
             // P Hᵀ and S = R + H (P Hᵀ)
             let mut f_old = DMatrix::zeros(n, m);
-            kernels::gemm_nt_acc(f_old.as_mut_slice(), None, 1.0, p_s, h_s, n, n, m);
+            reference::gemm_nt(f_old.as_mut_slice(), p_s, h_s, n, n, m);
             let mut f_new = DMatrix::zeros(n, m);
             tiled::gemm_nt::<f64, S, false, 4>(f_new.as_mut_slice(), None, p_s, h_s, n, n, m);
             assert_eq!(f_new, f_old, "P Hᵀ, n = {n}, m = {m}");
             let mut s_old = r.clone();
-            kernels::gemm_nn_acc(s_old.as_mut_slice(), h_s, f_old.as_slice(), m, n, m);
+            reference::gemm_nn_acc(s_old.as_mut_slice(), h_s, f_old.as_slice(), m, n, m);
             let mut s_new = DMatrix::zeros(m, m);
             tiled::gemm_nn::<f64, S, false, 8>(
                 s_new.as_mut_slice(),
@@ -243,7 +297,7 @@ fn tiled_kernels_match_the_untiled_kernels_bit_for_bit() {
                 .expect("S is positive definite")
                 .l();
             let mut k_old = f_old.clone();
-            kernels::right_solve_cholesky(k_old.as_mut_slice(), l.as_slice(), n, m);
+            reference::right_solve_cholesky(k_old.as_mut_slice(), l.as_slice(), n, m);
             let mut k_new = DMatrix::zeros(n, m);
             tiled::right_solve_cholesky::<f64, S>(
                 k_new.as_mut_slice(),
@@ -346,7 +400,7 @@ fn the_arithmetic_flag_is_fused_or_unfused_as_defined() {
 /// Whichever clone the CPU selects (AVX-512 with the 512-bit `f64` tiles of
 /// [`super::wide`], AVX2 or baseline), the dispatched functions compute with the build's
 /// arithmetic ([`tiled::FMA_STATIC`]) in the untiled kernels' order: the same bits as
-/// [`kernels`] on every x86-64 CPU, for every size up to 26 (n ≥ 8: whole tiles,
+/// [`super::kernels`] on every x86-64 CPU, for every size up to 26 (n ≥ 8: whole tiles,
 /// overlapping last blocks, narrow outputs of 1–7 columns) in `Φ P Φᵀ + Q`, `P Hᵀ`,
 /// `R + H P Hᵀ` and the Joseph update. (The dispatched kernels are the ones compiled anyway;
 /// testing the wide tiles through them adds no instantiation to this binary.)
@@ -363,7 +417,7 @@ fn dispatch_gives_the_untiled_kernels_bits_on_any_cpu() {
         let mut tmp = DMatrix::zeros(n, n);
         let (o, t) = (want.as_mut_slice(), tmp.as_mut_slice());
         let (phi_s, p_s, q_s) = (phi.as_slice(), p.as_slice(), q.as_slice());
-        kernels::congruence_plus(o, t, phi_s, p_s, q_s, n);
+        reference::congruence_plus(o, t, phi_s, p_s, q_s, n);
         assert_eq!(by_type::congruence_plus(&phi, &p, &q), want, "n = {n}");
         let exact = &phi * &p * phi.transpose() + &q;
         assert!((&want - &exact).norm() < 1e-13 * exact.norm());
@@ -371,9 +425,9 @@ fn dispatch_gives_the_untiled_kernels_bits_on_any_cpu() {
             let (k, h, r) = (uniform(&mut g, n, m), uniform(&mut g, m, n), spd(&mut g, m));
             let (h_s, r_s) = (h.as_slice(), r.as_slice());
             let mut f_old = DMatrix::zeros(n, m);
-            kernels::gemm_nt_acc(f_old.as_mut_slice(), None, 1.0, p_s, h_s, n, n, m);
+            reference::gemm_nt(f_old.as_mut_slice(), p_s, h_s, n, n, m);
             let mut s_old = r.clone();
-            kernels::gemm_nn_acc(s_old.as_mut_slice(), h_s, f_old.as_slice(), m, n, m);
+            reference::gemm_nn_acc(s_old.as_mut_slice(), h_s, f_old.as_slice(), m, n, m);
             let (pht, s) = by_type::innovation_terms(&p, &h, &r);
             assert_eq!(pht, f_old, "P Hᵀ, n = {n}, m = {m}");
             assert_eq!(s, s_old, "R + H P Hᵀ, n = {n}, m = {m}");
@@ -382,7 +436,7 @@ fn dispatch_gives_the_untiled_kernels_bits_on_any_cpu() {
                 DMatrix::zeros(n, n),
                 DMatrix::zeros(n, m),
             );
-            kernels::joseph_stabilized(
+            reference::joseph_stabilized(
                 old.as_mut_slice(),
                 mb.as_mut_slice(),
                 wb.as_mut_slice(),
