@@ -113,8 +113,8 @@ mod tiled {
 
 /// The untiled kernels of [`super::kernels`] (the reference), each behind one wrapper that
 /// is never inlined, for the same reason: inlined into the two test functions that call
-/// them, they made this test module take five minutes of the library's unit-test build at
-/// opt-level 1 (session 13). Only `f64` is referenced.
+/// them, they added about four minutes to the library's cold unit-test build at opt-level 1
+/// (394 s against 162 s, session 13). Only `f64` is referenced.
 mod reference {
     use crate::linalg::kernels as kernel;
 
