@@ -5,7 +5,10 @@
 //! same update through a kept [`ThorntonWorkspace`]), `propagate` the whole
 //! `Filter::propagate` (cached `Q` factors), `correct` the whole `Filter::correct` (m scalar Bierman updates, the
 //! decorrelation of `R`, the report's `S`), `one bierman` one `bierman_update`, `factor(Q)` what a changing `Q` would add;
-//! then whole steps of UD and of `Kalman<Joseph>` with the same statistic, in the same run.
+//! then whole steps of UD and of `Kalman<Joseph>` with the same statistic, in the same run;
+//! then Joseph's `propagate` and `correct` timed as UD's are, and whole steps of
+//! `Kalman<JosephCongruence>` (the textbook congruence `(I − KH) P (I − KH)ᵀ + K R Kᵀ` that
+//! the peers implement and `kf_flops` counts).
 //!
 //! Each line ends with a fingerprint of the belief's bits after the warm-up (equal across two
 //! builds: the same arithmetic). `UD_SPLIT_PROFILE=ud` (or `joseph`) only runs whole steps
@@ -14,7 +17,7 @@
 //!
 //! `RUSTFLAGS="-C target-cpu=native" cargo run --release -p estimation-core --example ud_split`
 
-use estimation_core::filter::{Filter, Gate, Joseph, Kalman};
+use estimation_core::filter::{Filter, Gate, Joseph, JosephCongruence, Kalman};
 use estimation_core::problems::{NZ, PeerProblem, peer_problem_static};
 use estimation_core::ud::{ThorntonWorkspace, Ud, UdFactors, bierman_update, thornton_update};
 use nalgebra::{Const, SMatrix, SVector};
@@ -175,10 +178,49 @@ fn split<const N: usize, const M: usize>() {
     let mut kf4 = kf.clone();
     let t_step_ud = median_ns(|| step(&mut kf4, &p, &mut k), iters);
     let t_step_joseph = median_ns(|| step(&mut joseph, &p, &mut k), iters);
+    // Joseph's two halves, timed as UD's are (the correct from a restored belief)
+    let mut joseph2 = joseph.clone();
+    let t_prop_joseph = median_ns(
+        || {
+            let xp = p.phi * joseph2.state();
+            joseph2
+                .propagate(xp, black_box(&p.phi), black_box(&p.q))
+                .unwrap();
+        },
+        iters,
+    );
+    let (mut joseph3, joseph_base) = (joseph.clone(), joseph.clone());
+    let t_corr_joseph = median_ns(
+        || {
+            joseph3.clone_from(&joseph_base);
+            let nu = p.z[k & (NZ - 1)] - p.h * joseph3.state();
+            k += 1;
+            black_box(
+                joseph3
+                    .correct(&nu, black_box(&p.h), black_box(&p.r), Gate::None)
+                    .unwrap(),
+            );
+        },
+        iters,
+    );
+    let t_clone_joseph = median_ns(|| joseph3.clone_from(black_box(&joseph_base)), iters);
+    // the textbook Joseph congruence `(I − KH) P (I − KH)ᵀ + K R Kᵀ`, as the peers compute it
+    let mut congruence = Kalman::new(
+        SVector::<f64, N>::zeros(),
+        SMatrix::identity(),
+        JosephCongruence,
+    )
+    .unwrap();
+    for _ in 0..2000 {
+        step(&mut congruence, &p, &mut k);
+    }
+    let t_step_congruence = median_ns(|| step(&mut congruence, &p, &mut k), iters);
     println!(
-        "n {N:2} m {M}: thornton {t_thornton:6.0} (kept workspace {t_thornton_kept:6.0})  propagate {t_prop:6.0}  correct {:6.0}  one bierman {t_bierman:5.0}  factor(Q) {t_factor:5.0}  | step: UD {t_step_ud:6.0}  Joseph {t_step_joseph:6.0}  UD/Joseph {:.2}  (ns)  bits {fingerprint:016x}",
+        "n {N:2} m {M}: thornton {t_thornton:6.0} (kept workspace {t_thornton_kept:6.0})  propagate {t_prop:6.0}  correct {:6.0}  one bierman {t_bierman:5.0}  factor(Q) {t_factor:5.0}  | step: UD {t_step_ud:6.0}  Joseph {t_step_joseph:6.0}  UD/Joseph {:.2}  | Joseph propagate {t_prop_joseph:6.0}  correct {:6.0}  | Joseph congruence step {t_step_congruence:6.0}  UD/that {:.2}  (ns)  bits {fingerprint:016x}",
         t_corr - t_clone,
-        t_step_ud / t_step_joseph
+        t_step_ud / t_step_joseph,
+        t_corr_joseph - t_clone_joseph,
+        t_step_ud / t_step_congruence
     );
 }
 
