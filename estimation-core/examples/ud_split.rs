@@ -73,6 +73,47 @@ fn step<const N: usize, const M: usize>(
     );
 }
 
+/// `Filter::propagate` (with the step's `Φ x̂`) on a copy of `kf`, per call.
+fn propagate_ns<const N: usize, const M: usize, F: Filter<f64, Const<N>> + Clone>(
+    kf: &F,
+    p: &PeerProblem<Const<N>, Const<M>>,
+    iters: usize,
+) -> f64 {
+    let mut kf = kf.clone();
+    median_ns(
+        || {
+            let xp = p.phi * kf.state();
+            kf.propagate(xp, black_box(&p.phi), black_box(&p.q))
+                .unwrap();
+        },
+        iters,
+    )
+}
+
+/// `Filter::correct` (with the step's innovation) from the belief `kf`, restored before each
+/// call, per call: the time of the restore (`clone_from`) is taken off.
+fn correct_ns<const N: usize, const M: usize, F: Filter<f64, Const<N>> + Clone>(
+    kf: &F,
+    p: &PeerProblem<Const<N>, Const<M>>,
+    k: &mut usize,
+    iters: usize,
+) -> f64 {
+    let mut work = kf.clone();
+    let t = median_ns(
+        || {
+            work.clone_from(kf);
+            let nu = p.z[*k & (NZ - 1)] - p.h * work.state();
+            *k += 1;
+            black_box(
+                work.correct(&nu, black_box(&p.h), black_box(&p.r), Gate::None)
+                    .unwrap(),
+            );
+        },
+        iters,
+    );
+    t - median_ns(|| work.clone_from(black_box(kf)), iters)
+}
+
 fn split<const N: usize, const M: usize>() {
     let p = peer_problem_static::<N, M>();
     let mut kf = Ud::new(SVector::<f64, N>::zeros(), SMatrix::<f64, N, N>::identity()).unwrap();
@@ -134,30 +175,8 @@ fn split<const N: usize, const M: usize>() {
         },
         iters,
     );
-    let mut kf2 = kf.clone();
-    let t_prop = median_ns(
-        || {
-            let xp = p.phi * kf2.state();
-            kf2.propagate(xp, black_box(&p.phi), black_box(&p.q))
-                .unwrap();
-        },
-        iters,
-    );
-    let mut kf3 = kf.clone();
-    let base = kf.clone();
-    let t_corr = median_ns(
-        || {
-            kf3.clone_from(&base);
-            let nu = p.z[k & (NZ - 1)] - p.h * kf3.state();
-            k += 1;
-            black_box(
-                kf3.correct(&nu, black_box(&p.h), black_box(&p.r), Gate::None)
-                    .unwrap(),
-            );
-        },
-        iters,
-    );
-    let t_clone = median_ns(|| kf3.clone_from(black_box(&base)), iters);
+    let t_prop = propagate_ns(&kf, &p, iters);
+    let t_corr = correct_ns(&kf, &p, &mut k, iters);
     let h_row = p.h.transpose().column(0).into_owned();
     let (mut x, mut uu, mut dd) = (SVector::<f64, N>::zeros(), u, d);
     let t_bierman = median_ns(
@@ -178,32 +197,9 @@ fn split<const N: usize, const M: usize>() {
     let mut kf4 = kf.clone();
     let t_step_ud = median_ns(|| step(&mut kf4, &p, &mut k), iters);
     let t_step_joseph = median_ns(|| step(&mut joseph, &p, &mut k), iters);
-    // Joseph's two halves, timed as UD's are (the correct from a restored belief)
-    let mut joseph2 = joseph.clone();
-    let t_prop_joseph = median_ns(
-        || {
-            let xp = p.phi * joseph2.state();
-            joseph2
-                .propagate(xp, black_box(&p.phi), black_box(&p.q))
-                .unwrap();
-        },
-        iters,
-    );
-    let (mut joseph3, joseph_base) = (joseph.clone(), joseph.clone());
-    let t_corr_joseph = median_ns(
-        || {
-            joseph3.clone_from(&joseph_base);
-            let nu = p.z[k & (NZ - 1)] - p.h * joseph3.state();
-            k += 1;
-            black_box(
-                joseph3
-                    .correct(&nu, black_box(&p.h), black_box(&p.r), Gate::None)
-                    .unwrap(),
-            );
-        },
-        iters,
-    );
-    let t_clone_joseph = median_ns(|| joseph3.clone_from(black_box(&joseph_base)), iters);
+    // Joseph's two halves, timed as UD's are
+    let t_prop_joseph = propagate_ns(&joseph, &p, iters);
+    let t_corr_joseph = correct_ns(&joseph, &p, &mut k, iters);
     // the textbook Joseph congruence `(I − KH) P (I − KH)ᵀ + K R Kᵀ`, as the peers compute it
     let mut congruence = Kalman::new(
         SVector::<f64, N>::zeros(),
@@ -217,9 +213,9 @@ fn split<const N: usize, const M: usize>() {
     let t_step_congruence = median_ns(|| step(&mut congruence, &p, &mut k), iters);
     println!(
         "n {N:2} m {M}: thornton {t_thornton:6.0} (kept workspace {t_thornton_kept:6.0})  propagate {t_prop:6.0}  correct {:6.0}  one bierman {t_bierman:5.0}  factor(Q) {t_factor:5.0}  | step: UD {t_step_ud:6.0}  Joseph {t_step_joseph:6.0}  UD/Joseph {:.2}  | Joseph propagate {t_prop_joseph:6.0}  correct {:6.0}  | Joseph congruence step {t_step_congruence:6.0}  UD/that {:.2}  (ns)  bits {fingerprint:016x}",
-        t_corr - t_clone,
+        t_corr,
         t_step_ud / t_step_joseph,
-        t_corr_joseph - t_clone_joseph,
+        t_corr_joseph,
         t_step_ud / t_step_congruence
     );
 }
