@@ -73,6 +73,16 @@ fn step<const N: usize, const M: usize>(
     );
 }
 
+/// `kf` after 2000 steps of the benchmark: the steady state in which every part is timed.
+fn steady_state<const N: usize, const M: usize, F: Filter<f64, Const<N>>>(
+    mut kf: F,
+    p: &PeerProblem<Const<N>, Const<M>>,
+    k: &mut usize,
+) -> F {
+    (0..2000).for_each(|_| step(&mut kf, p, k));
+    kf
+}
+
 /// `Filter::propagate` (with the step's `Φ x̂`) on a copy of `kf`, per call.
 fn propagate_ns<const N: usize, const M: usize, F: Filter<f64, Const<N>> + Clone>(
     kf: &F,
@@ -116,12 +126,9 @@ fn correct_ns<const N: usize, const M: usize, F: Filter<f64, Const<N>> + Clone>(
 
 fn split<const N: usize, const M: usize>() {
     let p = peer_problem_static::<N, M>();
-    let mut kf = Ud::new(SVector::<f64, N>::zeros(), SMatrix::<f64, N, N>::identity()).unwrap();
-    // steady state
     let mut k = 0usize;
-    for _ in 0..2000 {
-        step(&mut kf, &p, &mut k);
-    }
+    let kf = Ud::new(SVector::<f64, N>::zeros(), SMatrix::<f64, N, N>::identity()).unwrap();
+    let kf = steady_state(kf, &p, &mut k);
     // the bits of the belief after the warm-up (equal fingerprints: equal arithmetic)
     let fingerprint = kf
         .state()
@@ -190,10 +197,8 @@ fn split<const N: usize, const M: usize>() {
         iters,
     );
     // whole steps, UD and Joseph, with the same statistic in the same run
-    let mut joseph = Kalman::new(SVector::<f64, N>::zeros(), SMatrix::identity(), Joseph).unwrap();
-    for _ in 0..2000 {
-        step(&mut joseph, &p, &mut k);
-    }
+    let joseph = Kalman::new(SVector::<f64, N>::zeros(), SMatrix::identity(), Joseph).unwrap();
+    let mut joseph = steady_state(joseph, &p, &mut k);
     let mut kf4 = kf.clone();
     let t_step_ud = median_ns(|| step(&mut kf4, &p, &mut k), iters);
     let t_step_joseph = median_ns(|| step(&mut joseph, &p, &mut k), iters);
@@ -201,15 +206,13 @@ fn split<const N: usize, const M: usize>() {
     let t_prop_joseph = propagate_ns(&joseph, &p, iters);
     let t_corr_joseph = correct_ns(&joseph, &p, &mut k, iters);
     // the textbook Joseph congruence `(I − KH) P (I − KH)ᵀ + K R Kᵀ`, as the peers compute it
-    let mut congruence = Kalman::new(
+    let congruence = Kalman::new(
         SVector::<f64, N>::zeros(),
         SMatrix::identity(),
         JosephCongruence,
     )
     .unwrap();
-    for _ in 0..2000 {
-        step(&mut congruence, &p, &mut k);
-    }
+    let mut congruence = steady_state(congruence, &p, &mut k);
     let t_step_congruence = median_ns(|| step(&mut congruence, &p, &mut k), iters);
     println!(
         "n {N:2} m {M}: thornton {t_thornton:6.0} (kept workspace {t_thornton_kept:6.0})  propagate {t_prop:6.0}  correct {:6.0}  one bierman {t_bierman:5.0}  factor(Q) {t_factor:5.0}  | step: UD {t_step_ud:6.0}  Joseph {t_step_joseph:6.0}  UD/Joseph {:.2}  | Joseph propagate {t_prop_joseph:6.0}  correct {:6.0}  | Joseph congruence step {t_step_congruence:6.0}  UD/that {:.2}  (ns)  bits {fingerprint:016x}",
@@ -234,8 +237,8 @@ fn profile<const N: usize, const M: usize>(form: &str) {
         (0..steps).for_each(|_| step(&mut kf, &p, &mut k));
     } else if form == "thornton" {
         // the time update alone through a kept workspace, from a steady-state belief
-        let mut kf = Ud::new(SVector::<f64, N>::zeros(), SMatrix::identity()).unwrap();
-        (0..2000).for_each(|_| step(&mut kf, &p, &mut k));
+        let kf = Ud::new(SVector::<f64, N>::zeros(), SMatrix::identity()).unwrap();
+        let kf = steady_state(kf, &p, &mut k);
         let qf = UdFactors::factor(&p.q, "Q").unwrap();
         let mut work = ThorntonWorkspace::new();
         let (mut u, mut d) = (*kf.u(), *kf.d());
