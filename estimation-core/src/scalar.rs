@@ -200,11 +200,22 @@ impl_scalar_dual!([F: DualNumFloat + DualNum<Primitive = F> + nalgebra::Scalar +
 impl_scalar_dual!([F: DualNumFloat + DualNum<Primitive = F> + nalgebra::Scalar + Copy, const N: usize] DualVec<F, Const<N>>);
 impl_scalar_dual!([F: DualNumFloat + DualNum<Primitive = F> + nalgebra::Scalar + Copy] HyperDual<F>);
 
-/// The float type of a filter: `f32` or `f64`.
+/// The float type of a filter: `f32`, `f64`, or a type of the user's own.
 ///
 /// `Real` is nalgebra's [`RealField`] plus the conversions a filter needs to talk to f64
-/// model parameters and reports. It is implemented for `f32` and `f64` only.
-pub trait Real: RealField + Copy + crate::linalg::wide::WideTile {
+/// model parameters and reports. It is implemented here for `f32` and `f64`, and open to any
+/// other `Copy` real field: a double-double or an interval type runs every filter of this
+/// crate (on the plain nalgebra path, [`crate::linalg::steps`]); `f32` and `f64` run the
+/// fast kernels behind the same interface.
+///
+/// ```
+/// use estimation_core::Real;
+/// fn half<T: Real>(x: T) -> T {
+///     x * T::of(0.5)
+/// }
+/// assert_eq!(half(3.0f64), 1.5);
+/// ```
+pub trait Real: RealField + Copy {
     /// Converts from `f64` (rounding for `f32`).
     fn of(value: f64) -> Self;
     /// Converts to `f64`.

@@ -5,6 +5,7 @@
 mod conformance;
 mod consider;
 mod devries;
+mod double_double;
 mod extended;
 mod ill_conditioned;
 mod notes_errata;

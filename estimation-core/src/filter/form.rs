@@ -126,7 +126,7 @@ impl CovarianceUpdate for Joseph {
     {
         // M = P − K (H P); P(+) = M − (M Hᵀ − K R) Kᵀ, lower triangle mirrored, on the
         // CPU's best SIMD target
-        crate::linalg::dispatch::joseph_update(p, k, h, r, pht)
+        crate::linalg::steps::joseph_update(p, k, h, r, pht)
     }
 }
 

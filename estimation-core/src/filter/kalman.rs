@@ -5,8 +5,8 @@ use super::validate::{
     validate_initial_covariance,
 };
 use super::{CovarianceUpdate, Filter, Gate, Joseph, UpdateReport};
-use crate::linalg::dispatch::innovation_terms;
-use crate::linalg::{Cholesky, dispatch, ensure_finite, ensure_shape};
+use crate::linalg::steps::{self, innovation_terms};
+use crate::linalg::{Cholesky, ensure_finite, ensure_shape};
 use crate::{Real, Result};
 use nalgebra::{DefaultAllocator, Dim, OMatrix, OVector, allocator::Allocator};
 
@@ -50,7 +50,7 @@ where
     q_checked.validate("process noise Q", q, n)?;
     // P(−) = Φ P Φᵀ + Q: one triangle of the second product, mirrored (exactly symmetric),
     // on the CPU's best SIMD target
-    let p_pred = dispatch::congruence_plus(phi, p, q);
+    let p_pred = steps::congruence_plus(phi, p, q);
     ensure_finite_fast("predicted covariance P(−)", &p_pred)?;
     Ok(p_pred)
 }
@@ -171,7 +171,7 @@ where
     let nis = innovation.dot(&s_inv_nu);
     // K = P Hᵀ S⁻¹ = P Hᵀ L⁻ᵀ L⁻¹, by two triangular solves with the Cholesky factor
     // S = L Lᵀ (no explicit inverse)
-    let k = dispatch::cholesky_gain(&pht, chol.l());
+    let k = steps::cholesky_gain(&pht, chol.l());
     Ok(OptimalGain { k, pht, s, nis })
 }
 

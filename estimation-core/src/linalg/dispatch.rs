@@ -1,4 +1,5 @@
-//! Runtime CPU dispatch of the covariance filter's dense steps.
+//! Runtime CPU dispatch of the covariance filter's dense steps (the fast path behind
+//! [`steps`](super::steps), for `f32` and `f64`).
 //!
 //! A plain `cargo build --release` targets baseline x86-64 (SSE2, no FMA). The functions
 //! here are compiled once per SIMD target with the [`multiversion`] crate (AVX-512, AVX2 +
@@ -13,10 +14,12 @@
 //!   is checked at run time). Optimized builds (no `debug_assertions`) use it; each size a
 //!   program uses compiles the tiled code and its three clones once more.
 //! - [`by_type`], compiled once per float type (`f32`, `f64`, through the sealed
-//!   [`DenseKernels`], a supertrait of [`Real`](crate::Real)) on slices with run-time sizes:
-//!   the test profile (`debug_assertions`) uses it, because there the compile time of
-//!   hundreds of filter instantiations matters and their speed does not (about 1.5× slower
-//!   at n = 21, 4× faster to compile for this crate's tests).
+//!   [`DenseKernels`](by_type::DenseKernels)) on slices with run-time sizes: the test profile
+//!   (`debug_assertions`) uses it, because there the compile time of hundreds of filter
+//!   instantiations matters and their speed does not. Measured on the peers' problem, a
+//!   release build of `by_type` takes 20–55 % longer per Joseph step than `by_size`
+//!   (`examples/joseph_step.rs`), and the workspace's test build with `by_size` takes
+//!   2.3× as long (6.0 against 2.6 minutes on two cores).
 //!
 //! Both run the same operations in the same order: they give the same bits (tested in
 //! `tiled_tests`).
@@ -57,8 +60,6 @@ pub(crate) use simd_dispatch;
 
 pub mod by_size;
 pub mod by_type;
-
-pub use by_type::{DenseKernels, JosephOperands};
 
 // The test profile compiles the kernels once per float type, optimized builds once per size:
 // the same source, the same operations in the same order, the same bits (`tiled_tests`).

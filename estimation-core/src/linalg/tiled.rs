@@ -105,7 +105,8 @@ pub(crate) fn portable_tile<T: Real, const FMA: bool, const W: usize, const JB: 
 }
 
 /// One tile: [`portable_tile`], or with `WIDE` (the AVX-512 clone) and whole-height tiles
-/// the float type's [`WideTile`] (explicit 512-bit vectors for `f64`), to the same bits.
+/// of `f64` the explicit 512-bit vectors of [`wide::tile`](super::wide::tile), to the same
+/// bits.
 ///
 /// # Safety
 /// As [`product`]: with `WIDE`, the CPU supports AVX-512F.
@@ -121,13 +122,15 @@ unsafe fn tile<T: Real, const FMA: bool, const WIDE: bool, const W: usize, const
     j0: usize,
     coef: &impl Fn(usize, usize) -> T,
 ) {
-    if WIDE && W == TILE_ROWS {
-        // SAFETY: with `WIDE` the CPU supports AVX-512F (this function's contract);
-        // `product` checked the operands' extents and keeps the tile inside them
-        unsafe { T::wide_tile::<FMA, JB>(out, init, a, rows, inner, i0, j0, coef) }
-    } else {
-        portable_tile::<T, FMA, W, JB>(out, init, a, rows, inner, i0, j0, coef)
+    // SAFETY: with `WIDE` the CPU supports AVX-512F (this function's contract); `product`
+    // checked the operands' extents and keeps the tile inside them
+    if WIDE
+        && W == TILE_ROWS
+        && unsafe { super::wide::tile::<T, FMA, JB>(out, init, a, rows, inner, i0, j0, coef) }
+    {
+        return;
     }
+    portable_tile::<T, FMA, W, JB>(out, init, a, rows, inner, i0, j0, coef)
 }
 
 /// The columns `0 .. cols` of one row block of height `W`: tiles of `JB` columns, the last

@@ -15,7 +15,11 @@
 //! contracts them). `tiled_tests` checks the dispatched kernels against the untiled ones bit
 //! for bit, and on an AVX-512 CPU that runs these tiles.
 
-use super::tiled::{TILE_ROWS, portable_tile};
+use super::same_type::{back, view, view_mut};
+#[cfg(target_arch = "x86_64")]
+use super::same_type::{slice, slice_mut};
+#[cfg(target_arch = "x86_64")]
+use super::tiled::TILE_ROWS;
 
 /// A proof that the CPU supports AVX-512F: made only by [`Avx512::detect`], after the
 /// run-time check. The explicit 512-bit kernels of the UD sweep (`linalg::wide_lanes`) take
@@ -47,103 +51,87 @@ impl Avx512 {
     }
 }
 
-/// A float type's tile of [`TILE_ROWS`] rows for the AVX-512 clone: explicit 512-bit vectors
-/// for `f64`, the portable tile for `f32` (whose 8 rows are one 256-bit vector already).
-/// Implemented for `f32` and `f64` (a supertrait of [`Real`](crate::Real)).
-#[doc(hidden)]
-pub trait WideTile: crate::linalg::dispatch::DenseKernels {
-    /// Rows `i0 .. i0 + TILE_ROWS` of columns `j0 .. j0 + JB` of `out` (`rows` rows) are
-    /// `init + Σ_{k < inner} a[i, k] · coef(j, k)`, as the portable tile of
-    /// [`tiled`](super::tiled).
-    ///
-    /// # Safety
-    /// The CPU supports AVX-512F (the caller is the AVX-512 clone of the dispatch); the tile
-    /// lies inside `out`, `init` and `a` (`a` holds `rows × inner` elements).
-    #[inline(always)]
-    #[allow(clippy::too_many_arguments)] // operands, sizes and the tile's corner
-    unsafe fn wide_tile<const FMA: bool, const JB: usize>(
-        out: &mut [Self],
-        init: Option<&[Self]>,
-        a: &[Self],
-        rows: usize,
-        inner: usize,
-        i0: usize,
-        j0: usize,
-        coef: &impl Fn(usize, usize) -> Self,
-    ) where
-        Self: crate::Real,
-    {
-        portable_tile::<Self, FMA, TILE_ROWS, JB>(out, init, a, rows, inner, i0, j0, coef)
+/// One tile of [`tiled`](super::tiled) on explicit 512-bit vectors when `T` is `f64`: rows
+/// `i0 .. i0 + TILE_ROWS` of columns `j0 .. j0 + JB` of `out` (`rows` rows) become
+/// `init + Σ_{k < inner} a[i, k] · coef(j, k)`, as [`portable_tile`](super::tiled::portable_tile) computes them. Returns
+/// `false` and does nothing for any other type (`f32`, whose 8 rows are one 256-bit vector
+/// already, or a user's scalar): the caller then runs the portable tile.
+///
+/// # Safety
+/// The CPU supports AVX-512F (the caller is the AVX-512 clone of the dispatch); the tile
+/// lies inside `out`, `init` and `a` (`a` holds `rows × inner` elements).
+#[inline(always)]
+#[allow(clippy::too_many_arguments)] // operands, sizes and the tile's corner
+pub(crate) unsafe fn tile<T: crate::Real, const FMA: bool, const JB: usize>(
+    out: &mut [T],
+    init: Option<&[T]>,
+    a: &[T],
+    rows: usize,
+    inner: usize,
+    i0: usize,
+    j0: usize,
+    coef: &impl Fn(usize, usize) -> T,
+) -> bool {
+    #[cfg(target_arch = "x86_64")]
+    if let (Some(out), Some(a)) = (slice_mut::<T, f64>(out), slice::<T, f64>(a)) {
+        let init = match init {
+            None => None,
+            Some(c0) => match slice::<T, f64>(c0) {
+                Some(c0) => Some(c0),
+                None => return false,
+            },
+        };
+        let coef = |j, k| back::<f64, T>(coef(j, k)).unwrap_or(f64::NAN);
+        // SAFETY: the caller's contract (AVX-512F, the tile inside the operands)
+        unsafe { x86::tile::<FMA, JB>(out, init, a, rows, inner, i0, j0, &coef) };
+        return true;
     }
+    let _ = (out, init, a, rows, inner, i0, j0, coef);
+    false
+}
 
-    /// One step of the UD sweep's modified Gram–Schmidt pass for a block of 8 rows, on
-    /// explicit 512-bit vectors (`linalg::wide_lanes`): `x = w + c · w[pl]` stored into `w`,
-    /// `a += x · (dk · x[tl])`, with the operations of the portable step in its order (the
-    /// same bits; fused when the build's arithmetic is). Returns `false` and does nothing
-    /// for a type without such a path (`f32`, whose 8 lanes are one 256-bit vector
-    /// already): the caller then runs its portable step.
-    #[inline(always)]
-    fn wide_mgs_step(
-        wide: Avx512,
-        w: &mut [Self; 8],
-        c: &[Self; 8],
-        lanes: (usize, usize),
-        dk: Self,
-        a: &mut [Self; 8],
-    ) -> bool {
-        let _ = (wide, w, c, lanes, dk, a);
-        false
-    }
-
-    /// `a += x · b` for 8 lanes on explicit 512-bit vectors, as
-    /// [`wide_mgs_step`](Self::wide_mgs_step): `false` (nothing done) without such a path.
-    #[inline(always)]
-    fn wide_axpy(wide: Avx512, a: &mut [Self; 8], x: &[Self; 8], b: Self) -> bool {
-        let _ = (wide, a, x, b);
-        false
+/// One step of the UD sweep's modified Gram–Schmidt pass for a block of 8 rows, on
+/// explicit 512-bit vectors (`linalg::wide_lanes`) when `T` is `f64`: `x = w + c · w[pl]`
+/// stored into `w`, `a += x · (dk · x[tl])`, with the operations of the portable step in its
+/// order (the same bits; fused when the build's arithmetic is). Returns `false` and does
+/// nothing for any other type: the caller then runs its portable step.
+#[inline(always)]
+pub(crate) fn mgs_step<T: crate::Real>(
+    wide: Avx512,
+    w: &mut [T; 8],
+    c: &[T; 8],
+    lanes: (usize, usize),
+    dk: T,
+    a: &mut [T; 8],
+) -> bool {
+    match (
+        view_mut::<_, [f64; 8]>(w),
+        view::<_, [f64; 8]>(c),
+        back::<f64, T>(dk),
+        view_mut::<_, [f64; 8]>(a),
+    ) {
+        (Some(w), Some(c), Some(dk), Some(a)) => {
+            wide.fused8(w, c, lanes, dk, a);
+            true
+        }
+        _ => false,
     }
 }
 
-impl WideTile for f32 {}
-
-impl WideTile for f64 {
-    #[inline(always)]
-    unsafe fn wide_tile<const FMA: bool, const JB: usize>(
-        out: &mut [f64],
-        init: Option<&[f64]>,
-        a: &[f64],
-        rows: usize,
-        inner: usize,
-        i0: usize,
-        j0: usize,
-        coef: &impl Fn(usize, usize) -> f64,
+/// `a += x · b` for 8 lanes on explicit 512-bit vectors when `T` is `f64`, as
+/// [`mgs_step`]: `false` (nothing done) for any other type.
+#[inline(always)]
+pub(crate) fn axpy8<T: crate::Real>(wide: Avx512, a: &mut [T; 8], x: &[T; 8], b: T) -> bool {
+    match (
+        view_mut::<_, [f64; 8]>(a),
+        view::<_, [f64; 8]>(x),
+        back::<f64, T>(b),
     ) {
-        #[cfg(target_arch = "x86_64")]
-        // SAFETY: the caller's contract (AVX-512F, the tile inside the operands)
-        unsafe {
-            x86::tile::<FMA, JB>(out, init, a, rows, inner, i0, j0, coef)
+        (Some(a), Some(x), Some(b)) => {
+            wide.axpy8(a, x, b);
+            true
         }
-        #[cfg(not(target_arch = "x86_64"))]
-        portable_tile::<f64, FMA, TILE_ROWS, JB>(out, init, a, rows, inner, i0, j0, coef)
-    }
-
-    #[inline(always)]
-    fn wide_mgs_step(
-        wide: Avx512,
-        w: &mut [f64; 8],
-        c: &[f64; 8],
-        lanes: (usize, usize),
-        dk: f64,
-        a: &mut [f64; 8],
-    ) -> bool {
-        wide.fused8(w, c, lanes, dk, a);
-        true
-    }
-
-    #[inline(always)]
-    fn wide_axpy(wide: Avx512, a: &mut [f64; 8], x: &[f64; 8], b: f64) -> bool {
-        wide.axpy8(a, x, b);
-        true
+        _ => false,
     }
 }
 
@@ -169,10 +157,10 @@ mod x86 {
         }
     }
 
-    /// The body of [`WideTile::wide_tile`](super::WideTile::wide_tile) for `f64`.
+    /// The body of [`tile`](super::tile) for `f64`.
     ///
     /// # Safety
-    /// As [`WideTile::wide_tile`](super::WideTile::wide_tile).
+    /// As [`tile`](super::tile).
     #[inline]
     #[target_feature(enable = "avx512f")]
     #[allow(clippy::too_many_arguments)] // operands, sizes and the tile's corner

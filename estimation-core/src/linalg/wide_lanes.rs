@@ -9,8 +9,8 @@
 //!
 //! Safe by construction: an [`Avx512`] value exists only after the run-time check that the
 //! CPU has AVX-512F, and every intrinsic is reached only through a method that takes one.
-//! Generic code reaches these methods through [`WideTile`](super::wide::WideTile) (`f64`
-//! takes them, `f32` does not), not by downcasting.
+//! Generic code reaches these methods through [`mgs_step`](super::wide::mgs_step) and
+//! [`axpy8`](super::wide::axpy8), which take them when the generic float is `f64`.
 
 #[cfg(target_arch = "x86_64")]
 use super::tiled::FMA_STATIC;

@@ -367,8 +367,8 @@ fn fused_pass<T: Real, const FMA: bool>(
 
 /// One column of [`fused_pass`]: `x = block + c · block[pl]` (stored), `a += x · D̃_k x[tl]`;
 /// for `f64` with `wide` (the AVX-512 clone), in explicit 512-bit vectors with the same
-/// operations (reached through [`WideTile::wide_mgs_step`](crate::linalg::wide::WideTile),
-/// which `f32` does not take).
+/// operations ([`mgs_step`](crate::linalg::wide::mgs_step), which other types do not
+/// take).
 #[inline(always)]
 fn fused_step<T: Real, const FMA: bool>(
     block: &mut [T],
@@ -380,7 +380,7 @@ fn fused_step<T: Real, const FMA: bool>(
 ) {
     if let Some(wide) = wide.filter(|_| FMA == FMA_STATIC)
         && let Ok(w8) = <&mut [T; LANES]>::try_from(&mut *block)
-        && T::wide_mgs_step(wide, w8, c, (pl, tl), dk, a)
+        && crate::linalg::wide::mgs_step(wide, w8, c, (pl, tl), dk, a)
     {
         return;
     }

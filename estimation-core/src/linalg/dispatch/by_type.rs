@@ -177,7 +177,7 @@ dense_kernels!(f32, kernels_f32);
 
 /// `Φ P Φᵀ + Q` for symmetric `P`, `Q` (one triangle of the second product, mirrored:
 /// exactly symmetric), on the best SIMD target of the CPU.
-pub fn congruence_plus<T: Real, N: Dim>(
+pub fn congruence_plus<T: Real + DenseKernels, N: Dim>(
     phi: &OMatrix<T, N, N>,
     p: &OMatrix<T, N, N>,
     q: &OMatrix<T, N, N>,
@@ -201,7 +201,7 @@ where
 
 /// The seed's eq. (1) `F = P Hᵀ` and eq. (2) `D = H F + R` (the innovation covariance
 /// `S`), on the best SIMD target of the CPU.
-pub fn innovation_terms<T: Real, N: Dim, M: Dim>(
+pub fn innovation_terms<T: Real + DenseKernels, N: Dim, M: Dim>(
     p: &OMatrix<T, N, N>,
     h: &OMatrix<T, M, N>,
     r: &OMatrix<T, M, M>,
@@ -226,7 +226,7 @@ where
 
 /// The `O(n² m)` Joseph update `P(+) = (I − K H) P (I − K H)ᵀ + K R Kᵀ` for any gain `K`
 /// (as [`tiled::joseph_stabilized`](crate::linalg::tiled::joseph_stabilized); `pht = P Hᵀ`), on the best SIMD target of the CPU.
-pub fn joseph_update<T: Real, N: Dim, M: Dim>(
+pub fn joseph_update<T: Real + DenseKernels, N: Dim, M: Dim>(
     p: &OMatrix<T, N, N>,
     k: &OMatrix<T, N, M>,
     h: &OMatrix<T, M, N>,
@@ -263,7 +263,7 @@ where
 /// The gain `K = P Hᵀ S⁻¹` from `pht = P Hᵀ` and the Cholesky factor `l` of `S = L Lᵀ`, by
 /// two triangular solves (no inverse; [`tiled::right_solve_cholesky`](crate::linalg::tiled::right_solve_cholesky)), on the best SIMD
 /// target of the CPU. `l` must have a positive diagonal.
-pub fn cholesky_gain<T: Real, N: Dim, M: Dim>(
+pub fn cholesky_gain<T: Real + DenseKernels, N: Dim, M: Dim>(
     pht: &OMatrix<T, N, M>,
     l: &OMatrix<T, M, M>,
 ) -> OMatrix<T, N, M>
