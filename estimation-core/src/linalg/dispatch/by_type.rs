@@ -3,6 +3,9 @@
 //! compile time matters more than speed. A filter of a new size only instantiates the thin
 //! matrix wrappers at the end of this file, never the tiled code and its SIMD clones.
 
+// optimized builds call `by_size` instead
+#![cfg_attr(not(debug_assertions), allow(dead_code))]
+
 use crate::Real;
 use nalgebra::{DefaultAllocator, Dim, OMatrix, allocator::Allocator};
 /// The dense kernels of the covariance filter on column-major slices, compiled **once per
