@@ -1,60 +1,78 @@
 //! The filters the command line can run, chosen by name at run time.
 //!
-//! [`FilterChoice`] lists every name the command line accepts; [`build`] turns a name and an
-//! initial belief into a boxed [`RuntimeFilter`]. Any type implementing
+//! The names are the core's [`FilterKind`] (the one filter choice of the project, shared
+//! with the engine's `[filter] kind`); [`FilterKindParser`] reads them for `--filter` and
+//! lists them in the help. [`build`] turns a kind and an initial belief into a boxed
+//! [`RuntimeFilter`]. Any type implementing
 //! [`Filter<T, Dyn>`](estimation_core::filter::Filter) is a [`RuntimeFilter`] (blanket
-//! implementation); [`build`] makes the library's [`AnyFilter`] of the
-//! [`FilterKind`] a name maps to, so a new kind is one arm of [`FilterChoice::kind`]. `nav lkf` and
-//! `nav demo` both go through [`build`], so a filter wired in here appears in both.
+//! implementation); [`build`] makes the library's [`AnyFilter`], so a new kind in the core
+//! appears in `nav lkf` and `nav demo` with no edit here.
 
 use crate::error::CliError;
 use clap::ValueEnum;
+use clap::builder::{PossibleValue, TypedValueParser};
 use estimation_core::filter::{AnyFilter, Consider, Filter, FilterKind, Gate, UpdateReport};
 use estimation_core::ud::UdConsider;
 use estimation_core::{EstimationError, Real};
 use nalgebra::{DMatrix, DVector, Dyn};
+use std::ffi::OsStr;
 
-/// A filter selectable on the command line (`--filter NAME`).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
-pub enum FilterChoice {
-    /// Covariance form, conventional update `P(+) = (I − KH) P(−)`.
-    Conventional,
-    /// Covariance form, Joseph update `(I − KH) P (I − KH)ᵀ + K R Kᵀ`.
-    Joseph,
-    /// Covariance form, De Vries mechanization of the Joseph update (seed eqs. (1)–(3)).
-    Devries,
-    /// Sequential scalar processing of the measurement components.
-    Sequential,
-    /// Bierman–Thornton UD factorization.
-    Ud,
+/// What each filter is, for `--help`.
+fn describe(kind: FilterKind) -> &'static str {
+    match kind {
+        FilterKind::Conventional => "Covariance form, conventional update P(+) = (I − KH) P(−)",
+        FilterKind::Joseph => "Covariance form, Joseph update (I − KH) P (I − KH)ᵀ + K R Kᵀ",
+        FilterKind::DeVries => "Covariance form, De Vries mechanization of the Joseph update",
+        FilterKind::Sequential => "Sequential scalar processing of the measurement components",
+        FilterKind::Ud => "Bierman–Thornton UD factorization",
+    }
 }
 
-impl FilterChoice {
-    /// The command-line name.
-    pub fn name(self) -> &'static str {
-        match self {
-            FilterChoice::Conventional => "conventional",
-            FilterChoice::Joseph => "joseph",
-            FilterChoice::Devries => "devries",
-            FilterChoice::Sequential => "sequential",
-            FilterChoice::Ud => "ud",
-        }
+/// Reads `--filter NAME` as a [`FilterKind`], with every name and its meaning in `--help`.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct FilterKindParser;
+
+impl TypedValueParser for FilterKindParser {
+    type Value = FilterKind;
+
+    fn parse_ref(
+        &self,
+        cmd: &clap::Command,
+        arg: Option<&clap::Arg>,
+        value: &OsStr,
+    ) -> Result<FilterKind, clap::Error> {
+        let name = value.to_string_lossy();
+        name.parse::<FilterKind>().map_err(|e| {
+            let mut err = clap::Error::new(clap::error::ErrorKind::InvalidValue).with_cmd(cmd);
+            if let Some(arg) = arg {
+                err.insert(
+                    clap::error::ContextKind::InvalidArg,
+                    clap::error::ContextValue::String(arg.to_string()),
+                );
+            }
+            err.insert(
+                clap::error::ContextKind::InvalidValue,
+                clap::error::ContextValue::String(e.name.clone()),
+            );
+            err.insert(
+                clap::error::ContextKind::ValidValue,
+                clap::error::ContextValue::Strings(
+                    FilterKind::ALL
+                        .iter()
+                        .map(|k| k.name().to_owned())
+                        .collect(),
+                ),
+            );
+            err
+        })
     }
 
-    /// The library's run-time filter kind for this name.
-    pub fn kind(self) -> FilterKind {
-        match self {
-            FilterChoice::Conventional => FilterKind::Conventional,
-            FilterChoice::Joseph => FilterKind::Joseph,
-            FilterChoice::Devries => FilterKind::DeVries,
-            FilterChoice::Sequential => FilterKind::Sequential,
-            FilterChoice::Ud => FilterKind::Ud,
-        }
-    }
-
-    /// Every filter name, in the order of the `--filter` help.
-    pub fn all() -> &'static [FilterChoice] {
-        FilterChoice::value_variants()
+    fn possible_values(&self) -> Option<Box<dyn Iterator<Item = PossibleValue> + '_>> {
+        Some(Box::new(
+            FilterKind::ALL
+                .into_iter()
+                .map(|k| PossibleValue::new(k.name()).help(describe(k))),
+        ))
     }
 }
 
@@ -124,7 +142,7 @@ impl<T: Real, F: Filter<T, Dyn>> RuntimeFilter<T> for F {
 ///
 /// Fails with [`CliError::FilterStart`] when the filter rejects the initial belief.
 pub fn build<T: Real>(
-    choice: FilterChoice,
+    choice: FilterKind,
     x0: DVector<T>,
     p0: DMatrix<T>,
 ) -> Result<Box<dyn RuntimeFilter<T>>, CliError> {
@@ -132,7 +150,7 @@ pub fn build<T: Real>(
         filter: choice.name(),
         source,
     };
-    let filter = AnyFilter::new(choice.kind(), x0, p0).map_err(start)?;
+    let filter = AnyFilter::new(choice, x0, p0).map_err(start)?;
     Ok(Box::new(filter))
 }
 
@@ -143,7 +161,7 @@ pub fn build<T: Real>(
 /// Fails with [`CliError::Option`] (`--consider`) for an index out of range or another
 /// filter, and with [`CliError::FilterStart`] for a rejected initial belief.
 pub fn build_consider<T: Real>(
-    choice: FilterChoice,
+    choice: FilterKind,
     x0: DVector<T>,
     p0: DMatrix<T>,
     considered: &[usize],
@@ -165,8 +183,8 @@ pub fn build_consider<T: Real>(
         source,
     };
     match choice {
-        FilterChoice::Joseph => Ok(Box::new(Consider::new(x0, p0, considered).map_err(start)?)),
-        FilterChoice::Ud => Ok(Box::new(
+        FilterKind::Joseph => Ok(Box::new(Consider::new(x0, p0, considered).map_err(start)?)),
+        FilterKind::Ud => Ok(Box::new(
             UdConsider::new(x0, p0, considered).map_err(start)?,
         )),
         other => Err(CliError::Option {

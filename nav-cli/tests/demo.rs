@@ -96,7 +96,7 @@ fn demo_prints_a_row_for_every_available_filter_problem_and_precision() {
 /// - Joseph and UD, the same filter in exact arithmetic, agree to a millimetre.
 #[test]
 fn simulated_flight_errors_are_within_the_bounds_of_the_sensor_sigmas() {
-    use nav_cli::engine::FilterChoice;
+    use estimation_core::filter::FilterKind;
     use nav_cli::flight::{FlightSpec, fly};
     let spec = FlightSpec {
         time_scale: 0.3,
@@ -106,7 +106,7 @@ fn simulated_flight_errors_are_within_the_bounds_of_the_sensor_sigmas() {
     assert_eq!(spec.sigma_fix_ned[1], sn);
     let joseph = fly(&spec).unwrap();
     let ud = fly(&FlightSpec {
-        filter: FilterChoice::Ud,
+        filter: FilterKind::Ud,
         ..spec.clone()
     })
     .unwrap();

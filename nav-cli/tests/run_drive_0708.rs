@@ -3,7 +3,7 @@
 
 use std::path::{Path, PathBuf};
 
-use nav_cli::engine::FilterChoice;
+use estimation_core::filter::FilterKind;
 use nav_cli::run::config::RunConfig;
 use nav_cli::run::{RunError, run_config};
 
@@ -84,7 +84,7 @@ fn every_filter_form_gives_the_same_solution() {
     reference.evaluation = None;
     run_config(&reference).unwrap();
     let expected = last_line(&reference_dir.join("out.nav"));
-    for kind in FilterChoice::ALL {
+    for kind in FilterKind::ALL {
         let dir = scratch(kind.name());
         let mut c = config(40.0, &dir);
         c.evaluation = None;

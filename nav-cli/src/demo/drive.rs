@@ -3,7 +3,7 @@
 //! written per filter.
 
 use crate::error::CliError;
-use nav_cli::engine::FilterChoice;
+use estimation_core::filter::FilterKind;
 use nav_cli::run::config::RunConfig;
 use nav_cli::run::{RunResult, run_config_with};
 use std::io::Write;
@@ -19,7 +19,7 @@ pub fn outage_config_path() -> PathBuf {
 #[derive(Debug, Clone)]
 pub struct DriveRow {
     /// Filter form.
-    pub filter: FilterChoice,
+    pub filter: FilterKind,
     /// What the run produced.
     pub result: RunResult,
     /// Wall-clock seconds of the run (reading, integrating, writing, evaluating, plotting).
@@ -29,7 +29,7 @@ pub struct DriveRow {
 /// Runs the outage configuration with each filter of `filters`, `seconds` of data (all when
 /// `None`), outputs and figures under `out/<filter>/`.
 pub fn run_drive(
-    filters: &[FilterChoice],
+    filters: &[FilterKind],
     seconds: Option<f64>,
     out: &Path,
 ) -> Result<Vec<DriveRow>, CliError> {

@@ -2,9 +2,10 @@
 
 use super::scenario::Scenario;
 use crate::error::CliError;
-use crate::filters::{FilterChoice, build};
+use crate::filters::build;
 use crate::health::{Health, widen};
 use estimation_core::Real;
+use estimation_core::filter::FilterKind;
 use estimation_core::filter::Gate;
 use estimation_core::linalg::Cholesky;
 use nalgebra::{DMatrix, DVector};
@@ -47,7 +48,7 @@ fn nees(e: &DVector<f64>, p: &DMatrix<f64>) -> Option<f64> {
 }
 
 /// Runs `scenario` through filter `choice` in precision `T`.
-pub fn evaluate<T: Real>(scenario: &Scenario, choice: FilterChoice) -> Result<Outcome, CliError> {
+pub fn evaluate<T: Real>(scenario: &Scenario, choice: FilterKind) -> Result<Outcome, CliError> {
     let f = narrow::<T>(&scenario.f);
     let q = narrow::<T>(&scenario.q);
     let updates: Vec<_> = scenario

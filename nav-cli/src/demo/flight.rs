@@ -2,7 +2,7 @@
 //! the same engine with several filter forms side by side, errors against the truth.
 
 use crate::error::CliError;
-use nav_cli::engine::FilterChoice;
+use estimation_core::filter::FilterKind;
 use nav_cli::flight::{FlightReport, FlightSpec, fly};
 use std::io::Write;
 use std::time::Instant;
@@ -11,7 +11,7 @@ use std::time::Instant;
 #[derive(Debug, Clone)]
 pub struct FlightRow {
     /// Filter form.
-    pub filter: FilterChoice,
+    pub filter: FilterKind,
     /// What the flight measured.
     pub report: FlightReport,
     /// Wall-clock seconds (simulation and filtering).
@@ -19,7 +19,7 @@ pub struct FlightRow {
 }
 
 /// Flies the demo flight with each filter of `filters`, IMU errors seeded by `seed`.
-pub fn run_flight(filters: &[FilterChoice], seed: u64) -> Result<Vec<FlightRow>, CliError> {
+pub fn run_flight(filters: &[FilterKind], seed: u64) -> Result<Vec<FlightRow>, CliError> {
     let mut rows = Vec::new();
     for &filter in filters {
         let spec = FlightSpec {

@@ -12,7 +12,7 @@
 //! 3. **Linear problems**: every available filter in `f64` and `f32`. The problems are a
 //!    seeded constant-velocity tracking simulation and the classic ill-conditioned
 //!    measurement problem (as one 2-vector update and as two scalar updates). The filters
-//!    are every [`FilterChoice`] that [`build`](crate::filters::build) provides, so a filter
+//!    are every [`FilterKind`] that [`build`](crate::filters::build) provides, so a filter
 //!    wired in there appears here without a change to this module.
 
 mod drive;
@@ -23,11 +23,11 @@ mod scenario;
 mod table;
 
 use crate::error::CliError;
-use crate::filters::{FilterChoice, Precision};
+use crate::filters::Precision;
 use clap::ValueEnum;
 use estimation_core::Real;
+use estimation_core::filter::FilterKind;
 use evaluate::evaluate;
-use nav_cli::engine::FilterChoice as FilterKind;
 use scenario::{Scenario, ill_conditioning_delta};
 use std::io::Write;
 use table::Row;
@@ -65,7 +65,7 @@ fn scenarios<T: Real>(seed: u64) -> Vec<Scenario> {
 fn rows<T: Real>(seed: u64) -> Result<Vec<Row>, CliError> {
     let mut rows = Vec::new();
     for (problem_index, scenario) in scenarios::<T>(seed).into_iter().enumerate() {
-        for &choice in FilterChoice::all() {
+        for choice in FilterKind::ALL {
             let outcome = evaluate::<T>(&scenario, choice)?;
             rows.push(Row {
                 problem_index,

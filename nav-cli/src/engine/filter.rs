@@ -1,103 +1,66 @@
-//! The error-state filter of the engine, chosen by configuration: a covariance-form Kalman
-//! filter (conventional, Joseph, De Vries) or the UD filter, at a fixed state size.
+//! The error-state filter of the engine, chosen by configuration: any
+//! [`FilterKind`] of the core (conventional, Joseph, De Vries, sequential, UD) at a fixed
+//! state size. The one filter choice of the project: the core's [`FilterKind`] names the
+//! filters of `nav lkf`, of the engine's `[filter] kind` and of `nav demo` alike.
 
-use estimation_core::filter::{CovarianceForm, Filter, Gate, Kalman, UpdateReport};
-use estimation_core::ud::Ud;
+use estimation_core::filter::{AnyFilter, Filter, FilterKind, Gate, UpdateReport};
 use estimation_core::{EstimationError, Result};
 use ins_models::error_model::FSparsity;
 use nalgebra::{Const, SMatrix, SVector};
-use serde::{Deserialize, Serialize};
 
-/// The measurement-update form of the error-state filter.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum FilterChoice {
-    /// `P(+) = (I − KH) P(−)`.
-    Conventional,
-    /// Joseph form `(I − KH) P (I − KH)ᵀ + K R Kᵀ`.
-    #[default]
-    Joseph,
-    /// De Vries's symmetric mechanization of the Joseph form (the seed's eqs. (1)–(3)).
-    DeVries,
-    /// Bierman–Thornton UD factorization.
-    Ud,
-}
+/// `[filter] kind = "…"` in a configuration: a [`FilterKind`] by its name, with the list of
+/// names in the error of an unknown one.
+pub mod kind_by_name {
+    use estimation_core::filter::FilterKind;
+    use serde::{Deserialize, Deserializer, Serializer};
 
-impl FilterChoice {
-    /// Every choice, in report order.
-    pub const ALL: [FilterChoice; 4] = [
-        FilterChoice::Conventional,
-        FilterChoice::Joseph,
-        FilterChoice::DeVries,
-        FilterChoice::Ud,
-    ];
+    /// Reads a filter name.
+    pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<FilterKind, D::Error> {
+        let name = String::deserialize(d)?;
+        name.parse().map_err(serde::de::Error::custom)
+    }
 
-    /// The configuration name.
-    pub fn name(self) -> &'static str {
-        match self {
-            FilterChoice::Conventional => "conventional",
-            FilterChoice::Joseph => "joseph",
-            FilterChoice::DeVries => "devries",
-            FilterChoice::Ud => "ud",
-        }
+    /// Writes a filter name.
+    pub fn serialize<S: Serializer>(kind: &FilterKind, s: S) -> Result<S::Ok, S::Error> {
+        s.serialize_str(kind.name())
     }
 }
 
-/// An `N`-state error filter of one of the [`FilterChoice`] kinds.
+/// An `N`-state error filter of one of the [`FilterKind`] kinds.
 #[derive(Debug, Clone, PartialEq)]
-pub enum ErrorFilter<const N: usize> {
-    /// Covariance form.
-    Kalman(Kalman<f64, Const<N>, CovarianceForm>),
-    /// UD form.
-    Ud(Ud<f64, Const<N>>),
-}
+pub struct ErrorFilter<const N: usize>(AnyFilter<f64, Const<N>>);
 
 impl<const N: usize> ErrorFilter<N> {
     /// A filter with a zero error estimate and covariance `p0`.
-    pub fn new(choice: FilterChoice, p0: SMatrix<f64, N, N>) -> Result<Self> {
-        let x0 = SVector::<f64, N>::zeros();
-        let form = match choice {
-            FilterChoice::Conventional => CovarianceForm::Conventional,
-            FilterChoice::Joseph => CovarianceForm::Joseph,
-            FilterChoice::DeVries => CovarianceForm::DeVries,
-            FilterChoice::Ud => return Ok(Self::Ud(Ud::new(x0, p0)?)),
-        };
-        Ok(Self::Kalman(Kalman::new(x0, p0, form)?))
+    pub fn new(kind: FilterKind, p0: SMatrix<f64, N, N>) -> Result<Self> {
+        AnyFilter::new(kind, SVector::<f64, N>::zeros(), p0).map(Self)
+    }
+
+    /// Which filter this is.
+    pub fn kind(&self) -> FilterKind {
+        self.0.kind()
     }
 
     /// The estimated error state.
     pub fn state(&self) -> &SVector<f64, N> {
-        match self {
-            Self::Kalman(f) => f.state(),
-            Self::Ud(f) => f.state(),
-        }
+        self.0.state()
     }
 
     /// The error covariance `P` (formed from `U D Uᵀ` for the UD filter).
     pub fn covariance(&self) -> SMatrix<f64, N, N> {
-        match self {
-            Self::Kalman(f) => *f.covariance_ref(),
-            Self::Ud(f) => f.covariance(),
-        }
+        self.0.covariance()
     }
 
     /// The standard deviations `√P_ii` (without forming `P` for the UD filter).
     pub fn standard_deviations(&self) -> SVector<f64, N> {
-        match self {
-            Self::Kalman(f) => {
-                let p = f.covariance_ref();
-                SVector::from_fn(|i, _| p[(i, i)].max(0.0).sqrt())
-            }
-            Self::Ud(f) => {
+        let sd = |v: f64| v.max(0.0).sqrt();
+        match &self.0 {
+            AnyFilter::Kalman(f) => SVector::from_fn(|i, _| sd(f.covariance_ref()[(i, i)])),
+            AnyFilter::Sequential(f) => SVector::from_fn(|i, _| sd(f.covariance_ref()[(i, i)])),
+            AnyFilter::Ud(f) => {
                 // P_ii = Σ_{j ≥ i} U_ij² D_j
                 let (u, d) = (f.u(), f.d());
-                SVector::from_fn(|i, _| {
-                    (i..N)
-                        .map(|j| u[(i, j)] * u[(i, j)] * d[j])
-                        .sum::<f64>()
-                        .max(0.0)
-                        .sqrt()
-                })
+                SVector::from_fn(|i, _| sd((i..N).map(|j| u[(i, j)] * u[(i, j)] * d[j]).sum()))
             }
         }
     }
@@ -105,10 +68,7 @@ impl<const N: usize> ErrorFilter<N> {
     /// Time update of the error state: `δx = Φ δx`, `P = Φ P Φᵀ + Q_d`.
     pub fn propagate(&mut self, phi: &SMatrix<f64, N, N>, qd: &SMatrix<f64, N, N>) -> Result<()> {
         let x = phi * self.state();
-        match self {
-            Self::Kalman(f) => f.propagate(x, phi, qd),
-            Self::Ud(f) => f.propagate(x, phi, qd),
-        }
+        self.0.propagate(x, phi, qd)
     }
 
     /// Time update with `Φ = I + step`, `step` zero outside `pattern`: the sparse
@@ -122,21 +82,30 @@ impl<const N: usize> ErrorFilter<N> {
         qd: &SMatrix<f64, N, N>,
     ) -> Result<()> {
         let x = self.state() + step * self.state();
-        match self {
-            Self::Kalman(f) => {
-                if let Some(index) = x.iter().position(|v| !v.is_finite()) {
-                    return Err(EstimationError::NotFinite {
-                        what: "propagated state",
-                        index,
-                        value: x[index],
-                    });
-                }
-                let mut p = *f.covariance_ref();
-                pattern.propagate(&mut p, step, qd, 1.0);
-                f.set_covariance(p)?;
+        let sparse = |mut p: SMatrix<f64, N, N>| {
+            pattern.propagate(&mut p, step, qd, 1.0);
+            p
+        };
+        let finite = || match x.iter().position(|v| !v.is_finite()) {
+            Some(index) => Err(EstimationError::NotFinite {
+                what: "propagated state",
+                index,
+                value: x[index],
+            }),
+            None => Ok(()),
+        };
+        match &mut self.0 {
+            AnyFilter::Kalman(f) => {
+                finite()?;
+                f.set_covariance(sparse(*f.covariance_ref()))?;
                 f.set_state(x)
             }
-            Self::Ud(f) => {
+            AnyFilter::Sequential(f) => {
+                finite()?;
+                f.set_covariance(sparse(*f.covariance_ref()))?;
+                f.set_state(x)
+            }
+            AnyFilter::Ud(f) => {
                 let phi = SMatrix::<f64, N, N>::identity() + step;
                 f.propagate(x, &phi, qd)
             }
@@ -151,18 +120,12 @@ impl<const N: usize> ErrorFilter<N> {
         r: &SMatrix<f64, M, M>,
         gate: Gate<f64>,
     ) -> Result<UpdateReport<f64, Const<M>>> {
-        match self {
-            Self::Kalman(f) => f.correct(nu, h, r, gate),
-            Self::Ud(f) => f.correct(nu, h, r, gate),
-        }
+        self.0.correct(nu, h, r, gate)
     }
 
     /// Resets the error estimate to zero after feedback (closed loop), keeping `P`.
     pub fn reset_state(&mut self) -> Result<()> {
-        match self {
-            Self::Kalman(f) => f.set_state(SVector::zeros()),
-            Self::Ud(f) => f.set_state(SVector::zeros()),
-        }
+        self.0.set_state(SVector::zeros())
     }
 }
 

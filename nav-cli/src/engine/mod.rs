@@ -12,7 +12,8 @@
 //! ```
 //!
 //! - [`Engine<N>`]: one filter with an `N`-state error model ([`ins_models::error_model`]),
-//!   the error filter chosen by [`FilterChoice`] (conventional, Joseph, De Vries, UD); the
+//!   the error filter chosen by a [`FilterKind`](estimation_core::filter::FilterKind)
+//!   (conventional, Joseph, De Vries, sequential, UD); the
 //!   aids are the models of [`aiding_models`].
 //! - [`AnyEngine`]: the state model (15 or 21 states) chosen at run time.
 //! - [`AugmentedEngine<N, A>`] ([`TightEngine`]): the `N` INS states and appended states —
@@ -37,7 +38,7 @@ pub use core::{Engine, PositionFix};
 pub use correction::{ImuCorrection, InstrumentOffsets, correct_instruments, correct_navigation};
 pub use driver::{AidCount, Discard, RunPlan, RunSummary, Sink, integrate, integrate_aided};
 pub use error::EngineError;
-pub use filter::{ErrorFilter, FilterChoice};
+pub use filter::{ErrorFilter, kind_by_name};
 pub use propagation::CovariancePropagator;
 pub use settings::{EngineSettings, InitialState, InitialUncertainty, NhcSettings, ZuptSettings};
 pub use solution::{AidOutcome, Solution};

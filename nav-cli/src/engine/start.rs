@@ -11,11 +11,12 @@ use super::correction::{
     ImuCorrection, InstrumentOffsets, correct_instruments, correct_navigation,
 };
 use super::error::EngineError;
-use super::filter::{ErrorFilter, FilterChoice, check_variances};
+use super::filter::{ErrorFilter, check_variances};
 use super::settings::{EngineSettings, InitialState, InitialUncertainty};
 use super::solution::{AidOutcome, Solution};
 use aiding_models::{ErrorStateIndex, GnssPosition, Linearized, NonHolonomic, ZeroVelocity};
 use estimation_core::StateLayout;
+use estimation_core::filter::FilterKind;
 use estimation_core::filter::Gate;
 use ins_models::alignment::{RestConfig, RestDetector};
 use ins_models::attitude::Euler;
@@ -68,7 +69,7 @@ pub(crate) fn ins_sigma<const A: usize>(
 /// The error filter with the diagonal initial covariance `diag(sd²)` (checked: finite,
 /// non-negative).
 pub(crate) fn initial_filter<const A: usize>(
-    choice: FilterChoice,
+    choice: FilterKind,
     sd: &SVector<f64, A>,
     time: f64,
 ) -> Result<ErrorFilter<A>, EngineError> {

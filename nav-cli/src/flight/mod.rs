@@ -20,12 +20,13 @@
 pub mod errors;
 
 use crate::engine::{
-    AnyEngine, EngineError, EngineSettings, FilterChoice, InitialState, InitialUncertainty,
-    ModelSpec, PositionFix, RunPlan, StateModel, integrate,
+    AnyEngine, EngineError, EngineSettings, InitialState, InitialUncertainty, ModelSpec,
+    PositionFix, RunPlan, StateModel, integrate,
 };
 use crate::io::kfgins_imu::ImuIncrement;
 use aiding_models::simulate::GnssReceiver;
 use errors::{FlightErrors, FlightSink};
+use estimation_core::filter::FilterKind;
 use estimation_core::problems::SplitMix64;
 use ins_models::InsError;
 use ins_models::error_model::{StochasticModel, WhiteNoise};
@@ -53,7 +54,7 @@ pub struct FlightSpec {
     /// Antenna lever arm from the IMU, body axes \[m\].
     pub lever_arm_b: Vector3<f64>,
     /// The measurement-update form.
-    pub filter: FilterChoice,
+    pub filter: FilterKind,
     /// IMU samples per covariance step.
     pub covariance_interval: usize,
 }
@@ -68,7 +69,7 @@ impl Default for FlightSpec {
             grade: ImuGrade::Tactical,
             sigma_fix_ned: Vector3::new(0.5, 0.5, 1.0),
             lever_arm_b: Vector3::new(1.0, 0.0, -0.8),
-            filter: FilterChoice::Joseph,
+            filter: FilterKind::Joseph,
             covariance_interval: 10,
         }
     }

@@ -12,9 +12,10 @@ mod step_record;
 pub use problem::Problem;
 
 use crate::error::CliError;
-use crate::filters::{FilterChoice, Precision, build_consider};
+use crate::filters::{FilterKindParser, Precision, build_consider};
 use crate::health::Health;
 use estimation_core::Real;
+use estimation_core::filter::FilterKind;
 use estimation_core::filter::{Gate, chi_square_quantile};
 use estimation_core::linalg::Cholesky;
 use nalgebra::{DMatrix, DVector};
@@ -28,8 +29,8 @@ pub struct Args {
     /// The problem file (JSON with keys F, Q, H, R, x0, P0, z and optionally B, u).
     pub problem: PathBuf,
     /// The filter (the covariance update form, or a factored filter).
-    #[arg(long, value_enum, default_value = "joseph")]
-    pub filter: FilterChoice,
+    #[arg(long, value_parser = FilterKindParser, default_value = "joseph")]
+    pub filter: FilterKind,
     /// The working precision of the filter.
     #[arg(long, value_enum, default_value = "f64")]
     pub precision: Precision,

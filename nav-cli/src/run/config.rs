@@ -8,7 +8,8 @@
 use serde::Deserialize;
 use std::path::{Path, PathBuf};
 
-use crate::engine::{FilterChoice, StateModel};
+use crate::engine::{StateModel, kind_by_name};
+use estimation_core::filter::FilterKind;
 
 /// The whole configuration.
 #[derive(Debug, Clone, PartialEq, Deserialize)]
@@ -152,6 +153,11 @@ fn default_reopen() -> usize {
     8
 }
 
+/// The Joseph form unless a configuration says otherwise.
+fn default_kind() -> FilterKind {
+    FilterKind::Joseph
+}
+
 fn default_scale() -> f64 {
     1.0
 }
@@ -160,9 +166,9 @@ fn default_scale() -> f64 {
 #[derive(Debug, Clone, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct FilterConfig {
-    /// `conventional`, `joseph`, `devries` or `ud`.
-    #[serde(default)]
-    pub kind: FilterChoice,
+    /// `conventional`, `joseph`, `devries`, `sequential` or `ud`.
+    #[serde(default = "default_kind", with = "kind_by_name")]
+    pub kind: FilterKind,
     /// `"15"` or `"21"`.
     #[serde(default)]
     pub states: StateModel,
@@ -241,7 +247,7 @@ pub struct TightConfig {
 impl Default for FilterConfig {
     fn default() -> Self {
         Self {
-            kind: FilterChoice::default(),
+            kind: default_kind(),
             states: StateModel::default(),
             covariance_interval: default_interval(),
             jacobian: Default::default(),
