@@ -132,7 +132,7 @@ mod tests {
     use crate::linearize;
     use crate::testing::{Case, cases};
     use estimation_core::jacobian::{central_difference, measurement_jacobian};
-    use estimation_core::problems::SplitMix64;
+    use estimation_core::random::SplitMix64;
     use ins_models::attitude::skew;
 
     fn aid<const K: usize>(c: &Case) -> DopplerVelocity<K> {

@@ -1,6 +1,6 @@
 //! Deterministic test cases shared by the aids' tests: computed INS states and error states.
 
-use estimation_core::problems::SplitMix64;
+use estimation_core::random::SplitMix64;
 use ins_models::alignment::body_to_enu;
 use nalgebra::{Matrix3, SVector, Vector3};
 

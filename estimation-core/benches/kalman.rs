@@ -1,5 +1,5 @@
 //! One predict + update step of `Kalman<f64, Const<N>, Form>` on the peers' seeded problem
-//! (`estimation_core::problems`, identical to `../shared/peers/common.py`), for
+//! (`benches/support/peer_problem.rs`, identical to the peers' `peers/common.py`), for
 //! n = 9, 15, 21 and m = 3, 6: the Joseph (`O(n² m)` update), De Vries, conventional and
 //! explicit-congruence Joseph forms, and the UD filter (`Ud<f64, Const<N>>`, Bierman +
 //! Thornton, through the same `Filter` calls with the same full `Q` and `R`). The group
@@ -18,9 +18,11 @@ use estimation_core::filter::{
     Consider, Conventional, CovarianceUpdate, DeVries, Filter, Gate, Joseph, JosephCongruence,
     Kalman,
 };
-use estimation_core::problems::{NZ, peer_problem_static};
+#[path = "support/peer_problem.rs"]
+mod peer_problem;
 use estimation_core::ud::{Ud, UdConsider};
 use nalgebra::{Const, SMatrix, SVector};
+use peer_problem::{NZ, peer_problem_static};
 use std::hint::black_box;
 use std::time::{Duration, Instant};
 

@@ -14,39 +14,19 @@ use estimation_core::observability::{
 use nalgebra::DMatrix;
 use std::hint::black_box;
 
-/// The splitmix64 stream of the peers' `common.py` (same constants, same order of draws),
-/// so that `F` and `H` are bit-identical to the ones numpy sees.
-struct SplitMix64(u64);
+use estimation_core::random::SplitMix64;
 
-impl SplitMix64 {
-    fn next_u64(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^ (z >> 31)
-    }
-    fn uniform(&mut self) -> f64 {
-        (self.next_u64() >> 11) as f64 * (2.0 / 9_007_199_254_740_992.0) - 1.0
-    }
-    /// `r × c`, drawn row by row as `common.py`'s `mat`.
-    fn mat(&mut self, r: usize, c: usize) -> DMatrix<f64> {
-        let mut m = DMatrix::zeros(r, c);
-        for i in 0..r {
-            for j in 0..c {
-                m[(i, j)] = self.uniform();
-            }
-        }
-        m
-    }
+/// An `r × c` matrix of uniforms in `[−1, 1)`, drawn row by row (numpy's order).
+fn mat(g: &mut SplitMix64, r: usize, c: usize) -> DMatrix<f64> {
+    g.matrix(nalgebra::Dyn(r), nalgebra::Dyn(c))
 }
 
 /// `common.py`'s `problem(n, m)`, the `F` and `H` part: `F = 0.95 I + (0.02/√n) A`.
 fn peer_problem(n: usize, m: usize) -> (DMatrix<f64>, DMatrix<f64>) {
-    let mut g = SplitMix64(12345 + 1000 * n as u64 + m as u64);
-    let a = g.mat(n, n);
-    let _b = g.mat(n, n); // Q's factor, drawn to keep the stream aligned
-    let h = g.mat(m, n);
+    let mut g = SplitMix64::new(12345 + 1000 * n as u64 + m as u64);
+    let a = mat(&mut g, n, n);
+    let _b = mat(&mut g, n, n); // Q's factor, drawn to keep the stream aligned
+    let h = mat(&mut g, m, n);
     let f = DMatrix::<f64>::identity(n, n) * 0.95 + a * (0.02 / (n as f64).sqrt());
     (f, h)
 }

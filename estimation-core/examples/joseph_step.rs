@@ -7,8 +7,10 @@
 //! wall time per step and the checksum `trace P + Σ x`.
 
 use estimation_core::filter::{Filter, Gate, Joseph, Kalman};
-use estimation_core::problems::{NZ, peer_problem_static};
+#[path = "../benches/support/peer_problem.rs"]
+mod peer_problem;
 use nalgebra::{SMatrix, SVector};
+use peer_problem::{NZ, peer_problem_static};
 use std::time::Instant;
 
 fn run<const N: usize, const M: usize>(steps: usize) -> (f64, f64) {

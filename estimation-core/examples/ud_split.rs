@@ -18,9 +18,11 @@
 //! `RUSTFLAGS="-C target-cpu=native" cargo run --release -p estimation-core --example ud_split`
 
 use estimation_core::filter::{Filter, Gate, Joseph, JosephCongruence, Kalman};
-use estimation_core::problems::{NZ, PeerProblem, peer_problem_static};
+#[path = "../benches/support/peer_problem.rs"]
+mod peer_problem;
 use estimation_core::ud::{ThorntonWorkspace, Ud, UdFactors, bierman_update, thornton_update};
 use nalgebra::{Const, SMatrix, SVector};
+use peer_problem::{NZ, PeerProblem, peer_problem_static};
 use std::hint::black_box;
 
 /// This thread's on-CPU time in ns (`clock_gettime(CLOCK_THREAD_CPUTIME_ID)`, Linux).

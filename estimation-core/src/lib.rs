@@ -31,7 +31,7 @@ pub mod layout;
 pub mod linalg;
 pub mod model;
 pub mod observability;
-pub mod problems;
+pub mod random;
 pub mod scalar;
 pub mod ud;
 

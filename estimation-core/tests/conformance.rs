@@ -3,7 +3,7 @@
 //! static (`Const`) and dynamic (`Dyn`) dimensions.
 
 use estimation_core::filter::{AnyFilter, Filter, FilterKind, Gate};
-use estimation_core::problems::SplitMix64;
+use estimation_core::random::SplitMix64;
 use nalgebra::{Const, DMatrix, DVector, Dyn, SMatrix, SVector};
 
 /// A seeded linear problem: Φ, Q, H, R, x0, P0 and the measurements of a simulated truth.

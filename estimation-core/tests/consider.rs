@@ -7,7 +7,7 @@
 //! - the UD consider filter (`ud::UdConsider`) gives the same estimates and covariances.
 
 use estimation_core::filter::{Consider, Filter, Gate, Joseph, Kalman};
-use estimation_core::problems::SplitMix64;
+use estimation_core::random::SplitMix64;
 use estimation_core::ud::UdConsider;
 use nalgebra::{Matrix1, Matrix1x2, Matrix2, SymmetricEigen, Vector1, Vector2};
 

@@ -6,7 +6,7 @@
 
 use estimation_core::filter::{Extended, Filter, Gate, Joseph, Kalman, Linearized};
 use estimation_core::model::{Measurement, Process};
-use estimation_core::problems::SplitMix64;
+use estimation_core::random::SplitMix64;
 use estimation_core::{AutodiffReal, Scalar};
 use nalgebra::{Const, Matrix2, SMatrix, SVector, Vector2, Vector4};
 use std::f64::consts::PI;

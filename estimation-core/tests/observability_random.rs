@@ -6,24 +6,11 @@ use estimation_core::StateLayout;
 use estimation_core::observability::{Analyzer, StateScaling, largest_principal_angle};
 use nalgebra::{DMatrix, DVector};
 
-/// splitmix64 (Steele, Lea & Flood 2014): a seeded, dependency-free generator.
-struct SplitMix64(u64);
+use estimation_core::random::SplitMix64;
 
-impl SplitMix64 {
-    fn next_u64(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^ (z >> 31)
-    }
-    /// uniform in [−1, 1)
-    fn uniform(&mut self) -> f64 {
-        (self.next_u64() >> 11) as f64 * (2.0 / 9_007_199_254_740_992.0) - 1.0
-    }
-    fn matrix(&mut self, r: usize, c: usize) -> DMatrix<f64> {
-        DMatrix::from_fn(r, c, |_, _| self.uniform())
-    }
+/// An `r × c` matrix of uniforms in `[−1, 1)`, drawn row by row (numpy's order).
+fn matrix(g: &mut SplitMix64, r: usize, c: usize) -> DMatrix<f64> {
+    g.matrix(nalgebra::Dyn(r), nalgebra::Dyn(c))
 }
 
 /// A random system in scaled coordinates whose unobservable subspace is `span(Q₂)`:
@@ -38,17 +25,17 @@ struct Case {
 }
 
 fn case(g: &mut SplitMix64, n: usize, k: usize, m: usize) -> Case {
-    let q = g.matrix(n, n).qr().q();
+    let q = matrix(g, n, n).qr().q();
     let r = n - k;
     // A₁₁ orthogonal (a rotation-like, well-conditioned observable part), the rest random
-    let a11 = g.matrix(r.max(1), r.max(1)).qr().q();
-    let mut a = 0.5 * g.matrix(n, n);
+    let a11 = matrix(g, r.max(1), r.max(1)).qr().q();
+    let mut a = 0.5 * matrix(g, n, n);
     for i in 0..r {
         for j in 0..n {
             a[(i, j)] = if j < r { a11[(i, j)] } else { 0.0 };
         }
     }
-    let mut hy = g.matrix(m, n);
+    let mut hy = matrix(g, m, n);
     for i in 0..m {
         for j in r..n {
             hy[(i, j)] = 0.0;
@@ -76,7 +63,7 @@ fn case(g: &mut SplitMix64, n: usize, k: usize, m: usize) -> Case {
 
 #[test]
 fn known_null_spaces_recovered_across_scalings() {
-    let mut g = SplitMix64(20_260_509);
+    let mut g = SplitMix64::new(20_260_509);
     let mut worst: f64 = 0.0;
     let mut cases = 0;
     for n in 2..=9 {
@@ -133,7 +120,7 @@ fn known_null_spaces_recovered_across_scalings() {
 /// the rank or the subspace wrong in some cases, since columns then differ by up to 10¹².
 #[test]
 fn without_scaling_the_same_systems_fail() {
-    let mut g = SplitMix64(7);
+    let mut g = SplitMix64::new(7);
     let mut failures = 0;
     let mut total = 0;
     for n in 4..=9 {

@@ -1,6 +1,6 @@
 //! The benchmark problem is the peers' problem: after 1000 steps of predict + update on
-//! `estimation_core::problems`, `trace(P)` and `sum(x)` match the checksums printed by the
-//! peer implementations (numpy/filterpy and Eigen, `../shared/peers/results/*.txt`, RESULT
+//! `benches/support/peer_problem.rs`, `trace(P)` and `sum(x)` match the checksums printed by the
+//! peer implementations (numpy/filterpy and Eigen, `peers/`'s RESULT
 //! lines, last two columns; the peers agree among themselves to ≤ 4e-9 relative).
 //!
 //! This guards both the generator (a wrong fill order or seed changes the checksums at the
@@ -10,8 +10,11 @@
 use estimation_core::filter::{
     Conventional, CovarianceUpdate, DeVries, Filter, Gate, Joseph, Kalman,
 };
-use estimation_core::problems::{CHECK_STEPS, NZ, PeerProblem, peer_problem, peer_problem_static};
+#[path = "../benches/support/peer_problem.rs"]
+mod peer_problem;
+use estimation_core::random::SplitMix64;
 use nalgebra::{DefaultAllocator, Dim, OMatrix, OVector, allocator::Allocator};
+use peer_problem::{CHECK_STEPS, NZ, PeerProblem, peer_problem, peer_problem_static};
 
 /// `(n, m, trace(P), sum(x))` as printed by the peers (numpy_joseph / filterpy_kf lines of
 /// `results/numpy_openblas_env_unset.txt`, identical in every other results file).
@@ -164,4 +167,24 @@ fn kernels_match_textbook_formulas_for_an_arbitrary_gain() {
         .correct_with_gain(&nalgebra::SVector::<f64, 6>::zeros(), &s15.h, &s15.r, &ks)
         .unwrap();
     assert!((DMatrix::from_column_slice(15, 15, pd.as_slice()) - &joseph).amax() < tol);
+}
+
+#[test]
+fn static_and_dynamic_problems_are_identical() {
+    let s = peer_problem_static::<9, 3>();
+    let d = peer_problem(9, 3);
+    assert_eq!(s.phi.as_slice(), d.phi.as_slice());
+    assert_eq!(s.q.as_slice(), d.q.as_slice());
+    assert_eq!(s.h.as_slice(), d.h.as_slice());
+    assert_eq!(s.r.as_slice(), d.r.as_slice());
+    assert_eq!(s.z[1023].as_slice(), d.z[1023].as_slice());
+    // row-major fill: H's first row holds consecutive draws after A and B
+    let mut g = SplitMix64::new(12345 + 9000 + 3);
+    for _ in 0..2 * 81 {
+        g.uniform();
+    }
+    assert_eq!(d.h[(0, 1)], {
+        g.uniform();
+        g.uniform()
+    });
 }

@@ -5,7 +5,7 @@
 use estimation_core::filter::{AnyFilter, Filter, FilterKind, Gate};
 use estimation_core::health::CovarianceHealth;
 use estimation_core::linalg::max_asymmetry;
-use estimation_core::problems::SplitMix64;
+use estimation_core::random::SplitMix64;
 use nalgebra::{DMatrix, DVector, Dyn};
 use proptest::prelude::*;
 use proptest::test_runner::{Config, RngSeed};

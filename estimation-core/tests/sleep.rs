@@ -5,7 +5,7 @@
 
 use estimation_core::filter::{Filter, Gate, Joseph, Kalman};
 use estimation_core::health::{SleepConfig, SleepMonitor};
-use estimation_core::problems::SplitMix64;
+use estimation_core::random::SplitMix64;
 use nalgebra::{Matrix1, Vector1};
 
 /// Runs a scalar random-walk filter with process noise `q_filter` on a truth with

@@ -23,7 +23,7 @@ use aiding_models::{Aid, AppendedDynamics, ErrorStateIndex};
 use estimation_core::filter::{Filter, Gate, Joseph, Kalman, chi_square_quantile};
 use estimation_core::jacobian::measurement_jacobian;
 use estimation_core::model::{ContinuousLinear, Measurement};
-use estimation_core::problems::SplitMix64;
+use estimation_core::random::SplitMix64;
 use ins_models::attitude::rotation_matrix;
 use ins_models::earth::{meridian_radius, prime_vertical_radius};
 use ins_models::error_model::{ErrorModel, NavPoint};

@@ -81,7 +81,7 @@ fn monte_carlo<const NI: usize, const N: usize>(runs: usize) -> Statistics {
     let mut nis = [3, 3, 1, 1, 3].map(|dof| (vec![0.0; epochs], dof));
     for r in 0..runs {
         let seed = 1000 * r as u64;
-        let mut rng = estimation_core::problems::SplitMix64::new(seed + 1);
+        let mut rng = estimation_core::random::SplitMix64::new(seed + 1);
         let mut gnss = receiver(seed + 2);
         let mut baro = BarometerSensor::new(
             Vector3::new(-1.0, 0.0, 0.2),

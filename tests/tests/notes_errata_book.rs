@@ -4,7 +4,7 @@
 
 use estimation_core::filter::{Filter, Gate, Joseph, Kalman};
 use estimation_core::jacobian::central_difference;
-use estimation_core::problems::SplitMix64;
+use estimation_core::random::SplitMix64;
 use nalgebra::{Matrix1, Matrix3, SVector, Vector1};
 
 fn rotation(rng: &mut SplitMix64) -> Matrix3<f64> {

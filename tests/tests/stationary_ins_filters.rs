@@ -6,7 +6,7 @@
 //! seeded simulation of the same linear model (time-averaged NEES near the state dimension).
 
 use estimation_core::filter::{Conventional, DeVries, Filter, Gate, Joseph, Kalman, Sequential};
-use estimation_core::problems::SplitMix64;
+use estimation_core::random::SplitMix64;
 use estimation_core::ud::Ud;
 use ins_models::error_model::{
     FifteenStateModel, NavPoint, StochasticModel, WhiteNoise, discretize_van_loan,

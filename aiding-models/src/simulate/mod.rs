@@ -12,7 +12,7 @@ mod sensors;
 
 pub use sensors::{BarometerSensor, DopplerSensor, GnssReceiver, HeadingSensor};
 
-use estimation_core::problems::SplitMix64;
+use estimation_core::random::SplitMix64;
 use ins_models::error_model::StochasticModel;
 use nalgebra::{DVector, Vector3};
 

@@ -3,7 +3,7 @@
 use super::{ErrorStates, SensorErrors, normal3};
 use crate::doppler::DopplerErrors;
 use crate::heading::wrap_angle;
-use estimation_core::problems::SplitMix64;
+use estimation_core::random::SplitMix64;
 use ins_models::attitude::rotation_matrix;
 use ins_models::earth::{earth_rate_enu, meridian_radius, prime_vertical_radius};
 use ins_models::error_model::StochasticModel;

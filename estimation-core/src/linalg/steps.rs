@@ -94,7 +94,7 @@ mod tests {
     //! relative in `f64`, ≤ 1e-5 in `f32`.
     use super::*;
     use crate::linalg::Cholesky;
-    use crate::problems::SplitMix64;
+    use crate::random::SplitMix64;
     use nalgebra::{Const, DMatrix, Dyn};
 
     fn rel<T: Real, R: Dim, C: Dim>(a: &OMatrix<T, R, C>, b: &OMatrix<T, R, C>) -> f64

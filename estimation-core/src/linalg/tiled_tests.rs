@@ -5,7 +5,7 @@
 //! columns, on matrices from one seeded splitmix64 stream.
 
 use super::dispatch;
-use crate::problems::SplitMix64;
+use crate::random::SplitMix64;
 use nalgebra::{DMatrix, Dyn};
 
 /// The kernels of [`super::tiled`] behind generic wrappers that are never inlined. The

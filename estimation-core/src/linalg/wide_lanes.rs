@@ -135,7 +135,7 @@ impl Avx512 {
 mod tests {
     use super::*;
     use crate::linalg::kernels::mul_add;
-    use crate::problems::SplitMix64;
+    use crate::random::SplitMix64;
 
     #[test]
     fn the_wide_update_gives_the_bits_of_the_scalar_update() {

@@ -280,7 +280,7 @@ fn update_body<T: Real, const FMA: bool>(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::problems::SplitMix64;
+    use crate::random::SplitMix64;
     use crate::ud::UdFactors;
     use nalgebra::{Matrix3, Vector3};
 

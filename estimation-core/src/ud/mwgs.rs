@@ -548,7 +548,7 @@ fn product_tile<T: Real, const FMA: bool, const B: usize>(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::problems::SplitMix64;
+    use crate::random::SplitMix64;
 
     /// A seeded time update of size `n` (`G = U_q` unit upper triangular, `p = n`), column
     /// major: `(Φ, U, D, U_q, q)`, the entries of `Φ` scaled by `scale`.

@@ -227,7 +227,7 @@ pub(super) fn first_negative<T: Real>(what: &'static str, v: &[T]) -> Result<()>
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::problems::SplitMix64;
+    use crate::random::SplitMix64;
     use crate::ud::UdFactors;
     use nalgebra::{DMatrix, DVector, Matrix2, Matrix3, Matrix3x2, Vector2};
 

@@ -221,5 +221,5 @@ pub fn markdown(rows: &[Row]) -> String {
 }
 
 /// The seeded generator of the library's test problems (splitmix64, Box–Muller normals).
-pub use estimation_core::problems::SplitMix64 as Rng;
+pub use estimation_core::random::SplitMix64 as Rng;
 pub mod long_run;

@@ -119,7 +119,7 @@ impl RestDetector {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use estimation_core::problems::SplitMix64;
+    use estimation_core::random::SplitMix64;
 
     fn config(window: usize) -> RestConfig {
         RestConfig {

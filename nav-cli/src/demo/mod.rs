@@ -18,7 +18,6 @@
 mod drive;
 mod evaluate;
 mod flight;
-mod rng;
 mod scenario;
 mod table;
 

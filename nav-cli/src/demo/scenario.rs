@@ -1,6 +1,6 @@
 //! The demo's built-in problems, simulated with truth.
 
-use super::rng::SplitMix64;
+use estimation_core::random::SplitMix64;
 use nalgebra::{DMatrix, DVector};
 
 /// One measurement update applied at every step: `z = H x + v`, `v ~ N(0, R)`.

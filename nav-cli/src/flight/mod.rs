@@ -27,7 +27,7 @@ use crate::io::kfgins_imu::ImuIncrement;
 use aiding_models::simulate::GnssReceiver;
 use errors::{FlightErrors, FlightSink};
 use estimation_core::filter::FilterKind;
-use estimation_core::problems::SplitMix64;
+use estimation_core::random::SplitMix64;
 use ins_models::InsError;
 use ins_models::error_model::{StochasticModel, WhiteNoise};
 use ins_models::imu_errors::{ImuErrorInjector, ImuErrorModel, ImuGrade, TriadErrors};
