@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Print Sextant's criterion timings beside the peers' Eigen (and filterpy) figures.
+"""Print Sextant's criterion timings beside the peers' Eigen, filterpy and numpy figures.
 
 Usage: bench_table.py <outdir> <criterion_dir>
   <outdir>/peak.txt     fma_peak output (PEAK lines)
@@ -19,7 +19,7 @@ import sys
 SIZES = [(9, 3), (9, 6), (15, 3), (15, 6), (21, 3), (21, 6)]
 FORMS = ["joseph", "ud", "devries", "conventional", "joseph-congruence"]
 EIGEN = ["eigen_fixed_llt", "eigen_fixed_inv", "eigen_fixed_lazy"]
-# the clock of the peers' unloaded reference runs (shared/peers/results/run1_table.txt)
+# the clock of the peers' reference runs on an unloaded AMD EPYC machine
 REF_CLOCK_GHZ = 3.51
 
 
@@ -75,18 +75,19 @@ def main(out, crit):
     ref_gf = 32.0 * REF_CLOCK_GHZ
     hdr = (f"{'n':>3}{'m':>3}{'ours cpu':>10}{'ud cpu':>9}{'llt cpu':>9}{'inv cpu':>9}"
            f"{'lazy cpu':>9}{'eigen/ours':>11}{'eigen/ud':>9}{'ud/ours':>8}{'llt wall':>9}"
-           f"{'filterpy':>9}{'limit ns':>9}{'ours/limit':>11}{'@3.51GHz':>9}")
+           f"{'filterpy':>9}{'numpy':>9}{'limit ns':>9}{'ours/limit':>11}{'@3.51GHz':>9}")
     print()
     print("ours = Kalman<f64, Const<N>, Joseph> (O(n^2 m) Joseph update), ud = Ud<f64, Const<N>>")
     print("(Thornton + Bierman): criterion median of thread CPU time per predict + update;")
     print("eigen_fixed_* (llt/inv/lazy) = the peers' Eigen fixed-size C++ Joseph filter")
     print("(g++ -O3 -march=native), median thread CPU time (their cpu column); eigen/ours,")
     print("eigen/ud = fastest Eigen variant / ours (> 1: we are faster); ud/ours = UD / Joseph;")
+    print("filterpy, numpy = filterpy's KalmanFilter and a plain numpy Joseph step, wall median;")
     print("'llt wall' = Eigen llt wall-clock median; limit = kf_flops / (32 flop/cycle x")
     print("measured clock); ours/limit is the fair, cycle-based figure: our step, Eigen's and")
     print("the limit are all timed on this run's clock, so a slower clock slows all three by")
     print("the same factor (Eigen/ours does not move). '@3.51GHz' = our ns at THIS clock over")
-    print("the limit at the peers' 3.51 GHz reference clock (results/run1_table.txt): it mixes")
+    print("the limit at the peers' 3.51 GHz reference clock: it mixes")
     print("two clocks and overstates the ratio by 3.51 / clock; shown for comparison only.")
     print(hdr)
     print("-" * len(hdr))
@@ -98,6 +99,7 @@ def main(out, crit):
         lim = kf_flops(n, m) / peak_gf
         lim_ref = kf_flops(n, m) / ref_gf
         fp = py.get(("filterpy_kf", n, m))
+        npj = py.get(("numpy_joseph", n, m))
         cell = lambda v, w=9: f"{v:>{w}.0f}" if v is not None else f"{'-':>{w}}"
         rat = lambda a, b, w: (f"{a / b:>{w - 1}.2f}x" if (a and b) else f"{'-':>{w}}")
         best = min(cpus) if cpus else None
@@ -105,6 +107,7 @@ def main(out, crit):
               + "".join(cell(e[1] if e else None) for e in es)
               + rat(best, o, 11) + rat(best, u, 9) + rat(u, o, 8)
               + cell(es[0][0] if es[0] else None) + cell(fp[0] if fp else None)
+              + cell(npj[0] if npj else None)
               + f"{lim:>9.0f}"
               + (f"{o / lim:>10.2f}x{o / lim_ref:>8.2f}x" if o else ""))
     print()

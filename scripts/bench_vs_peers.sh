@@ -2,27 +2,26 @@
 # Sextant's Kalman step beside the peers' Eigen fixed-size C++ (and filterpy), in ONE run.
 #
 # Usage: scripts/bench_vs_peers.sh [outdir]
-#   builds and runs ../shared/peers/fma_peak.c (clock, FMA peak) and eigen_kf.cpp
-#   (g++ -O3 -march=native), optionally filterpy (venv at $HOME/.cache/peers/venv), then our
-#   criterion bench `estimation-core/benches/kalman.rs`, and prints one table (Joseph and UD
-#   beside Eigen and the flop limit, then every form).
+#   builds and runs the peers of this repository's `peers/`: fma_peak.c (clock, FMA peak),
+#   eigen_kf.cpp (Eigen fixed-size Joseph filter, g++ -O3 -march=native; Eigen from Debian's
+#   libeigen3-dev) and filterpy_bench.py (filterpy's KalmanFilter and a plain numpy Joseph
+#   step, in a venv made from PyPI at $HOME/.cache/peers/venv), then our criterion bench
+#   `estimation-core/benches/kalman.rs`, and prints one table (Joseph and UD beside Eigen,
+#   filterpy, numpy and the flop limit, then every form). Everything it needs comes from the
+#   package registries; a clone anywhere reproduces the table.
 #   Our build is a plain `cargo bench` by default: the filter's dense steps are compiled per
 #   SIMD target (multiversion) and the CPU's best (AVX-512 + FMA here, the ISA of the peers'
 #   -march=native) is selected at run time. SEXTANT_RUSTFLAGS="-C target-cpu=native" measures
 #   a native build instead (LLVM's tuning for some AVX-512 CPUs then prefers 256-bit vectors).
 #   SEXTANT_BENCH_FORMS=joseph,ud limits our groups (default: all five).
-# Env: PEERS (peer directory), REPEATS (Eigen/filterpy repeats, default 5),
+# Env: PEERS (peer directory, default peers/), REPEATS (Eigen/filterpy repeats, default 5),
 #      CXX_TARGET_S (s per C++ repeat, default 0.5), PY_TARGET_S (default 0.5),
 #      SKIP_FILTERPY=1, VENV, BUILD.
 set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-if [ -z "${PEERS:-}" ]; then
-  for d in "$ROOT/../shared/peers" "$ROOT/../../shared/peers" /work/shared/peers; do
-    if [ -f "$d/eigen_kf.cpp" ]; then PEERS="$(cd "$d" && pwd)"; break; fi
-  done
-fi
-if [ -z "${PEERS:-}" ] || [ ! -f "$PEERS/eigen_kf.cpp" ]; then
-  echo "peer baselines not found: set PEERS=/path/to/shared/peers" >&2; exit 1
+PEERS="${PEERS:-$ROOT/peers}"
+if [ ! -f "$PEERS/eigen_kf.cpp" ]; then
+  echo "peer baselines not found in $PEERS (set PEERS=DIR)" >&2; exit 1
 fi
 VENV="${VENV:-$HOME/.cache/peers/venv}"
 BUILD="${BUILD:-$HOME/.cache/peers/build}"
@@ -72,14 +71,17 @@ echo "+ fma_peak, eigen_kf" >&2
 "$BUILD/fma_peak" > "$OUT/peak.txt"
 "$BUILD/eigen_kf" --repeats "$REPEATS" --target "${CXX_TARGET_S:-0.5}" > "$OUT/eigen.txt"
 
-if [ "${SKIP_FILTERPY:-0}" != 1 ] && [ -x "$VENV/bin/python" ] \
-   && "$VENV/bin/python" -c "import filterpy, numpy" 2>/dev/null; then
-  echo "+ filterpy" >&2
-  "$VENV/bin/python" "$PEERS/filterpy_bench.py" --only filterpy_kf --repeats "$REPEATS" \
-    --target "${PY_TARGET_S:-0.5}" > "$OUT/python.txt"
+if [ "${SKIP_FILTERPY:-0}" != 1 ]; then
+  if ! { [ -x "$VENV/bin/python" ] && "$VENV/bin/python" -c "import filterpy, numpy" 2>/dev/null; }; then
+    echo "+ python3 -m venv $VENV && pip install numpy filterpy" >&2
+    python3 -m venv "$VENV"
+    "$VENV/bin/pip" install --quiet numpy filterpy
+  fi
+  echo "+ filterpy, numpy" >&2
+  "$VENV/bin/python" "$PEERS/filterpy_bench.py" --only filterpy_kf numpy_joseph \
+    --repeats "$REPEATS" --target "${PY_TARGET_S:-0.5}" > "$OUT/python.txt"
 else
-  echo "# filterpy skipped (no venv with numpy+filterpy at $VENV; see $PEERS/README.md)" \
-    | tee "$OUT/python.txt"
+  echo "# filterpy and numpy skipped (SKIP_FILTERPY=1)" | tee "$OUT/python.txt"
 fi
 
 echo "+ cargo bench -p estimation-core --bench kalman" >&2
