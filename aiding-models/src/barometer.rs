@@ -12,7 +12,10 @@
 //! `F_a = −1/τ`, `Q_c,a = 2σ²/τ` (Gelb 1974, table 3.8-1), or any other
 //! [`StochasticModel`].
 
-use super::{Aid, AppendedBlock, AppendedDynamics, ErrorStateIndex, block3, true_attitude};
+use crate::aid::{Aid, AppendedBlock};
+use crate::dynamics::AppendedDynamics;
+use crate::error_state::{block3, true_attitude};
+use crate::index::ErrorStateIndex;
 use estimation_core::Scalar;
 use estimation_core::model::Measurement;
 use ins_models::error_model::StochasticModel;
@@ -78,7 +81,7 @@ impl Aid<1> for Barometer {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::linearize;
+    use crate::aid::linearize;
     use crate::testing::cases;
     use estimation_core::jacobian::{central_difference, measurement_jacobian};
 

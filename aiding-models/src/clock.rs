@@ -18,7 +18,8 @@
 //!
 //! (Brown & Hwang §9.3; checked here against Van Loan's method.)
 
-use crate::{AppendedBlock, AppendedDynamics};
+use crate::aid::AppendedBlock;
+use crate::dynamics::AppendedDynamics;
 use estimation_core::Scalar;
 use nalgebra::{DMatrix, Matrix2, Vector2};
 

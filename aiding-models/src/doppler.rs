@@ -17,8 +17,11 @@
 //! [`StochasticModel`] (see [`crate::AppendedDynamics`]).
 
 use super::kinematics::body_rate_over_earth;
-use super::true_attitude;
-use super::{Aid, AppendedBlock, AppendedDynamics, ErrorStateIndex, block3, diagonal_variance};
+use crate::aid::{Aid, AppendedBlock};
+use crate::dynamics::AppendedDynamics;
+use crate::error_state::true_attitude;
+use crate::error_state::{block3, diagonal_variance};
+use crate::index::ErrorStateIndex;
 use estimation_core::Scalar;
 use estimation_core::model::Measurement;
 use ins_models::attitude::rotation_matrix;
@@ -129,7 +132,7 @@ impl<const K: usize> Aid<3> for DopplerVelocity<K> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::linearize;
+    use crate::aid::linearize;
     use crate::testing::{Case, cases};
     use estimation_core::jacobian::{central_difference, measurement_jacobian};
     use estimation_core::random::SplitMix64;

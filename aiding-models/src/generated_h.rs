@@ -12,13 +12,15 @@
 //! covered in every layout whose blocks fit: the `appended` submodule places the generated
 //! columns at the aid's offsets.
 
+use crate::aid::{Aid, Linearized, linearize};
 use crate::generated::{
     gnss_position_h15, gnss_velocity_h15, gnss_velocity_h21, nhc_h15, zupt_h15,
 };
-use crate::{
-    Aid, ErrorStateIndex, GnssPosition, GnssVelocity, Linearized, NonHolonomic, ZeroVelocity,
-    linearize,
-};
+use crate::gnss_position::GnssPosition;
+use crate::gnss_velocity::GnssVelocity;
+use crate::index::ErrorStateIndex;
+use crate::nhc::NonHolonomic;
+use crate::zupt::ZeroVelocity;
 use estimation_core::model::Measurement;
 use ins_models::error_model::JacobianMethod;
 use nalgebra::{SMatrix, SVector};

@@ -13,7 +13,9 @@
 //!
 //! (Groves 2013, §14.3.1, eq. 14.107, in the psi-angle form.)
 
-use super::{Aid, ErrorStateIndex, block3, diagonal_variance, true_attitude};
+use crate::aid::Aid;
+use crate::error_state::{block3, diagonal_variance, true_attitude};
+use crate::index::ErrorStateIndex;
 use estimation_core::Scalar;
 use estimation_core::model::Measurement;
 use ins_models::earth::{meridian_radius, prime_vertical_radius};
@@ -71,8 +73,9 @@ impl Aid<3> for GnssPosition {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::aid::linearize;
+    use crate::error_state::true_attitude;
     use crate::testing::{Case, cases};
-    use crate::{linearize, true_attitude};
     use estimation_core::jacobian::central_difference;
     use ins_models::attitude::skew;
     use ins_models::earth::{ecef_to_geodetic, geodetic_to_ecef};

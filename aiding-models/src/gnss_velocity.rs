@@ -11,7 +11,9 @@
 //! The measurement `z` is the GNSS velocity in ENU.
 
 use super::kinematics::body_rate_over_earth;
-use super::{Aid, ErrorStateIndex, block3, diagonal_variance, true_attitude};
+use crate::aid::Aid;
+use crate::error_state::{block3, diagonal_variance, true_attitude};
+use crate::index::ErrorStateIndex;
 use estimation_core::Scalar;
 use estimation_core::model::Measurement;
 use nalgebra::{Matrix3, SMatrix, SVector, Vector3};
@@ -63,8 +65,9 @@ impl Aid<3> for GnssVelocity {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::aid::linearize;
+    use crate::error_state::true_attitude;
     use crate::testing::{Case, cases};
-    use crate::{linearize, true_attitude};
     use estimation_core::jacobian::{central_difference, measurement_jacobian};
     use ins_models::attitude::skew;
     use ins_models::earth::earth_rate_enu;

@@ -15,7 +15,10 @@
 //! With `BIAS = true` a bias state `b` \[rad\] is appended (a magnetometer's residual hard-iron
 //! or declination error), with its [`StochasticModel`].
 
-use super::{Aid, AppendedBlock, AppendedDynamics, ErrorStateIndex, block3, true_attitude};
+use crate::aid::{Aid, AppendedBlock};
+use crate::dynamics::AppendedDynamics;
+use crate::error_state::{block3, true_attitude};
+use crate::index::ErrorStateIndex;
 use estimation_core::Scalar;
 use estimation_core::model::Measurement;
 use ins_models::error_model::StochasticModel;
@@ -89,7 +92,7 @@ impl<const BIAS: bool> Aid<1> for Heading<BIAS> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::linearize;
+    use crate::aid::linearize;
     use crate::testing::cases;
     use estimation_core::jacobian::{central_difference, measurement_jacobian};
     use ins_models::attitude::{Euler, body_to_enu};

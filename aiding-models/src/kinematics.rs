@@ -1,7 +1,8 @@
 //! Kinematics shared by the aids that see the body turning: the body rate relative to the
 //! earth from the corrected gyro output and the error state.
 
-use super::{ErrorStateIndex, block3};
+use crate::error_state::block3;
+use crate::index::ErrorStateIndex;
 use estimation_core::Scalar;
 use ins_models::earth::earth_rate_enu;
 use ins_models::error_model::instrument_error;

@@ -24,6 +24,12 @@
 //! measured value and the error-state blocks it appends, e.g. a clock bias).
 #![warn(missing_docs)]
 
+// the aid interface and the psi-angle error-state helpers every aid uses
+mod aid;
+mod error_state;
+pub use aid::{Aid, AppendedBlock, Linearized, linearize};
+pub use error_state::true_attitude;
+
 mod gnss_position;
 mod gnss_velocity;
 mod index;
@@ -39,7 +45,7 @@ pub use clock::{CLOCK_BLOCK, ReceiverClock, SPEED_OF_LIGHT};
 pub use constellation::{Constellation, ConstellationDesign, Transmission, Visibility};
 pub use pseudorange::{Pseudorange, PseudorangeRate, Receiver, sagnac_range, sagnac_range_rate};
 
-// aids with appended error states (session 3, issue 7): one block so merges stay trivial
+// aids with appended error states
 mod barometer;
 mod doppler;
 mod dynamics;
@@ -61,92 +67,6 @@ pub use gnss_velocity::GnssVelocity;
 pub use index::ErrorStateIndex;
 pub use nhc::NonHolonomic;
 pub use zupt::ZeroVelocity;
-
-use estimation_core::jacobian::measurement_jacobian;
-use estimation_core::model::Measurement;
-use estimation_core::{Scalar, StateLayout};
-use nalgebra::{Matrix3, SMatrix, SVector, Vector3};
-
-/// An error-state block an aid appends to the state layout: name and component names.
-pub type AppendedBlock = (&'static str, &'static [&'static str]);
-
-/// What an aiding measurement adds to [`Measurement`]: its name, the measured value `z`, and
-/// the error states it brings (appended after the INS blocks).
-pub trait Aid<const M: usize> {
-    /// Short name used in reports and innovation files (`gnss_position`, `nhc`, …).
-    const NAME: &'static str;
-
-    /// The measured value `z`, in the units and axes of the predicted measurement.
-    fn measured(&self) -> SVector<f64, M>;
-
-    /// Error-state blocks this aid appends to the layout (none by default).
-    fn appended_states() -> &'static [AppendedBlock] {
-        &[]
-    }
-
-    /// Continuous dynamics `ẋ_a = F_a x_a + w_a`, `E[w_a w_aᵀ] = Q_c,a δ(t)` of the appended
-    /// states, in the order of [`appended_states`](Self::appended_states) (empty by
-    /// default). The filter places `F_a`, `Q_c,a` on the diagonal of the full `F`, `Q_c`
-    /// beside the INS blocks: the aid's states are driven by nothing else.
-    fn appended_dynamics(&self) -> AppendedDynamics {
-        AppendedDynamics::default()
-    }
-
-    /// Number of appended states (the sum of the blocks' components).
-    fn appended_dimension() -> usize {
-        Self::appended_states().iter().map(|(_, c)| c.len()).sum()
-    }
-
-    /// Appends this aid's blocks to `layout` (no-op for aids without states of their own).
-    fn append_states(layout: &mut StateLayout) -> estimation_core::Result<()> {
-        for (name, components) in Self::appended_states() {
-            layout.push(name, components)?;
-        }
-        Ok(())
-    }
-}
-
-/// The linearized measurement `ν = z − h(0)`, `H = ∂h/∂δx` at `δx = 0`, and `R`.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Linearized<const N: usize, const M: usize> {
-    /// Innovation `z − h(0)`.
-    pub innovation: SVector<f64, M>,
-    /// Sensitivity `H` (exact, num-dual).
-    pub h: SMatrix<f64, M, N>,
-    /// Measurement noise covariance `R`.
-    pub r: SMatrix<f64, M, M>,
-}
-
-/// Linearizes an aid about the current (closed-loop, hence zero) error state.
-pub fn linearize<A, const N: usize, const M: usize>(aid: &A) -> Linearized<N, M>
-where
-    A: Measurement<N, M> + Aid<M>,
-{
-    let (predicted, h) = measurement_jacobian(aid, &SVector::<f64, N>::zeros());
-    Linearized {
-        innovation: aid.residual(&aid.measured(), &predicted),
-        h,
-        r: aid.noise_covariance(),
-    }
-}
-
-/// The true body-to-level DCM in terms of the computed one and the psi-angle error:
-/// `C_B^L = (I − [ψ×])⁻¹ Ĉ_B^L`, taken as the rotation `exp([ψ×]) Ĉ_B^L` (equal to first
-/// order, and orthonormal for any ψ), from `Ĉ_B^L = (I − [ψ×]) C_B^L` (the psi-angle
-/// definition, eqs. (18) and (27) of the notes).
-pub fn true_attitude<S: Scalar>(c_b_l_computed: &Matrix3<f64>, psi: &Vector3<S>) -> Matrix3<S> {
-    ins_models::attitude::rotation_matrix(psi) * c_b_l_computed.map(S::from_f64)
-}
-
-/// A 3-vector block of `x` starting at `i`.
-pub(crate) fn block3<S: Scalar, const N: usize>(x: &SVector<S, N>, i: usize) -> Vector3<S> {
-    Vector3::new(x[i], x[i + 1], x[i + 2])
-}
-
-/// `diag(σ²)` of a vector of standard deviations.
-pub(crate) fn diagonal_variance<const M: usize>(sigma: &SVector<f64, M>) -> SMatrix<f64, M, M> {
-    SMatrix::from_diagonal(&sigma.component_mul(sigma))
-}
 
 #[cfg(test)]
 pub(crate) mod testing;

@@ -9,7 +9,9 @@
 //! with `C_B^L = exp([ψ×]) Ĉ_B^L`. The IMU is assumed near the rear axle (a lever arm to
 //! the non-holonomic point would add `ω × l`, as in [`GnssVelocity`](crate::GnssVelocity)).
 
-use super::{Aid, ErrorStateIndex, block3, diagonal_variance, true_attitude};
+use crate::aid::Aid;
+use crate::error_state::{block3, diagonal_variance, true_attitude};
+use crate::index::ErrorStateIndex;
 use estimation_core::Scalar;
 use estimation_core::model::Measurement;
 use nalgebra::{Matrix3, SMatrix, SVector, Vector2, Vector3};
@@ -51,7 +53,7 @@ impl Aid<2> for NonHolonomic {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::linearize;
+    use crate::aid::linearize;
     use crate::testing::cases;
     use estimation_core::jacobian::{central_difference, measurement_jacobian};
     use ins_models::attitude::skew;

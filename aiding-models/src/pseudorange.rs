@@ -24,11 +24,13 @@
 //! `H` comes from num-dual; to first order `∂ρ/∂ΔR = u^T C_L^E`, `∂ρ/∂δb = 1`,
 //! `∂ρ̇/∂δv = u^T C_L^E`, `∂ρ̇/∂δd = 1` (signs from `δA = Â − A`).
 
-use super::{
-    Aid, AppendedBlock, AppendedDynamics, ErrorStateIndex, GnssVelocity, block3, true_attitude,
-};
+use super::GnssVelocity;
+use crate::aid::{Aid, AppendedBlock};
 use crate::clock::{CLOCK_BLOCK, ReceiverClock, SPEED_OF_LIGHT};
 use crate::constellation::Transmission;
+use crate::dynamics::AppendedDynamics;
+use crate::error_state::{block3, true_attitude};
+use crate::index::ErrorStateIndex;
 use estimation_core::Scalar;
 use estimation_core::model::Measurement;
 use ins_models::earth::{EARTH_RATE, c_enu_to_ecef, geodetic_to_ecef};

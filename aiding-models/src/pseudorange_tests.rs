@@ -3,8 +3,8 @@
 //! the simulator's exact light-time geometry.
 
 use super::*;
+use crate::aid::linearize;
 use crate::constellation::{Constellation, ConstellationDesign, Visibility, earth_rotation};
-use crate::linearize;
 use crate::pseudorange_simulator::{RATE_STEP, exact_range};
 use crate::testing::{Case, cases};
 use estimation_core::jacobian::{central_difference, measurement_jacobian};

@@ -2,7 +2,9 @@
 //!
 //! $$ h(\delta x) = \hat v - \delta v, \qquad z = 0, \qquad H = [0,\ -I,\ 0] $$
 
-use super::{Aid, ErrorStateIndex, block3, diagonal_variance};
+use crate::aid::Aid;
+use crate::error_state::{block3, diagonal_variance};
+use crate::index::ErrorStateIndex;
 use estimation_core::Scalar;
 use estimation_core::model::Measurement;
 use nalgebra::{SMatrix, SVector, Vector3};
@@ -39,7 +41,7 @@ impl Aid<3> for ZeroVelocity {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::linearize;
+    use crate::aid::linearize;
     use crate::testing::cases;
     use estimation_core::jacobian::central_difference;
     use nalgebra::Matrix3;

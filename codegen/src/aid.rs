@@ -11,7 +11,7 @@
 use crate::derivation::{Derivation, Label, LinearizeAt};
 use crate::diff::reachable;
 use crate::expr;
-use crate::latex::latex_of_text;
+use crate::notation::latex_of_text;
 use crate::sym::{BindError, Sym};
 use estimation_core::StateLayout;
 use estimation_core::model::Measurement;

@@ -7,8 +7,8 @@
 //! function serves every layout.
 
 use crate::aid::{AidContext, AidNames, measurement_jacobian_at_zero};
-use crate::aids::{ENU_VELOCITY, bound_symbol, index, layout21, nominal_context};
 use crate::derivation::Derivation;
+use crate::nominal::{ENU_VELOCITY, bound_symbol, index, layout21, nominal_context};
 use crate::sym::Sym;
 use crate::{CodegenError, Entry};
 use aiding_models::constellation::Transmission;
@@ -23,7 +23,7 @@ use ins_models::error_model::StochasticModel;
 use nalgebra::{Rotation3, SVector, Vector2, Vector3};
 
 /// The derivations of the aids with appended states.
-pub fn appended_entries() -> Vec<Entry> {
+pub fn entries() -> Vec<Entry> {
     vec![
         Entry::new("aiding-models", "doppler1", doppler1),
         Entry::new("aiding-models", "doppler3", doppler3),

@@ -3,7 +3,7 @@
 
 use crate::diff;
 use crate::expr;
-use crate::latex::latex_of_text;
+use crate::notation::latex_of_text;
 use crate::sym::Sym;
 use estimation_core::{Scalar, StateLayout};
 use nalgebra::{SVector, Vector3};

@@ -40,19 +40,30 @@ mod expr;
 mod latex;
 mod models;
 mod nav;
+mod nominal;
+mod notation;
 mod print;
 mod rust;
 mod sym;
 mod text;
 
 pub use aid::{AidContext, AidNames, measurement_jacobian_at_zero};
-pub use aids::{ENU_VELOCITY, NominalContext, aid_entries, nominal_context};
+pub use nominal::{ENU_VELOCITY, NominalContext, nominal_context};
+
+/// The derivations of every aid: the loosely coupled ones, then those with appended states.
+pub fn aid_entries() -> Vec<Entry> {
+    aids::entries()
+        .into_iter()
+        .chain(appended::entries())
+        .collect()
+}
 pub use derivation::{Derivation, Label, LinearizeAt, Named};
 pub use diff::{evaluate, jacobian, substitute};
 pub use expr::{Func, Id, InputInfo, Node, Scope, input_info};
-pub use latex::{latex, latex_of_text};
+pub use latex::latex;
 pub use models::{entries, nominal_nav};
 pub use nav::nav_point_symbols;
+pub use notation::latex_of_text;
 pub use rust::rust;
 pub use sym::{BindError, Sym};
 pub use text::text;

@@ -34,7 +34,7 @@ pub fn entries() -> Vec<Entry> {
         Entry::new("ins-models", "psi21_free", psi21_free),
     ]
     .into_iter()
-    .chain(crate::aids::aid_entries())
+    .chain(crate::aid_entries())
     .collect()
 }
 

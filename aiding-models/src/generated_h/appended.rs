@@ -11,7 +11,8 @@ use crate::generated::{
     barometer_h, doppler1_h, doppler3_h, heading_bias_h, heading_h, pseudorange_h,
     pseudorange_rate_h,
 };
-use crate::{Barometer, DopplerVelocity, ErrorStateIndex, Heading, Pseudorange, PseudorangeRate};
+use crate::index::ErrorStateIndex;
+use crate::{Barometer, DopplerVelocity, Heading, Pseudorange, PseudorangeRate};
 use nalgebra::SMatrix;
 
 /// A block of traced columns: first traced column, width, and its offset in the aid's

@@ -3,8 +3,9 @@
 //! the computed state equals the noise-free reading the simulator makes from the truth.
 
 use super::*;
+use crate::index::ErrorStateIndex;
 use crate::testing::{Case, cases};
-use crate::{Barometer, DopplerErrors, DopplerVelocity, ErrorStateIndex, Heading};
+use crate::{Barometer, DopplerErrors, DopplerVelocity, Heading};
 use estimation_core::model::Measurement;
 use ins_models::attitude::{Euler, rotation_matrix};
 use ins_models::simulator::TruthSample;
