@@ -6,7 +6,7 @@ use super::{Filter, Gate, Joseph, Kalman, UpdateReport};
 use crate::{EstimationError, Real, Result};
 use nalgebra::{DefaultAllocator, Dim, OMatrix, OVector, allocator::Allocator};
 
-/// A Kalman filter in which some states are *considered*: their uncertainty and their
+/// A filter in which some states are *considered*: their uncertainty and their
 /// correlation with the other states are propagated and enter every gain, but the
 /// measurement update never changes their estimate or their own covariance block.
 ///
@@ -25,14 +25,64 @@ use nalgebra::{DefaultAllocator, Dim, OMatrix, OVector, allocator::Allocator};
 /// right, so it is larger than the optimal filter's and consistent (NEES) with the errors.
 ///
 /// The time update is the ordinary one: the considered states are propagated by `Φ`
-/// and `Q` like any other.
+/// and `Q` like any other. The filter form `F` is the covariance form ([`Consider`]) or the
+/// UD form ([`UdConsider`](crate::ud::UdConsider)): the same estimator.
 #[derive(Debug, Clone, PartialEq)]
-pub struct Consider<T: Real, N: Dim>
+pub struct Considered<F> {
+    filter: F,
+    considered: Vec<bool>,
+}
+
+/// The covariance-form Schmidt–Kalman filter (Joseph form; see [`Considered`]).
+pub type Consider<T, N> = Considered<Kalman<T, N, Joseph>>;
+
+/// A filter form that has a Schmidt–Kalman measurement update: the optimal gain with the
+/// rows of the considered states zero, so their estimate and covariance block are kept.
+/// Implemented by the covariance form ([`Kalman`] with [`Joseph`]) and the UD form
+/// ([`Ud`](crate::ud::Ud), Bierman's updates then Agee–Turner restorations).
+pub trait ConsiderUpdate<T: Real, N: Dim>: Filter<T, N>
 where
     DefaultAllocator: Allocator<N, N> + Allocator<N>,
 {
-    filter: Kalman<T, N, Joseph>,
-    considered: Vec<bool>,
+    /// The update of [`Filter::correct`] with the states marked in `considered` (one flag per
+    /// state) not updated. On an error nothing changes.
+    fn correct_considered<M: Dim>(
+        &mut self,
+        considered: &[bool],
+        innovation: &OVector<T, M>,
+        h: &OMatrix<T, M, N>,
+        r: &OMatrix<T, M, M>,
+        gate: Gate<T>,
+    ) -> Result<UpdateReport<T, M>>
+    where
+        DefaultAllocator: Allocator<M> + Allocator<M, M> + Allocator<M, N> + Allocator<N, M>;
+}
+
+impl<F> Considered<F> {
+    /// The filter that `filter` builds, with the states with the indices in `considered`
+    /// (0-based, below `n`) considered; [`EstimationError::InvalidParameter`] for an index
+    /// out of range (checked first), or the error of `filter`.
+    pub(crate) fn build(
+        n: usize,
+        considered: &[usize],
+        filter: impl FnOnce() -> Result<F>,
+    ) -> Result<Self> {
+        let considered = considered_mask(n, considered)?;
+        Ok(Self {
+            filter: filter()?,
+            considered,
+        })
+    }
+
+    /// Whether state `i` is considered (not estimated).
+    pub fn is_considered(&self, i: usize) -> bool {
+        self.considered.get(i).copied().unwrap_or(false)
+    }
+
+    /// The underlying filter.
+    pub fn inner(&self) -> &F {
+        &self.filter
+    }
 }
 
 impl<T: Real, N: Dim> Consider<T, N>
@@ -45,16 +95,7 @@ where
     /// Fails with [`EstimationError::InvalidParameter`] when an index is out of range, and
     /// like [`Kalman::new`] on a bad belief.
     pub fn new(x0: OVector<T, N>, p0: OMatrix<T, N, N>, considered: &[usize]) -> Result<Self> {
-        let mask = considered_mask(x0.nrows(), considered)?;
-        Ok(Self {
-            filter: Kalman::new(x0, p0, Joseph)?,
-            considered: mask,
-        })
-    }
-
-    /// Whether state `i` is considered (not estimated).
-    pub fn is_considered(&self, i: usize) -> bool {
-        self.considered.get(i).copied().unwrap_or(false)
+        Self::build(x0.nrows(), considered, || Kalman::new(x0, p0, Joseph))
     }
 
     /// The covariance `P` by reference (no copy).
@@ -63,9 +104,9 @@ where
     }
 }
 
-/// The mask of the considered states among `n` (shared with the UD form), or
-/// [`EstimationError::InvalidParameter`] for an index `≥ n`.
-pub(crate) fn considered_mask(n: usize, considered: &[usize]) -> Result<Vec<bool>> {
+/// The mask of the considered states among `n`, or [`EstimationError::InvalidParameter`]
+/// for an index `≥ n`.
+fn considered_mask(n: usize, considered: &[usize]) -> Result<Vec<bool>> {
     if considered.iter().any(|&i| i >= n) {
         return Err(EstimationError::InvalidParameter {
             what: "considered state index",
@@ -79,7 +120,7 @@ pub(crate) fn considered_mask(n: usize, considered: &[usize]) -> Result<Vec<bool
     Ok(mask)
 }
 
-impl<T: Real, N: Dim> Filter<T, N> for Consider<T, N>
+impl<T: Real, N: Dim, F: ConsiderUpdate<T, N>> Filter<T, N> for Considered<F>
 where
     DefaultAllocator: Allocator<N, N> + Allocator<N>,
 {
@@ -114,20 +155,39 @@ where
     where
         DefaultAllocator: Allocator<M> + Allocator<M, M> + Allocator<M, N> + Allocator<N, M>,
     {
-        let n = self.considered.len();
+        self.filter
+            .correct_considered(&self.considered, innovation, h, r, gate)
+    }
+}
+
+impl<T: Real, N: Dim> ConsiderUpdate<T, N> for Kalman<T, N, Joseph>
+where
+    DefaultAllocator: Allocator<N, N> + Allocator<N>,
+{
+    fn correct_considered<M: Dim>(
+        &mut self,
+        considered: &[bool],
+        innovation: &OVector<T, M>,
+        h: &OMatrix<T, M, N>,
+        r: &OMatrix<T, M, M>,
+        gate: Gate<T>,
+    ) -> Result<UpdateReport<T, M>>
+    where
+        DefaultAllocator: Allocator<M> + Allocator<M, M> + Allocator<M, N> + Allocator<N, M>,
+    {
+        let n = considered.len();
         let threshold = validate_correct_inputs(innovation, h, r, n, gate)?;
         // the NIS and gate use S = H P Hᵀ + R with the full P (the considered states'
         // uncertainty is part of the innovation's)
         let OptimalGain { mut k, pht, s, nis } =
-            optimal_gain(self.filter.covariance_ref(), innovation, h, r)?;
+            optimal_gain(self.covariance_ref(), innovation, h, r)?;
         let report = UpdateReport::decide(innovation, s, nis, threshold);
         if report.accepted {
             // Schmidt's gain: the rows of the considered states are zero
-            for (i, _) in self.considered.iter().enumerate().filter(|(_, c)| **c) {
+            for (i, _) in considered.iter().enumerate().filter(|(_, c)| **c) {
                 k.row_mut(i).fill(T::zero());
             }
-            self.filter
-                .commit_gain(innovation, h, r, &k, &pht, &report.innovation_covariance)?;
+            self.commit_gain(innovation, h, r, &k, &pht, &report.innovation_covariance)?;
         }
         Ok(report)
     }

@@ -30,7 +30,7 @@ mod sequential;
 pub(crate) mod validate;
 
 pub use any::{AnyFilter, FilterKind, UnknownFilterKind};
-pub use consider::Consider;
+pub use consider::{Consider, ConsiderUpdate, Considered};
 pub use extended::{Extended, Linearized};
 pub use sequential::Sequential;
 

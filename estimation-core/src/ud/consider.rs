@@ -29,18 +29,15 @@ use super::bierman_update_with_gain;
 use super::decorrelate::{FactoredNoise, decorrelate_rows};
 use super::filter::innovation_covariance;
 use super::{Ud, UdFactors, agee_turner_update};
-use crate::filter::consider::considered_mask;
 use crate::filter::validate::validate_correct_inputs;
-use crate::filter::{Filter, Gate, UpdateReport};
+use crate::filter::{ConsiderUpdate, Considered, Filter, Gate, UpdateReport};
 use crate::linalg::{ensure_finite, kernels};
 use crate::{Real, Result};
 use nalgebra::{DefaultAllocator, Dim, OMatrix, OVector, U1, allocator::Allocator};
 
-/// A UD filter in which some states are *considered*: modelled and propagated, entering
-/// every gain with their uncertainty and correlations, but never updated by a measurement
-/// (Schmidt 1966; Bierman 1977, ch. VIII). The square-root counterpart of
-/// [`Consider`](crate::filter::Consider): the same estimator (batch Schmidt–Kalman), with the
-/// factors `P = U D Uᵀ` and `D ≥ 0` by construction.
+/// The UD form of the Schmidt–Kalman filter ([`Considered`]): the same estimator as
+/// [`Consider`](crate::filter::Consider) (batch Schmidt–Kalman), with the factors
+/// `P = U D Uᵀ` and `D ≥ 0` by construction.
 ///
 /// - Measurement update: Bierman's scalar updates on the decorrelated measurement, then the
 ///   considered states' estimate restored and their covariance added back by Agee–Turner
@@ -52,14 +49,7 @@ use nalgebra::{DefaultAllocator, Dim, OMatrix, OVector, U1, allocator::Allocator
 /// With no considered state it is [`Ud`], with the same bits. Its measurement update is not
 /// the tuned path of [`Ud`]: it allocates per scalar and costs `O(m n²)` more for the `m`
 /// rank-one updates.
-#[derive(Debug, Clone, PartialEq)]
-pub struct UdConsider<T: Real, N: Dim>
-where
-    DefaultAllocator: Allocator<N, N> + Allocator<N>,
-{
-    filter: Ud<T, N>,
-    considered: Vec<bool>,
-}
+pub type UdConsider<T, N> = Considered<Ud<T, N>>;
 
 impl<T: Real, N: Dim> UdConsider<T, N>
 where
@@ -71,11 +61,7 @@ where
     /// Fails with [`EstimationError::InvalidParameter`](crate::EstimationError::InvalidParameter)
     /// when an index is out of range, and like [`Ud::new`] on a bad belief.
     pub fn new(x0: OVector<T, N>, p0: OMatrix<T, N, N>, considered: &[usize]) -> Result<Self> {
-        let mask = considered_mask(x0.nrows(), considered)?;
-        Ok(Self {
-            filter: Ud::new(x0, p0)?,
-            considered: mask,
-        })
+        Self::build(x0.nrows(), considered, || Ud::new(x0, p0))
     }
 
     /// A filter from an estimate and UD factors, as [`Ud::from_factors`].
@@ -84,51 +70,22 @@ where
         factors: UdFactors<T, N>,
         considered: &[usize],
     ) -> Result<Self> {
-        let mask = considered_mask(x0.nrows(), considered)?;
-        Ok(Self {
-            filter: Ud::from_factors(x0, factors)?,
-            considered: mask,
-        })
-    }
-
-    /// Whether state `i` is considered (not estimated).
-    pub fn is_considered(&self, i: usize) -> bool {
-        self.considered.get(i).copied().unwrap_or(false)
+        Self::build(x0.nrows(), considered, || Ud::from_factors(x0, factors))
     }
 
     /// The underlying UD filter (its factors `U`, `D`).
     pub fn ud(&self) -> &Ud<T, N> {
-        &self.filter
+        self.inner()
     }
 }
 
-impl<T: Real, N: Dim> Filter<T, N> for UdConsider<T, N>
+impl<T: Real, N: Dim> ConsiderUpdate<T, N> for Ud<T, N>
 where
     DefaultAllocator: Allocator<N, N> + Allocator<N>,
 {
-    fn state(&self) -> &OVector<T, N> {
-        self.filter.state()
-    }
-
-    fn covariance(&self) -> OMatrix<T, N, N> {
-        self.filter.covariance()
-    }
-
-    fn set_state(&mut self, x: OVector<T, N>) -> Result<()> {
-        self.filter.set_state(x)
-    }
-
-    fn propagate(
+    fn correct_considered<M: Dim>(
         &mut self,
-        x_pred: OVector<T, N>,
-        phi: &OMatrix<T, N, N>,
-        q: &OMatrix<T, N, N>,
-    ) -> Result<()> {
-        self.filter.propagate(x_pred, phi, q)
-    }
-
-    fn correct<M: Dim>(
-        &mut self,
+        considered: &[bool],
         innovation: &OVector<T, M>,
         h: &OMatrix<T, M, N>,
         r: &OMatrix<T, M, M>,
@@ -137,12 +94,12 @@ where
     where
         DefaultAllocator: Allocator<M> + Allocator<M, M> + Allocator<M, N> + Allocator<N, M>,
     {
-        let n = self.considered.len();
+        let n = considered.len();
         let m = innovation.nrows();
         let threshold = validate_correct_inputs(innovation, h, r, n, gate)?;
         let mut noise = FactoredNoise::default();
         noise.factor(r)?;
-        let ud = &self.filter;
+        let ud = &*self;
         // the NIS and gate use S = H P Hᵀ + R with the full P, as the UD filter's report
         let s = innovation_covariance(ud.u(), ud.d(), h, r, &mut Vec::new(), false);
         // the rows of H̃ = L⁻¹ H (each n long) and ν̃ = L⁻¹ ν; a diagonal R as is
@@ -178,7 +135,7 @@ where
                 nu_i,
             )?;
             nis += nu_i * nu_i / alpha;
-            for (bj, &c) in b.iter_mut().zip(&self.considered) {
+            for (bj, &c) in b.iter_mut().zip(considered) {
                 if !c {
                     *bj = T::zero();
                 }
@@ -195,14 +152,14 @@ where
                 agee_turner_update(&mut u, &mut d, *c, b)?;
             }
             let x = OVector::<T, N>::from_fn_generic(nn, U1, |i, _| {
-                if self.considered[i] {
+                if considered[i] {
                     ud.state()[i]
                 } else {
                     ud.state()[i] + dx[i]
                 }
             });
             ensure_finite("updated state", &x)?;
-            self.filter.commit(x, u, d)?;
+            self.commit(x, u, d)?;
         }
         Ok(report)
     }
