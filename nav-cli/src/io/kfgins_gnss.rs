@@ -9,8 +9,9 @@ use std::path::{Path, PathBuf};
 
 use nalgebra::Vector3;
 
-use super::text::{Fields, Lines, check_time, finite};
+use super::text::{Fields, finite};
 use super::{AtomicFile, IoError};
+use super::{RecordFormat, Records};
 
 /// GNSS velocity and its standard deviation, north/east/down.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -43,25 +44,26 @@ const NAMES: [&str; 13] = [
     "std_ve", "std_vd",
 ];
 
+/// The KF-GINS GNSS text format (a [`RecordFormat`]): 7 columns, or 13 with velocity, as the
+/// first line has them.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct KfGinsGnss {
+    columns: Option<usize>,
+}
+
 /// Streaming reader of a KF-GINS GNSS file (plain or gzip). Times must strictly increase;
 /// every line must have the column count of the first.
-pub struct KfGinsGnssReader {
-    lines: Lines,
-    previous: Option<f64>,
-    columns: Option<usize>,
-    failed: bool,
-}
+pub type KfGinsGnssReader = Records<KfGinsGnss>;
 
 impl KfGinsGnssReader {
     /// Opens `path`.
     pub fn open(path: impl AsRef<Path>) -> Result<Self, IoError> {
-        Ok(Self {
-            lines: Lines::open(path)?,
-            previous: None,
-            columns: None,
-            failed: false,
-        })
+        Records::read(path, KfGinsGnss::default())
     }
+}
+
+impl RecordFormat for KfGinsGnss {
+    type Record = GnssFix;
 
     fn parse(&mut self, path: &Path, line: u64, text: &str) -> Result<GnssFix, IoError> {
         let mut buf = [""; 14];
@@ -115,32 +117,9 @@ impl KfGinsGnssReader {
             }),
         })
     }
-}
 
-impl Iterator for KfGinsGnssReader {
-    type Item = Result<GnssFix, IoError>;
-
-    fn next(&mut self) -> Option<Self::Item> {
-        if self.failed {
-            return None;
-        }
-        let path: PathBuf = self.lines.path().to_path_buf();
-        let (line, text) = match self.lines.next_data(&['#', '%'])? {
-            Err(e) => {
-                self.failed = true;
-                return Some(Err(e));
-            }
-            Ok((line, text)) => (line, text.to_string()),
-        };
-        let result = self.parse(&path, line, &text).and_then(|s| {
-            check_time(&path, line, self.previous, s.time, true)?;
-            Ok(s)
-        });
-        match &result {
-            Ok(s) => self.previous = Some(s.time),
-            Err(_) => self.failed = true,
-        }
-        Some(result)
+    fn time(record: &GnssFix) -> Option<f64> {
+        Some(record.time)
     }
 }
 

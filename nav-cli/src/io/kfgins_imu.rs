@@ -8,8 +8,9 @@ use std::path::{Path, PathBuf};
 
 use nalgebra::Vector3;
 
-use super::text::{Fields, Lines, check_time, finite};
+use super::text::{Fields, finite};
 use super::{AtomicFile, IoError};
+use super::{RecordFormat, Records};
 
 /// One IMU sample as increments over `(previous time, time]`.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -26,24 +27,24 @@ const NAMES: [&str; 7] = [
     "time", "dtheta_x", "dtheta_y", "dtheta_z", "dv_x", "dv_y", "dv_z",
 ];
 
+/// The KF-GINS IMU text format (a [`RecordFormat`]).
+#[derive(Debug, Clone, Copy, Default)]
+pub struct KfGinsImu;
+
 /// Streaming reader of a KF-GINS IMU file (plain or gzip). Times must strictly increase.
-pub struct KfGinsImuReader {
-    lines: Lines,
-    previous: Option<f64>,
-    failed: bool,
-}
+pub type KfGinsImuReader = Records<KfGinsImu>;
 
 impl KfGinsImuReader {
-    /// Opens `path`.
+    /// Opens `path` (plain or gzip).
     pub fn open(path: impl AsRef<Path>) -> Result<Self, IoError> {
-        Ok(Self {
-            lines: Lines::open(path)?,
-            previous: None,
-            failed: false,
-        })
+        Records::read(path, KfGinsImu)
     }
+}
 
-    fn parse(path: &Path, line: u64, text: &str) -> Result<ImuIncrement, IoError> {
+impl RecordFormat for KfGinsImu {
+    type Record = ImuIncrement;
+
+    fn parse(&mut self, path: &Path, line: u64, text: &str) -> Result<ImuIncrement, IoError> {
         let mut buf = [""; 8];
         let mut n = 0;
         for f in text.split_whitespace() {
@@ -75,28 +76,9 @@ impl KfGinsImuReader {
             delta_velocity: Vector3::new(v[4], v[5], v[6]),
         })
     }
-}
 
-impl Iterator for KfGinsImuReader {
-    type Item = Result<ImuIncrement, IoError>;
-
-    fn next(&mut self) -> Option<Self::Item> {
-        if self.failed {
-            return None;
-        }
-        let path: PathBuf = self.lines.path().to_path_buf();
-        let result = match self.lines.next_data(&['#', '%'])? {
-            Err(e) => Err(e),
-            Ok((line, text)) => Self::parse(&path, line, text).and_then(|s| {
-                check_time(&path, line, self.previous, s.time, true)?;
-                Ok(s)
-            }),
-        };
-        match &result {
-            Ok(s) => self.previous = Some(s.time),
-            Err(_) => self.failed = true,
-        }
-        Some(result)
+    fn time(record: &ImuIncrement) -> Option<f64> {
+        Some(record.time)
     }
 }
 

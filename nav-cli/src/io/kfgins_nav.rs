@@ -9,8 +9,9 @@ use std::path::{Path, PathBuf};
 
 use nalgebra::Vector3;
 
-use super::text::{Fields, Lines, check_time, finite};
+use super::text::{Fields, finite};
 use super::{AtomicFile, IoError};
+use super::{RecordFormat, Records};
 
 /// One epoch of a navigation solution in the KF-GINS layout.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
@@ -65,24 +66,24 @@ const NAMES: [&str; 11] = [
     "week", "time", "lat", "lon", "height", "v_n", "v_e", "v_d", "roll", "pitch", "yaw",
 ];
 
+/// The KF-GINS navigation-result text format (a [`RecordFormat`]).
+#[derive(Debug, Clone, Copy, Default)]
+pub struct NavResult;
+
 /// Streaming reader of a KF-GINS navigation result. Times must strictly increase.
-pub struct NavResultReader {
-    lines: Lines,
-    previous: Option<f64>,
-    failed: bool,
-}
+pub type NavResultReader = Records<NavResult>;
 
 impl NavResultReader {
     /// Opens `path` (plain or gzip).
     pub fn open(path: impl AsRef<Path>) -> Result<Self, IoError> {
-        Ok(Self {
-            lines: Lines::open(path)?,
-            previous: None,
-            failed: false,
-        })
+        Records::read(path, NavResult)
     }
+}
 
-    fn parse(path: &Path, line: u64, text: &str) -> Result<NavRecord, IoError> {
+impl RecordFormat for NavResult {
+    type Record = NavRecord;
+
+    fn parse(&mut self, path: &Path, line: u64, text: &str) -> Result<NavRecord, IoError> {
         let mut buf = [""; 12];
         let mut n = 0;
         for f in text.split_whitespace() {
@@ -121,28 +122,9 @@ impl NavResultReader {
             yaw_deg: v[9],
         })
     }
-}
 
-impl Iterator for NavResultReader {
-    type Item = Result<NavRecord, IoError>;
-
-    fn next(&mut self) -> Option<Self::Item> {
-        if self.failed {
-            return None;
-        }
-        let path: PathBuf = self.lines.path().to_path_buf();
-        let result = match self.lines.next_data(&['#', '%'])? {
-            Err(e) => Err(e),
-            Ok((line, text)) => Self::parse(&path, line, text).and_then(|r| {
-                check_time(&path, line, self.previous, r.time, true)?;
-                Ok(r)
-            }),
-        };
-        match &result {
-            Ok(r) => self.previous = Some(r.time),
-            Err(_) => self.failed = true,
-        }
-        Some(result)
+    fn time(record: &NavRecord) -> Option<f64> {
+        Some(record.time)
     }
 }
 

@@ -38,4 +38,4 @@ pub mod time;
 
 pub use atomic::AtomicFile;
 pub use error::IoError;
-pub use text::open_text;
+pub use text::{RecordFormat, Records, open_text};

@@ -6,12 +6,13 @@
 //! modulus is 2³² by default, configurable for loggers with narrower counters); any other
 //! drop, or a repeated value, is time going backwards and an error.
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 use nalgebra::Vector3;
 
 use super::IoError;
-use super::text::{Fields, Lines};
+use super::text::Fields;
+use super::{RecordFormat, Records};
 
 /// One raw sample.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -33,14 +34,17 @@ const NAMES: [&str; 7] = [
 /// Default counter modulus (a `u32` millisecond counter).
 pub const DEFAULT_COUNTER_MODULUS: u64 = 1 << 32;
 
-/// Streaming reader of the raw IMU CSV.
-pub struct RawImuReader {
-    lines: Lines,
+/// The raw IMU CSV format (a [`RecordFormat`]): the millisecond counter is unwrapped at
+/// its modulus and must increase.
+#[derive(Debug, Clone, Copy)]
+pub struct RawImu {
     modulus: u64,
     previous_raw: Option<u64>,
     offset: u64,
-    failed: bool,
 }
+
+/// Streaming reader of the raw IMU CSV.
+pub type RawImuReader = Records<RawImu>;
 
 impl RawImuReader {
     /// Opens `path` with the default counter modulus 2³².
@@ -50,13 +54,20 @@ impl RawImuReader {
 
     /// Opens `path` with a counter that wraps at `modulus` (e.g. 2¹⁶ for a 16-bit counter).
     pub fn open_with_modulus(path: impl AsRef<Path>, modulus: u64) -> Result<Self, IoError> {
-        Ok(Self {
-            lines: Lines::open(path)?,
+        let format = RawImu {
             modulus: modulus.max(2),
             previous_raw: None,
             offset: 0,
-            failed: false,
-        })
+        };
+        Records::read(path, format)
+    }
+}
+
+impl RecordFormat for RawImu {
+    type Record = RawImuRow;
+
+    fn time(_: &RawImuRow) -> Option<f64> {
+        None // the counter is checked in `parse`
     }
 
     fn parse(&mut self, path: &Path, line: u64, text: &str) -> Result<RawImuRow, IoError> {
@@ -111,28 +122,5 @@ impl RawImuReader {
             gyro_deg_s: Vector3::new(v[3], v[4], v[5]),
             counter_ms: raw + self.offset,
         })
-    }
-}
-
-impl Iterator for RawImuReader {
-    type Item = Result<RawImuRow, IoError>;
-
-    fn next(&mut self) -> Option<Self::Item> {
-        if self.failed {
-            return None;
-        }
-        let path: PathBuf = self.lines.path().to_path_buf();
-        let (line, text) = match self.lines.next_data(&['#', '%'])? {
-            Err(e) => {
-                self.failed = true;
-                return Some(Err(e));
-            }
-            Ok((line, text)) => (line, text.to_string()),
-        };
-        let result = self.parse(&path, line, &text);
-        if result.is_err() {
-            self.failed = true;
-        }
-        Some(result)
     }
 }

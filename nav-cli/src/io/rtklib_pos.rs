@@ -8,13 +8,14 @@
 //! file. `sdne`, `sdeu`, `sdun` are signed square roots of the covariances, as RTKLIB writes
 //! them. Q: 1 fix, 2 float, 3 SBAS, 4 DGPS, 5 single, 6 PPP.
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 use nalgebra::Vector3;
 
 use super::IoError;
-use super::text::{Fields, Lines};
+use super::text::Fields;
 use super::time::{GPS_MINUS_UTC_SINCE_2017, GpsTime};
+use super::{RecordFormat, Records};
 
 /// Solution quality flag Q of an RTKLIB solution.
 pub const Q_FIX: u8 = 1;
@@ -95,28 +96,35 @@ const NAMES: [&str; 24] = [
     "sdvun",
 ];
 
-/// Streaming reader of an RTKLIB `.pos` file. Times must strictly increase.
-pub struct PosReader {
-    lines: Lines,
+/// The RTKLIB `.pos` format (a [`RecordFormat`]): its `%` header says the time system and
+/// whether velocities follow.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct Pos {
     utc: bool,
     velocity: Option<bool>,
-    previous: Option<f64>,
-    failed: bool,
 }
+
+/// Streaming reader of an RTKLIB `.pos` file. Times must strictly increase.
+pub type PosReader = Records<Pos>;
 
 impl PosReader {
     /// Opens `path` (plain or gzip).
     pub fn open(path: impl AsRef<Path>) -> Result<Self, IoError> {
-        Ok(Self {
-            lines: Lines::open(path)?,
-            utc: false,
-            velocity: None,
-            previous: None,
-            failed: false,
-        })
+        Records::read(path, Pos::default())
+    }
+}
+
+impl RecordFormat for Pos {
+    type Record = PosRecord;
+
+    const COMMENTS: &'static [char] = &['%'];
+
+    fn time(record: &PosRecord) -> Option<f64> {
+        Some(record.time.total_seconds())
     }
 
-    fn header(&mut self, path: &Path, line: u64, text: &str) -> Result<(), IoError> {
+    /// A header line: the column line names the time system and the velocity columns.
+    fn comment(&mut self, path: &Path, line: u64, text: &str) -> Result<(), IoError> {
         let body = text.trim_start_matches('%').trim_start();
         if !(body.starts_with("GPST") || body.starts_with("UTC")) {
             return Ok(()); // free-text header line (program, options, reference position)
@@ -133,7 +141,7 @@ impl PosReader {
         Ok(())
     }
 
-    fn parse(&self, path: &Path, line: u64, text: &str) -> Result<PosRecord, IoError> {
+    fn parse(&mut self, path: &Path, line: u64, text: &str) -> Result<PosRecord, IoError> {
         let mut buf = [""; 25];
         let mut n = 0;
         for f in text.split_whitespace() {
@@ -155,7 +163,7 @@ impl PosReader {
         if !ok {
             return Err(fields.count_error(expected));
         }
-        let time = self.time(&fields, &buf)?;
+        let time = self.epoch(&fields, &buf)?;
         let mut v = [0.0; 24];
         for (i, x) in v.iter_mut().enumerate().take(n).skip(2) {
             *x = fields.float(i, NAMES[i])?;
@@ -170,6 +178,7 @@ impl PosReader {
                 return Err(fields.error(i, NAMES[i], "negative standard deviation", buf[i]));
             }
         }
+        self.velocity.get_or_insert(n == 24);
         Ok(PosRecord {
             time,
             latitude_deg: v[2],
@@ -188,8 +197,12 @@ impl PosReader {
             }),
         })
     }
+}
 
-    fn time(&self, fields: &Fields<'_>, buf: &[&str]) -> Result<GpsTime, IoError> {
+impl Pos {
+    /// The epoch of a data line: GPS week and seconds, or a calendar date and time (UTC when
+    /// the header says so).
+    fn epoch(&self, fields: &Fields<'_>, buf: &[&str]) -> Result<GpsTime, IoError> {
         let t = if buf[0].contains('/') {
             let bad_date = || fields.error(0, NAMES[0], "invalid date yyyy/mm/dd", buf[0]);
             let bad_time = || fields.error(1, NAMES[1], "invalid time hh:mm:ss.sss", buf[1]);
@@ -228,57 +241,5 @@ impl PosReader {
                 .ok_or_else(|| fields.error(0, NAMES[0], "time out of range", buf[0]));
         }
         Ok(t)
-    }
-}
-
-impl Iterator for PosReader {
-    type Item = Result<PosRecord, IoError>;
-
-    fn next(&mut self) -> Option<Self::Item> {
-        if self.failed {
-            return None;
-        }
-        let path: PathBuf = self.lines.path().to_path_buf();
-        loop {
-            let (line, text) = match self.lines.next_raw()? {
-                Err(e) => {
-                    self.failed = true;
-                    return Some(Err(e));
-                }
-                Ok((line, text)) => (line, text.trim().to_string()),
-            };
-            if text.is_empty() {
-                continue;
-            }
-            if text.starts_with('%') {
-                if let Err(e) = self.header(&path, line, &text) {
-                    self.failed = true;
-                    return Some(Err(e));
-                }
-                continue;
-            }
-            let result = self.parse(&path, line, &text).and_then(|r| {
-                let t = r.time.total_seconds();
-                if let Some(p) = self.previous
-                    && t <= p
-                {
-                    return Err(IoError::TimeBackwards {
-                        path: path.clone(),
-                        line,
-                        previous: p,
-                        current: t,
-                    });
-                }
-                Ok(r)
-            });
-            match &result {
-                Ok(r) => {
-                    self.previous = Some(r.time.total_seconds());
-                    self.velocity.get_or_insert(r.velocity.is_some());
-                }
-                Err(_) => self.failed = true,
-            }
-            return Some(result);
-        }
     }
 }

@@ -99,6 +99,19 @@ impl Lines {
         }
     }
 
+    /// Reads the next raw line (comments included) with the file name, for parsing it in
+    /// place; `None` at the end of the file.
+    fn next_raw_located(&mut self) -> Option<Result<(&Path, u64, &str), IoError>> {
+        match self.next_raw()? {
+            Err(e) => Some(Err(e)),
+            Ok((line, _)) => Some(Ok((
+                self.path.as_path(),
+                line,
+                self.buffer.trim_end_matches(['\n', '\r']),
+            ))),
+        }
+    }
+
     /// Reads the next raw line (comments included); `None` at the end of the file.
     pub(crate) fn next_raw(&mut self) -> Option<Result<(u64, &str), IoError>> {
         self.buffer.clear();
@@ -210,5 +223,94 @@ pub(crate) fn finite(path: &Path, record: u64, name: &str, value: f64) -> Result
             record,
             problem: format!("{name} is not finite ({value})"),
         })
+    }
+}
+
+/// A line-oriented text format of records: what a data line becomes. [`Records`] does the
+/// rest for every format (lines, comments, located errors, increasing times, stopping at
+/// the first error), so a reader of a new text format is its field parser.
+pub trait RecordFormat {
+    /// One parsed line.
+    type Record;
+
+    /// The characters that start a comment (or header) line, after leading blanks.
+    const COMMENTS: &'static [char] = &['#', '%'];
+
+    /// A comment line (trimmed): ignored unless the format reads a header from it.
+    fn comment(&mut self, path: &Path, line: u64, text: &str) -> Result<(), IoError> {
+        let _ = (path, line, text);
+        Ok(())
+    }
+
+    /// Parses one data line (trimmed, not blank).
+    fn parse(&mut self, path: &Path, line: u64, text: &str) -> Result<Self::Record, IoError>;
+
+    /// The record's time, which must increase strictly from line to line (`None`: the
+    /// format orders its records itself).
+    fn time(record: &Self::Record) -> Option<f64>;
+}
+
+/// The records of a text file of one [`RecordFormat`], in file order; after the first error
+/// (which names the file and line) the iterator ends.
+pub struct Records<F> {
+    lines: Lines,
+    format: F,
+    previous: Option<f64>,
+    failed: bool,
+}
+
+impl<F: RecordFormat> Records<F> {
+    /// Opens `path` (plain or gzip) to read it as `format`.
+    pub fn read(path: impl AsRef<Path>, format: F) -> Result<Self, IoError> {
+        Ok(Self {
+            lines: Lines::open(path)?,
+            format,
+            previous: None,
+            failed: false,
+        })
+    }
+
+    /// The format's state (what it learnt from the headers, say).
+    pub fn format(&self) -> &F {
+        &self.format
+    }
+
+    fn next_record(&mut self) -> Option<Result<F::Record, IoError>> {
+        loop {
+            let (path, line, text) = match self.lines.next_raw_located()? {
+                Err(e) => return Some(Err(e)),
+                Ok((path, line, text)) => (path, line, text.trim()),
+            };
+            if text.is_empty() {
+                continue;
+            }
+            if text.starts_with(F::COMMENTS) {
+                match self.format.comment(path, line, text) {
+                    Ok(()) => continue,
+                    Err(e) => return Some(Err(e)),
+                }
+            }
+            let record = self.format.parse(path, line, text).and_then(|r| {
+                if let Some(t) = F::time(&r) {
+                    check_time(path, line, self.previous, t, true)?;
+                    self.previous = Some(t);
+                }
+                Ok(r)
+            });
+            return Some(record);
+        }
+    }
+}
+
+impl<F: RecordFormat> Iterator for Records<F> {
+    type Item = Result<F::Record, IoError>;
+
+    fn next(&mut self) -> Option<Self::Item> {
+        if self.failed {
+            return None;
+        }
+        let record = self.next_record()?;
+        self.failed = record.is_err();
+        Some(record)
     }
 }
