@@ -1,7 +1,7 @@
 //! # aiding-models
 //!
 //! Aiding measurements of a closed-loop error-state INS, each written once, generic over the
-//! [`Scalar`]: the predicted measurement is a function of the error state `δx` (position
+//! [`Scalar`](estimation_core::Scalar): the predicted measurement is a function of the error state `δx` (position
 //! `ΔR`, velocity `δv`, psi-angle attitude `ψ`, instrument errors, and any states the aid
 //! appends), evaluated at `δx = 0` for the innovation and differentiated by num-dual for an
 //! exact `H = ∂h/∂δx`. Conventions are those of
