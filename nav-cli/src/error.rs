@@ -88,7 +88,7 @@ pub enum CliError {
     Simulate(#[from] crate::simulate::SimulateError),
     /// `nav evaluate` failed.
     #[error(transparent)]
-    Evaluate(#[from] nav_cli::evaluate::EvaluationError),
+    Evaluate(#[from] nav_engine::evaluate::EvaluationError),
     /// A convex tool (`nav select-sensors`, `nav identify-noise`) failed.
     #[error("{command} failed")]
     Convex {
@@ -100,10 +100,10 @@ pub enum CliError {
     },
     /// `nav run` failed.
     #[error(transparent)]
-    Run(#[from] nav_cli::run::RunError),
+    Run(#[from] nav_engine::run::RunError),
     /// The demo's simulated flight failed.
     #[error(transparent)]
-    Flight(#[from] nav_cli::flight::FlightError),
+    Flight(#[from] nav_engine::flight::FlightError),
 }
 
 fn step_suffix(step: Option<usize>) -> String {

@@ -1,16 +1,18 @@
 //! `nav evaluate`: a navigation solution against RTK-fixed GNSS, with the drive_0708
-//! protocol (see [`crate::evaluate`]).
+//! protocol (see [`nav_engine::evaluate`]).
 
 use std::path::PathBuf;
 
 use nalgebra::Vector3;
 
-use crate::evaluate::{
+use nav_engine::evaluate::{
     Evaluation, EvaluationConfig, EvaluationError, Outages, Reference, evaluate,
 };
-use crate::io::kfgins_nav::NavResultReader;
+use nav_engine::io::kfgins_nav::NavResultReader;
 
-/// Arguments of `nav evaluate`.
+/// Evaluate a navigation solution against a reference (the drive_0708 protocol)
+///
+/// Horizontal and vertical RMS over all epochs, and the maxima inside each GNSS outage.
 #[derive(Debug, Clone, clap::Args)]
 pub struct Args {
     /// Navigation solution in the KF-GINS result format (plain or .gz).

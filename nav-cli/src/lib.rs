@@ -1,15 +1,9 @@
-//! Sextant's `nav` command as a library: data readers and writers ([`io`]), the GNSS/INS
-//! integration engine ([`engine`]), the evaluation
-//! protocol ([`evaluate`]), the `nav evaluate` command ([`evaluate_cmd`]) and the demo's
-//! simulated flight with truth ([`flight`]).
+//! Sextant's `nav` command as a library: what the command adds to the integration engine
+//! of `nav-engine` — the `nav run` command ([`run_cmd`]), the `nav evaluate` command
+//! ([`evaluate_cmd`]), the SVG figures ([`plot`]) and progress bars ([`progress`]).
 #![warn(missing_docs)]
 
-pub mod engine;
-pub mod evaluate;
 pub mod evaluate_cmd;
-pub mod flight;
-pub mod io;
 pub mod plot;
 pub mod progress;
-pub mod raw_run;
-pub mod run;
+pub mod run_cmd;

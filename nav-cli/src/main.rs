@@ -50,7 +50,7 @@ commands! {
     Evaluate => nav_cli::evaluate_cmd,
     SelectSensors => select_sensors,
     IdentifyNoise => identify_noise,
-    Run => nav_cli::run,
+    Run => nav_cli::run_cmd,
 }
 
 fn main() -> ExitCode {

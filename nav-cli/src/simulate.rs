@@ -20,7 +20,10 @@ use std::fs::File;
 use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};
 
-/// Command-line arguments of `nav simulate`.
+/// Simulate a trajectory with its IMU and GNSS: truth and sensor files
+///
+/// The scenario's trajectory segments and IMU grade give the truth, the IMU increments and
+/// GNSS fixes, written in CSV and the KF-GINS text format.
 #[derive(Debug, Clone, clap::Args)]
 pub struct Args {
     /// Scenario description (TOML).

@@ -3,9 +3,9 @@
 
 use std::path::PathBuf;
 
-use nav_cli::evaluate::{Evaluation, EvaluationConfig, Outages, Reference, evaluate};
 use nav_cli::evaluate_cmd::{Args, evaluate_files};
-use nav_cli::io::kfgins_nav::NavResultReader;
+use nav_engine::evaluate::{Evaluation, EvaluationConfig, Outages, Reference, evaluate};
+use nav_engine::io::kfgins_nav::NavResultReader;
 use serde_json::Value;
 
 const DATA: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../data/drive_0708");

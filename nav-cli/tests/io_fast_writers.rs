@@ -2,10 +2,10 @@
 //! writer gives the csv crate's header and values that read back to the same `f64`s, and
 //! the read-ahead reader yields the records and the error of the plain reader, in order.
 
-use nav_cli::engine::Solution;
-use nav_cli::io::kfgins_imu::KfGinsImuReader;
-use nav_cli::io::read_ahead::ReadAhead;
-use nav_cli::io::solution_csv::{FloatCsvWriter, SolutionCsvWriter};
+use nav_engine::engine::Solution;
+use nav_engine::io::kfgins_imu::KfGinsImuReader;
+use nav_engine::io::read_ahead::ReadAhead;
+use nav_engine::io::solution_csv::{FloatCsvWriter, SolutionCsvWriter};
 
 fn solution(k: usize) -> Solution {
     let x = |i: usize| ((k * 31 + i) as f64 * 0.6137).sin() * 10f64.powi((i % 9) as i32 - 4);

@@ -2,13 +2,13 @@
 
 use std::path::PathBuf;
 
-use nav_cli::io::IoError;
-use nav_cli::io::kfgins_gnss::KfGinsGnssReader;
-use nav_cli::io::kfgins_imu::KfGinsImuReader;
-use nav_cli::io::kfgins_nav::NavResultReader;
-use nav_cli::io::raw_imu::RawImuReader;
-use nav_cli::io::rtklib_pos::PosReader;
-use nav_cli::io::rtklib_tag::TagReader;
+use nav_engine::io::IoError;
+use nav_engine::io::kfgins_gnss::KfGinsGnssReader;
+use nav_engine::io::kfgins_imu::KfGinsImuReader;
+use nav_engine::io::kfgins_nav::NavResultReader;
+use nav_engine::io::raw_imu::RawImuReader;
+use nav_engine::io::rtklib_pos::PosReader;
+use nav_engine::io::rtklib_tag::TagReader;
 
 fn write(name: &str, content: &[u8]) -> PathBuf {
     let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("io_malformed");

@@ -1,9 +1,9 @@
 //! The raw IMU log + RTKLIB tag file, converted by `RawImuLog`, against the KF-GINS-format
 //! file that the dataset's peer made from the same raw data.
 
-use nav_cli::io::kfgins_imu::KfGinsImuReader;
-use nav_cli::io::raw_convert::{RawImuConversion, RawImuLog, mounting_rotation};
-use nav_cli::io::rtklib_tag::{TagReader, TagTimeSystem};
+use nav_engine::io::kfgins_imu::KfGinsImuReader;
+use nav_engine::io::raw_convert::{RawImuConversion, RawImuLog, mounting_rotation};
+use nav_engine::io::rtklib_tag::{TagReader, TagTimeSystem};
 
 const DATA: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../data/drive_0708");
 

@@ -3,10 +3,10 @@
 use std::path::PathBuf;
 
 use nalgebra::Vector3;
-use nav_cli::io::IoError;
-use nav_cli::io::kfgins_imu::{ImuIncrement, KfGinsImuReader, KfGinsImuWriter};
-use nav_cli::io::kfgins_nav::{NavRecord, NavResultReader, NavResultWriter};
-use nav_cli::io::solution_csv::SolutionCsvWriter;
+use nav_engine::io::IoError;
+use nav_engine::io::kfgins_imu::{ImuIncrement, KfGinsImuReader, KfGinsImuWriter};
+use nav_engine::io::kfgins_nav::{NavRecord, NavResultReader, NavResultWriter};
+use nav_engine::io::solution_csv::SolutionCsvWriter;
 use proptest::prelude::*;
 use proptest::test_runner::{Config, RngAlgorithm, TestRng, TestRunner};
 
@@ -209,7 +209,7 @@ fn gzip_solution_reads_like_plain() {
 
 #[test]
 fn gnss_round_trip_is_exact_with_and_without_velocity() {
-    use nav_cli::io::kfgins_gnss::{GnssFix, GnssVelocity, KfGinsGnssReader, KfGinsGnssWriter};
+    use nav_engine::io::kfgins_gnss::{GnssFix, GnssVelocity, KfGinsGnssReader, KfGinsGnssWriter};
     let source = concat!(
         env!("CARGO_MANIFEST_DIR"),
         "/../data/drive_0708/kf-gins-format/gnss_kfgins_outage.txt"

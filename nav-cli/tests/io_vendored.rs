@@ -1,10 +1,10 @@
 //! The vendored drive_0708 files read completely, with the counts the data README states,
 //! streaming (no file is collected into memory here).
 
-use nav_cli::io::kfgins_gnss::KfGinsGnssReader;
-use nav_cli::io::kfgins_imu::KfGinsImuReader;
-use nav_cli::io::kfgins_nav::NavResultReader;
-use nav_cli::io::rtklib_pos::{PosReader, Q_FIX};
+use nav_engine::io::kfgins_gnss::KfGinsGnssReader;
+use nav_engine::io::kfgins_imu::KfGinsImuReader;
+use nav_engine::io::kfgins_nav::NavResultReader;
+use nav_engine::io::rtklib_pos::{PosReader, Q_FIX};
 
 const DATA: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../data/drive_0708");
 

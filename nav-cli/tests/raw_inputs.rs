@@ -9,10 +9,10 @@
 
 use std::path::{Path, PathBuf};
 
-use nav_cli::io::kfgins_gnss::KfGinsGnssReader;
-use nav_cli::raw_run::{RawInputs, RawRunConfig, initial_from_alignment};
-use nav_cli::run::config::RunConfig;
-use nav_cli::run::run_streams;
+use nav_engine::io::kfgins_gnss::KfGinsGnssReader;
+use nav_engine::raw_run::{RawInputs, RawRunConfig, initial_from_alignment};
+use nav_engine::run::config::RunConfig;
+use nav_engine::run::run_streams;
 
 const ROOT: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/..");
 const DATA: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../data/drive_0708");
@@ -104,7 +104,13 @@ fn raw_run_uses_every_fix_after_the_first_outage() {
     c.evaluation = None;
     // info.json: the outages are [243298.499, 243313.499] and [243343.499, 243358.499]
     c.inputs.end_time = Some(243_343.0);
-    let result = run_streams(&c, run.increments().unwrap(), run.fixes().unwrap(), None).unwrap();
+    let result = run_streams(
+        &c,
+        run.increments().unwrap(),
+        run.fixes().unwrap(),
+        &mut nav_engine::engine::Discard,
+    )
+    .unwrap();
     let s = result.summary;
     eprintln!(
         "used {}, rejected {}, in outage {}",

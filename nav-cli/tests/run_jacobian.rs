@@ -7,10 +7,10 @@ use std::path::{Path, PathBuf};
 
 use ins_models::error_model::JacobianMethod;
 use nalgebra::Vector3;
-use nav_cli::evaluate::{EvaluationConfig, Outages, Reference, evaluate};
-use nav_cli::io::kfgins_nav::NavResultReader;
-use nav_cli::run::config::RunConfig;
-use nav_cli::run::run_config;
+use nav_engine::evaluate::{EvaluationConfig, Outages, Reference, evaluate};
+use nav_engine::io::kfgins_nav::NavResultReader;
+use nav_engine::run::config::RunConfig;
+use nav_engine::run::run_config;
 
 const ROOT: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/..");
 

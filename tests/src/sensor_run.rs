@@ -10,8 +10,8 @@ use ins_models::error_model::StochasticModel;
 use ins_models::imu_errors::{ImuErrorInjector, ImuErrorModel, ImuGrade};
 use ins_models::simulator::{ImuSimulator, Trajectory, TruthSample};
 use nalgebra::{Matrix3, Vector3};
-use nav_cli::io::kfgins_gnss::{GnssFix, KfGinsGnssWriter};
-use nav_cli::io::kfgins_imu::{ImuIncrement, KfGinsImuWriter};
+use nav_engine::io::kfgins_gnss::{GnssFix, KfGinsGnssWriter};
+use nav_engine::io::kfgins_imu::{ImuIncrement, KfGinsImuWriter};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
@@ -100,7 +100,7 @@ impl Default for Setup {
     /// 300 ppm.
     fn default() -> Self {
         Self {
-            imu: nav_cli::flight::imu_errors(ImuGrade::Tactical),
+            imu: nav_engine::flight::imu_errors(ImuGrade::Tactical),
             states: 21,
             sensor_noise: 1.0,
         }

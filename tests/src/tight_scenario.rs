@@ -2,9 +2,9 @@
 //! a grade preset, one receiver clock, all seeded; a window in which only the few highest
 //! satellites are tracked.
 //!
-//! - **Tightly coupled** ([`nav_cli::engine::TightEngine`]): every tracked satellite's
+//! - **Tightly coupled** ([`nav_engine::engine::TightEngine`]): every tracked satellite's
 //!   pseudorange and rate update the INS + clock error state, inside the window too.
-//! - **Loosely coupled** ([`nav_cli::engine::Engine`]): a position fix (truth + noise of
+//! - **Loosely coupled** ([`nav_engine::engine::Engine`]): a position fix (truth + noise of
 //!   `sigma_fix`) at every epoch with at least four satellites; in the window there is none,
 //!   so the filter coasts free-inertially.
 
@@ -18,7 +18,7 @@ use ins_models::simulator::{
     ImuSimulator, InitialState as Start, Segment, Trajectory, TruthSample,
 };
 use nalgebra::{Vector2, Vector3};
-use nav_cli::engine::{
+use nav_engine::engine::{
     Engine, EngineSettings, InitialState, InitialUncertainty, PositionFix, TightEngine,
     TightSettings,
 };

@@ -263,8 +263,8 @@ fn nav_run_with_doppler_barometer_and_heading_converges_in_closed_loop() {
     let dir = std::env::temp_dir().join(format!("sextant-sensors-{}", std::process::id()));
     let injected = Injected::default();
     let w = simulate(&dir, 150.0, 11, &injected, "");
-    let config = nav_cli::run::config::RunConfig::from_file(&w.config).unwrap();
-    let result = nav_cli::run::run_config(&config).unwrap();
+    let config = nav_engine::run::config::RunConfig::from_file(&w.config).unwrap();
+    let result = nav_engine::run::run_config(&config).unwrap();
     let s = &result.summary;
     assert_eq!(s.doppler.accepted + s.doppler.rejected, 750);
     assert_eq!(s.barometer.accepted + s.barometer.rejected, 750);
@@ -327,8 +327,8 @@ fn nav_run_with_noise_free_sensors_leaves_no_doppler_residual() {
         sensor_noise: 0.0,
     };
     let w = simulate_with(&dir, 150.0, 11, &Injected::default(), &setup, "");
-    let config = nav_cli::run::config::RunConfig::from_file(&w.config).unwrap();
-    nav_cli::run::run_config(&config).unwrap();
+    let config = nav_engine::run::config::RunConfig::from_file(&w.config).unwrap();
+    nav_engine::run::run_config(&config).unwrap();
     let summary = innovation_summary(&w.innovations);
     let _ = std::fs::remove_dir_all(&dir);
     let bound = |aid: &str| match aid {

@@ -4,8 +4,9 @@
 
 use crate::error::CliError;
 use estimation_core::filter::FilterKind;
-use nav_cli::run::config::RunConfig;
-use nav_cli::run::{RunResult, run_config_with};
+use nav_cli::plot::run_sink::RunFigures;
+use nav_engine::run::config::RunConfig;
+use nav_engine::run::{RunResult, run_config_observed};
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -36,7 +37,7 @@ pub fn run_drive(
     let mut rows = Vec::new();
     for &filter in filters {
         let mut c =
-            RunConfig::from_file(&outage_config_path()).map_err(nav_cli::run::RunError::from)?;
+            RunConfig::from_file(&outage_config_path()).map_err(nav_engine::run::RunError::from)?;
         let dir = out.join(filter.name());
         c.filter.kind = filter;
         c.inputs.end_time = seconds.map(|s| c.inputs.start_time + s);
@@ -50,7 +51,7 @@ pub fn run_drive(
         c.output.solution_csv = Some(dir.join("outage_solution.csv"));
         c.output.innovations_csv = Some(dir.join("outage_innovations.csv"));
         let start = Instant::now();
-        let result = run_config_with(&c, Some(&dir.join("plots")))?;
+        let result = run_config_observed(&c, &mut RunFigures::new(dir.join("plots")))?;
         rows.push(DriveRow {
             filter,
             result,

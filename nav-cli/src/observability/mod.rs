@@ -23,7 +23,10 @@ use std::path::PathBuf;
 
 pub use ins::{Aid, InsCase, InsModel, TrajectoryKind, leg_name, nav_points};
 
-/// Options of `nav observability`.
+/// Analyse observability: rank, singular values and the named unobservable directions
+///
+/// Of a linear problem (`nav lkf` JSON) or of an INS error model with an aid along a
+/// trajectory.
 #[derive(Debug, Clone, clap::Args)]
 pub struct Args {
     /// Linear problem file (`nav lkf` JSON: keys `F`, `H`, optional `P0`, `states`); not

@@ -30,7 +30,7 @@ pub fn write_run_figures(
     outages: &[(f64, f64)],
 ) -> Result<Vec<PathBuf>, PlotError> {
     std::fs::create_dir_all(dir).map_err(|source| {
-        PlotError::Io(crate::io::IoError::Write {
+        PlotError::Io(nav_engine::io::IoError::Write {
             path: dir.to_path_buf(),
             source,
         })

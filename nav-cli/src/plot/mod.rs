@@ -28,7 +28,7 @@ pub use nis::{NisPlot, nis_band, nis_svg};
 pub use reference_errors::{ReferenceErrorCollector, ReferenceErrors, SolutionPoint};
 pub use track::{TrackLine, track_svg};
 
-use crate::io::{AtomicFile, IoError};
+use nav_engine::io::{AtomicFile, IoError};
 use std::io::Write;
 use std::path::{Path, PathBuf};
 

@@ -1,18 +1,18 @@
 //! Errors of a streamed solution at the reference epochs, per axis, with the solution's
 //! standard deviations: the data of the error plots.
 //!
-//! Like the evaluation protocol ([`crate::evaluate`]), the compared point is the antenna
+//! Like the evaluation protocol ([`nav_engine::evaluate`]), the compared point is the antenna
 //! (the lever arm rotated by the attitude, [`antenna_position`]) and the solution is
 //! interpolated linearly in time to each reference epoch; the errors are resolved north,
 //! east, down, `δN = (φ_a − φ_r)(M_r + h_r)`, `δE = (λ_a − λ_r)(N_r + h_r) cos φ_r`,
 //! `δD = −(h_a − h_r)`. Only the reference epochs are kept, so memory follows the reference
 //! (4 Hz), not the solution (IMU rate).
 
-use crate::evaluate::ReferenceEpoch;
-use crate::evaluate::antenna::antenna_position;
-use crate::io::kfgins_nav::NavRecord;
 use ins_models::earth::{meridian_radius, prime_vertical_radius};
 use nalgebra::Vector3;
+use nav_engine::evaluate::ReferenceEpoch;
+use nav_engine::evaluate::antenna::antenna_position;
+use nav_engine::io::kfgins_nav::NavRecord;
 
 /// One solution epoch with its standard deviations.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -46,17 +46,17 @@ pub struct ReferenceErrors {
 
 /// Accumulates [`ReferenceErrors`] from solution epochs in time order.
 #[derive(Debug, Clone)]
-pub struct ReferenceErrorCollector<'a> {
-    reference: &'a [ReferenceEpoch],
+pub struct ReferenceErrorCollector {
+    reference: Vec<ReferenceEpoch>,
     next: usize,
     lever_arm: Vector3<f64>,
     previous: Option<(f64, Vector3<f64>, SolutionPoint)>,
     errors: ReferenceErrors,
 }
 
-impl<'a> ReferenceErrorCollector<'a> {
+impl ReferenceErrorCollector {
     /// A collector against `reference` (time-ordered), antenna at `lever_arm` (body FRD).
-    pub fn new(reference: &'a [ReferenceEpoch], lever_arm: Vector3<f64>) -> Self {
+    pub fn new(reference: Vec<ReferenceEpoch>, lever_arm: Vector3<f64>) -> Self {
         Self {
             reference,
             next: 0,
@@ -185,7 +185,7 @@ mod tests {
                 velocity_ned: Some(Vector3::new(1.0, 0.0, 0.0)),
             })
             .collect();
-        let mut c = ReferenceErrorCollector::new(&reference, Vector3::zeros());
+        let mut c = ReferenceErrorCollector::new(reference, Vector3::zeros());
         c.push(&point(1.0, 40.0 + dlat, 1.0));
         c.push(&point(2.0, 40.0 + dlat, 3.0));
         let e = c.finish();

@@ -1,47 +1,72 @@
-//! `nav run --plots DIR`: a [`Sink`] that passes every epoch and update on to the run's
-//! writers and keeps what the figures need — the errors at the reference epochs
-//! ([`ReferenceErrorCollector`], memory follows the 4 Hz reference, not the IMU rate) and the
-//! NIS of every update — then writes the figures ([`write_run_figures`]).
+//! `nav run --plots DIR`: an observer of the run ([`RunObserver`]) that keeps what the
+//! figures need — the errors at the reference epochs ([`ReferenceErrorCollector`], memory
+//! follows the 4 Hz reference, not the IMU rate) and the NIS of every update — and writes
+//! the figures ([`write_run_figures`]) when the run ends.
 
-use crate::engine::{AidOutcome, EngineError, Sink, Solution};
-use crate::evaluate::ReferenceEpoch;
-use crate::io::kfgins_nav::NavRecord;
 use crate::plot::{
     NisSeries, PlotError, ReferenceErrorCollector, SolutionPoint, write_run_figures,
 };
 use nalgebra::Vector3;
+use nav_engine::engine::{AidOutcome, EngineError, RunPlan, Sink, Solution, StateModel};
+use nav_engine::evaluate::Reference;
+use nav_engine::io::kfgins_nav::NavRecord;
+use nav_engine::run::config::RunConfig;
+use nav_engine::run::{RunError, RunObserver};
 use std::collections::BTreeMap;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 /// The NIS of one aid, by name: times, values, dimension.
 type NisColumns = (Vec<f64>, Vec<f64>, usize);
 
-/// A sink that feeds `inner` and collects the figures' data.
-pub struct PlotSink<'a, S> {
-    inner: S,
-    errors: ReferenceErrorCollector<'a>,
+/// What the figures of one run collect.
+struct Collecting {
+    errors: ReferenceErrorCollector,
     nis: BTreeMap<&'static str, NisColumns>,
+    label: String,
+    outages: Vec<(f64, f64)>,
 }
 
-impl<'a, S: Sink> PlotSink<'a, S> {
-    /// Wraps `inner`; errors against `reference` at the antenna `lever_arm`.
-    pub fn new(inner: S, reference: &'a [ReferenceEpoch], lever_arm: Vector3<f64>) -> Self {
+/// The figures of a run (track, errors with ±3σ, NIS), written into a folder.
+pub struct RunFigures {
+    dir: PathBuf,
+    run: Option<Collecting>,
+}
+
+impl RunFigures {
+    /// Figures into `dir`.
+    pub fn new(dir: impl Into<PathBuf>) -> Self {
         Self {
-            inner,
-            errors: ReferenceErrorCollector::new(reference, lever_arm),
-            nis: BTreeMap::new(),
+            dir: dir.into(),
+            run: None,
         }
     }
+}
 
-    /// Writes the figures into `dir`; returns the inner sink and the files.
-    pub fn finish(
-        self,
-        dir: &Path,
-        label: &str,
-        outages: &[(f64, f64)],
-    ) -> Result<(S, Vec<PathBuf>), PlotError> {
-        let errors = self.errors.finish();
-        let series: Vec<NisSeries<'_>> = self
+fn plot_error(e: PlotError) -> RunError {
+    RunError::Observer {
+        what: "cannot draw the run's figures".into(),
+        source: Box::new(e),
+    }
+}
+
+impl RunObserver for RunFigures {
+    fn start(&mut self, c: &RunConfig, plan: &RunPlan) -> Result<(), RunError> {
+        let (reference, lever_arm) = plot_reference(c)?;
+        self.run = Some(Collecting {
+            errors: ReferenceErrorCollector::new(reference.epochs, lever_arm),
+            nis: BTreeMap::new(),
+            label: run_label(c),
+            outages: plan.outages.clone(),
+        });
+        Ok(())
+    }
+
+    fn finish(&mut self) -> Result<Vec<PathBuf>, RunError> {
+        let Some(run) = self.run.take() else {
+            return Ok(Vec::new());
+        };
+        let errors = run.errors.finish();
+        let series: Vec<NisSeries<'_>> = run
             .nis
             .iter()
             .map(|(name, (time, nis, dof))| NisSeries {
@@ -51,12 +76,11 @@ impl<'a, S: Sink> PlotSink<'a, S> {
                 dof: *dof,
             })
             .collect();
-        let files = write_run_figures(dir, label, &errors, &series, outages)?;
-        Ok((self.inner, files))
+        write_run_figures(&self.dir, &run.label, &errors, &series, &run.outages).map_err(plot_error)
     }
 }
 
-/// The navigation record and standard deviations of a solution epoch.
+/// A solution epoch as the figures take it.
 pub fn solution_point(s: &Solution) -> SolutionPoint {
     SolutionPoint {
         nav: NavRecord {
@@ -77,45 +101,46 @@ pub fn solution_point(s: &Solution) -> SolutionPoint {
     }
 }
 
-impl<S: Sink> Sink for PlotSink<'_, S> {
+impl Sink for RunFigures {
     fn epoch(&mut self, solution: &Solution) -> Result<(), EngineError> {
-        self.errors.push(&solution_point(solution));
-        self.inner.epoch(solution)
+        if let Some(run) = &mut self.run {
+            run.errors.push(&solution_point(solution));
+        }
+        Ok(())
     }
 
     fn aid(&mut self, outcome: &AidOutcome) -> Result<(), EngineError> {
-        let entry = self
-            .nis
-            .entry(outcome.aid)
-            .or_insert((Vec::new(), Vec::new(), outcome.dim));
-        entry.0.push(outcome.time);
-        entry.1.push(outcome.nis);
-        self.inner.aid(outcome)
+        if let Some(run) = &mut self.run {
+            let entry = run
+                .nis
+                .entry(outcome.aid)
+                .or_insert((Vec::new(), Vec::new(), outcome.dim));
+            entry.0.push(outcome.time);
+            entry.1.push(outcome.nis);
+        }
+        Ok(())
     }
 }
 
 /// The reference of a run's `[evaluation]` table and the antenna lever arm, for the figures.
-pub fn plot_reference(
-    c: &crate::run::config::RunConfig,
-) -> Result<(crate::evaluate::Reference, Vector3<f64>), crate::run::RunError> {
-    let e = c
-        .evaluation
-        .as_ref()
-        .ok_or_else(|| PlotError::InvalidParameter {
+pub fn plot_reference(c: &RunConfig) -> Result<(Reference, Vector3<f64>), RunError> {
+    let e = c.evaluation.as_ref().ok_or_else(|| {
+        plot_error(PlotError::InvalidParameter {
             plot: "run figures".to_string(),
             what: "reference",
             reason: "--plots needs an [evaluation] reference in the configuration".to_string(),
-        })?;
-    let reference = crate::evaluate::Reference::from_file(&e.reference)?;
+        })
+    })?;
+    let reference = Reference::from_file(&e.reference)?;
     let l = c.filter.lever_arm;
     Ok((reference, Vector3::new(l[0], l[1], l[2])))
 }
 
 /// The figures' title: the filter form and the state model.
-pub fn run_label(c: &crate::run::config::RunConfig) -> String {
+pub fn run_label(c: &RunConfig) -> String {
     let states = match c.filter.states {
-        crate::engine::StateModel::Fifteen => 15,
-        crate::engine::StateModel::TwentyOne => 21,
+        StateModel::Fifteen => 15,
+        StateModel::TwentyOne => 21,
     };
     format!("{} filter, {states} states", c.filter.kind.name())
 }

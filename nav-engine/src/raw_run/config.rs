@@ -10,7 +10,7 @@ use crate::run::config::{
     ConfigError, EvaluationConfigFile, FilterConfig, ImuNoise, Initial, InitialStd, Inputs,
     NhcConfig, OutageConfig, Output, RunConfig, ZuptConfig,
 };
-use crate::run::{RunError, RunResult, run_streams};
+use crate::run::{RunError, RunObserver, RunResult, run_streams};
 use ins_models::alignment::course::StationaryConfig;
 use nalgebra::Vector3;
 use serde::Deserialize;
@@ -213,13 +213,13 @@ pub fn initial_from_alignment(a: &super::InitialAlignment) -> Initial {
 }
 
 /// Runs a raw-run configuration file: opens the recording, aligns, integrates from the
-/// first increment, writes, evaluates, draws the figures into `plots`.
-pub fn run_file(path: &Path, plots: Option<&Path>) -> Result<RunResult, RunError> {
+/// first increment, writes, evaluates, with `observer` fed every epoch.
+pub fn run_file(path: &Path, observer: &mut dyn RunObserver) -> Result<RunResult, RunError> {
     let c = RawRunConfig::from_file(path)?;
     let run = c.inputs().open()?;
     let alignment = run.align(&c.alignment_options())?;
     let config = c.run_config(&initial_from_alignment(&alignment), alignment.time);
-    run_streams(&config, run.increments()?, run.fixes()?, plots)
+    run_streams(&config, run.increments()?, run.fixes()?, observer)
 }
 
 /// At rest at the origin, level, north: a placeholder before the alignment.

@@ -229,7 +229,7 @@ pub enum ClockPreset {
 #[serde(deny_unknown_fields)]
 pub struct TightConfig {
     /// Pseudorange file `sow satellite pseudorange pseudorange_rate`, one satellite a line
-    /// (see `nav_cli::io::aid_text`).
+    /// (see `crate::io::aid_text`).
     pub pseudoranges: PathBuf,
     /// The receiver oscillator (its Allan-variance parameters h₀, h₋₂).
     pub clock: ClockPreset,
@@ -315,7 +315,7 @@ fn default_one() -> usize {
 #[derive(Debug, Clone, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct DopplerConfig {
-    /// Readings file `sow v_x v_y v_z` (see `nav_cli::io::aid_text`).
+    /// Readings file `sow v_x v_y v_z` (see `crate::io::aid_text`).
     pub file: PathBuf,
     /// Standard deviations of the three axes \[m/s\].
     pub sigma: [f64; 3],

@@ -1,6 +1,7 @@
-//! `nav run --config FILE.toml`: closed-loop GNSS/INS integration of KF-GINS-format inputs,
-//! the solution written in the KF-GINS result format and as CSV, innovations and NIS, and,
-//! given a reference, the evaluation of `book/src/data-and-evaluation.md`.
+//! A run from its configuration (TOML, [`config::RunConfig`]): closed-loop GNSS/INS
+//! integration of KF-GINS-format inputs, the solution written in the KF-GINS result format
+//! and as CSV, innovations and NIS, and, given a reference, the evaluation of
+//! `book/src/data-and-evaluation.md`.
 
 pub mod aids;
 pub mod build;
@@ -10,8 +11,8 @@ pub mod output;
 use std::path::PathBuf;
 
 use crate::engine::{
-    Aiding, AnyEngine, AppendedEstimate, EngineError, PositionFix, RunPlan, RunSummary,
-    integrate_aided,
+    AidOutcome, Aiding, AnyEngine, AppendedEstimate, Discard, EngineError, PositionFix, RunPlan,
+    RunSummary, Sink, Solution, integrate_aided,
 };
 use crate::evaluate::{
     Evaluation, EvaluationConfig, EvaluationError, Outages, Reference, evaluate,
@@ -22,21 +23,6 @@ use crate::io::kfgins_imu::KfGinsImuReader;
 use config::{ConfigError, RunConfig};
 use nalgebra::Vector3;
 use output::RunOutput;
-
-/// Arguments of `nav run`.
-#[derive(Debug, Clone, clap::Args)]
-pub struct Args {
-    /// The run's configuration (TOML; see `configs/`).
-    #[arg(long)]
-    pub config: PathBuf,
-    /// Print the evaluation as JSON.
-    #[arg(long)]
-    pub json: bool,
-    /// Write the figures (track, errors with ±3σ, NIS) as SVG into this folder (needs an
-    /// `[evaluation]` reference).
-    #[arg(long)]
-    pub plots: Option<PathBuf>,
-}
 
 /// Why a run failed.
 #[derive(Debug, thiserror::Error)]
@@ -65,9 +51,15 @@ pub enum RunError {
     /// The alignment from the raw data failed.
     #[error(transparent)]
     Alignment(#[from] crate::raw_run::AlignFromDataError),
-    /// A figure could not be drawn or written.
-    #[error(transparent)]
-    Plot(#[from] crate::plot::PlotError),
+    /// An observer of the run failed (the command line's figures, say).
+    #[error("{what}")]
+    Observer {
+        /// What failed.
+        what: String,
+        /// The observer's error.
+        #[source]
+        source: Box<dyn std::error::Error + Send + Sync>,
+    },
     /// The evaluation needs the navigation result file.
     #[error("[evaluation] needs `output.navresult`")]
     EvaluationNeedsNavresult,
@@ -98,15 +90,52 @@ pub fn outage_windows(c: &RunConfig) -> Result<Vec<(f64, f64)>, RunError> {
     Ok(windows)
 }
 
-/// Runs a configuration: integrates, writes, evaluates.
-pub fn run_config(c: &RunConfig) -> Result<RunResult, RunError> {
-    run_config_with(c, None)
+/// What watches a run beside its output files: told the configuration and plan before the
+/// first epoch, fed every solution epoch and aiding outcome (a [`Sink`]), and closed after
+/// the last; the files it writes are listed with the run's. The command line's figures are
+/// one; [`Discard`] is none.
+pub trait RunObserver: Sink {
+    /// Called once, before the first epoch.
+    fn start(&mut self, c: &RunConfig, plan: &RunPlan) -> Result<(), RunError>;
+    /// Called once, after the last epoch; returns the files written.
+    fn finish(&mut self) -> Result<Vec<PathBuf>, RunError>;
 }
 
-/// [`run_config`], and the figures into `plots` when given.
-pub fn run_config_with(
+impl RunObserver for Discard {
+    fn start(&mut self, _: &RunConfig, _: &RunPlan) -> Result<(), RunError> {
+        Ok(())
+    }
+    fn finish(&mut self) -> Result<Vec<PathBuf>, RunError> {
+        Ok(Vec::new())
+    }
+}
+
+/// The run's output files and its observer, fed the same epochs.
+struct Tee<'a> {
+    out: RunOutput,
+    observer: &'a mut dyn RunObserver,
+}
+
+impl Sink for Tee<'_> {
+    fn epoch(&mut self, solution: &Solution) -> Result<(), EngineError> {
+        self.out.epoch(solution)?;
+        self.observer.epoch(solution)
+    }
+    fn aid(&mut self, outcome: &AidOutcome) -> Result<(), EngineError> {
+        self.out.aid(outcome)?;
+        self.observer.aid(outcome)
+    }
+}
+
+/// Runs a configuration: integrates, writes, evaluates.
+pub fn run_config(c: &RunConfig) -> Result<RunResult, RunError> {
+    run_config_observed(c, &mut Discard)
+}
+
+/// [`run_config`], with an observer of the run.
+pub fn run_config_observed(
     c: &RunConfig,
-    plots: Option<&std::path::Path>,
+    observer: &mut dyn RunObserver,
 ) -> Result<RunResult, RunError> {
     let imu = crate::io::read_ahead::ReadAhead::new(KfGinsImuReader::open(&c.inputs.imu)?);
     // tightly coupled: the pseudoranges of `[tight]` replace the position fixes
@@ -116,7 +145,7 @@ pub fn run_config_with(
         } else {
             Box::new(KfGinsGnssReader::open(&c.inputs.gnss)?)
         };
-    run_streams(c, imu, gnss, plots)
+    run_streams(c, imu, gnss, observer)
 }
 
 /// The GNSS position fix of a GNSS record.
@@ -133,12 +162,12 @@ pub fn position_fix(g: &crate::io::kfgins_gnss::GnssFix) -> PositionFix {
 }
 
 /// Runs a configuration on given IMU and GNSS streams (the configuration's input files are
-/// not opened): integrates, writes, evaluates, and draws the figures into `plots`.
+/// not opened): integrates, writes, evaluates, with `observer` fed every epoch.
 pub fn run_streams<I, G>(
     c: &RunConfig,
     imu: I,
     gnss: G,
-    plots: Option<&std::path::Path>,
+    observer: &mut dyn RunObserver,
 ) -> Result<RunResult, RunError>
 where
     I: IntoIterator<Item = Result<crate::io::kfgins_imu::ImuIncrement, IoError>>,
@@ -204,24 +233,12 @@ where
         Some(a) => AnyEngine::augmented(&spec, t0, &init, &sigma, a),
         None => AnyEngine::new(&spec, t0, &init, &sigma, settings),
     };
-    let (summary, files, tap, engine) = match plots {
-        None => {
-            let (engine, summary) = integrate_aided(make, imu, inputs, &plan, &mut out)?;
-            let (files, tap) = out.finish()?;
-            (summary, files, tap, engine)
-        }
-        Some(dir) => {
-            let (plot_reference, lever_arm) = crate::plot::run_sink::plot_reference(c)?;
-            let mut sink =
-                crate::plot::run_sink::PlotSink::new(out, &plot_reference.epochs, lever_arm);
-            let (engine, summary) = integrate_aided(make, imu, inputs, &plan, &mut sink)?;
-            let (out, figures) =
-                sink.finish(dir, &crate::plot::run_sink::run_label(c), &plan.outages)?;
-            let (mut files, tap) = out.finish()?;
-            files.extend(figures);
-            (summary, files, tap, engine)
-        }
-    };
+    observer.start(c, &plan)?;
+    let mut tee = Tee { out, observer };
+    let (engine, summary) = integrate_aided(make, imu, inputs, &plan, &mut tee)?;
+    let Tee { out, observer } = tee;
+    let (mut files, tap) = out.finish()?;
+    files.extend(observer.finish()?);
     let evaluation = match (&c.evaluation, reference, tap) {
         (Some(e), Some(reference), Some(tap)) => {
             let outages = e
@@ -252,54 +269,4 @@ where
         evaluation,
         appended: engine.appended_estimates(),
     })
-}
-
-/// `nav run`.
-pub fn run(args: Args) -> Result<(), RunError> {
-    let result = if crate::raw_run::is_raw_config(&args.config)? {
-        crate::raw_run::run_file(&args.config, args.plots.as_deref())?
-    } else {
-        run_config_with(&RunConfig::from_file(&args.config)?, args.plots.as_deref())?
-    };
-    let s = &result.summary;
-    println!(
-        "IMU samples {}, GNSS fixes used {} (rejected by the gate {}, skipped in outages {}), NHC updates {}, ZUPT updates {}",
-        s.imu_samples,
-        s.gnss_accepted,
-        s.gnss_rejected,
-        s.gnss_in_outage,
-        s.nhc_updates,
-        s.zupt_updates
-    );
-    for (name, n) in [
-        ("Doppler", s.doppler),
-        ("barometer", s.barometer),
-        ("heading", s.heading),
-        ("pseudorange", s.pseudorange),
-        ("pseudorange-rate", s.pseudorange_rate),
-    ] {
-        if n.accepted + n.rejected > 0 {
-            println!(
-                "{name} updates {} (rejected by the gate {})",
-                n.accepted, n.rejected
-            );
-        }
-    }
-    for a in &result.appended {
-        println!("{:>12} = {:+.6e} ± {:.3e}", a.name, a.estimate, a.sigma);
-    }
-    for f in &result.files {
-        println!("wrote {}", f.display());
-    }
-    if let Some(e) = &result.evaluation {
-        if args.json {
-            match serde_json::to_string_pretty(e) {
-                Ok(text) => println!("{text}"),
-                Err(err) => println!("{{\"error\": \"{err}\"}}"),
-            }
-        } else {
-            print!("{}", crate::evaluate_cmd::table(e));
-        }
-    }
-    Ok(())
 }

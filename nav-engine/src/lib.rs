@@ -1,0 +1,21 @@
+//! # nav-engine
+//!
+//! Sextant's GNSS/INS integration as a library: the closed-loop error-state engine
+//! ([`engine`]), the data readers and writers ([`io`]: KF-GINS text files, RTKLIB `.pos`, raw
+//! IMU CSV with RTKLIB `.tag` time tags), run configurations and their execution ([`run`],
+//! [`raw_run`]), the evaluation protocol ([`evaluate`]) and a simulated flight with truth
+//! ([`flight`]).
+//!
+//! The key design choice is that a run is a stream: readers yield time-ordered records, the
+//! engine mechanizes every IMU sample and updates at every aiding epoch, and each solution
+//! epoch goes to a [`Sink`](engine::Sink) (the output files, and any observer a caller adds:
+//! the command line's figures are one). Memory does not grow with the length of the data,
+//! and nothing here prints, parses arguments or draws: the `nav` command (`nav-cli`) does.
+#![warn(missing_docs)]
+
+pub mod engine;
+pub mod evaluate;
+pub mod flight;
+pub mod io;
+pub mod raw_run;
+pub mod run;
