@@ -90,12 +90,13 @@ where
 #[cfg(test)]
 mod tests {
     //! The fast kernels against the nalgebra reference on every size the kernels' own tests
-    //! run (n = 1 … 26, m = 1, 2, 3, 6; dynamic and constant sizes): equal to ≤ 1e-13
-    //! relative in `f64`, ≤ 1e-5 in `f32`.
+    //! run (n = 1 … 26, m = 1, 2, 3, 6): equal to ≤ 1e-13 relative in `f64`, ≤ 1e-5 in
+    //! `f32`. Constant sizes run the same kernels (the per-size compilation gives the per-type
+    //! one's bits, `tiled_tests`).
     use super::*;
     use crate::linalg::Cholesky;
     use crate::random::SplitMix64;
-    use nalgebra::{Const, DMatrix, Dyn};
+    use nalgebra::{DMatrix, Dyn};
 
     fn rel<T: Real, R: Dim, C: Dim>(a: &OMatrix<T, R, C>, b: &OMatrix<T, R, C>) -> f64
     where
@@ -162,22 +163,5 @@ mod tests {
                 check(&f(&phi), &f(&p), &f(&q), &f(&h), &f(&r), 1e-5);
             }
         }
-    }
-
-    #[test]
-    fn fast_kernels_match_the_reference_at_constant_sizes() {
-        fn at<const N: usize, const M: usize>(g: &mut SplitMix64) {
-            let [phi, p, q, h, r] = operands(g, N, M);
-            let phi = OMatrix::<f64, Const<N>, Const<N>>::from_column_slice(phi.as_slice());
-            let p = OMatrix::<f64, Const<N>, Const<N>>::from_column_slice(p.as_slice());
-            let q = OMatrix::<f64, Const<N>, Const<N>>::from_column_slice(q.as_slice());
-            let h = OMatrix::<f64, Const<M>, Const<N>>::from_column_slice(h.as_slice());
-            let r = OMatrix::<f64, Const<M>, Const<M>>::from_column_slice(r.as_slice());
-            check(&phi, &p, &q, &h, &r, 1e-13);
-        }
-        let mut g = SplitMix64::new(0x57e9_5001);
-        at::<9, 3>(&mut g);
-        at::<15, 6>(&mut g);
-        at::<21, 3>(&mut g);
     }
 }

@@ -9,7 +9,7 @@ use std::path::{Path, PathBuf};
 
 use nalgebra::Vector3;
 
-use super::text::{Fields, finite};
+use super::text::{Fields, finite, split_into};
 use super::{AtomicFile, IoError};
 use super::{RecordFormat, Records};
 
@@ -67,13 +67,7 @@ impl RecordFormat for KfGinsGnss {
 
     fn parse(&mut self, path: &Path, line: u64, text: &str) -> Result<GnssFix, IoError> {
         let mut buf = [""; 14];
-        let mut n = 0;
-        for f in text.split_whitespace() {
-            if n < buf.len() {
-                buf[n] = f;
-            }
-            n += 1;
-        }
+        let n = split_into(text.split_whitespace(), &mut buf);
         let fields = Fields {
             path,
             line,

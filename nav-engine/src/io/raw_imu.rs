@@ -11,7 +11,7 @@ use std::path::Path;
 use nalgebra::Vector3;
 
 use super::IoError;
-use super::text::Fields;
+use super::text::{Fields, split_into};
 use super::{RecordFormat, Records};
 
 /// One raw sample.
@@ -72,13 +72,7 @@ impl RecordFormat for RawImu {
 
     fn parse(&mut self, path: &Path, line: u64, text: &str) -> Result<RawImuRow, IoError> {
         let mut buf = [""; 8];
-        let mut n = 0;
-        for f in text.split(',') {
-            if n < buf.len() {
-                buf[n] = f.trim();
-            }
-            n += 1;
-        }
+        let n = split_into(text.split(',').map(str::trim), &mut buf);
         let fields = Fields {
             path,
             line,

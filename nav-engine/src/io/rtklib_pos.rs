@@ -13,7 +13,7 @@ use std::path::Path;
 use nalgebra::Vector3;
 
 use super::IoError;
-use super::text::Fields;
+use super::text::{Fields, split_into};
 use super::time::{GPS_MINUS_UTC_SINCE_2017, GpsTime};
 use super::{RecordFormat, Records};
 
@@ -143,13 +143,7 @@ impl RecordFormat for Pos {
 
     fn parse(&mut self, path: &Path, line: u64, text: &str) -> Result<PosRecord, IoError> {
         let mut buf = [""; 25];
-        let mut n = 0;
-        for f in text.split_whitespace() {
-            if n < buf.len() {
-                buf[n] = f;
-            }
-            n += 1;
-        }
+        let n = split_into(text.split_whitespace(), &mut buf);
         let fields = Fields {
             path,
             line,

@@ -130,6 +130,19 @@ impl Lines {
     }
 }
 
+/// Splits a line's `parts` into `buf`: every part is counted, the first `buf.len()` are kept.
+/// Returns the count (which a field-count check compares with what the format expects).
+pub(crate) fn split_into<'t>(parts: impl Iterator<Item = &'t str>, buf: &mut [&'t str]) -> usize {
+    let mut n = 0;
+    for part in parts {
+        if let Some(slot) = buf.get_mut(n) {
+            *slot = part;
+        }
+        n += 1;
+    }
+    n
+}
+
 /// Parses the fields of one line against a list of field names.
 pub(crate) struct Fields<'a> {
     pub(crate) path: &'a Path,
