@@ -2,7 +2,7 @@
 //! crate) vs num-dual (`linearize`, what the filters use) vs central finite differences of
 //! the `f64` prediction, at one linearization context. The aids with appended states are
 //! timed in the engine's layout (21 INS states, then the aid's), the generated `H` through
-//! `GeneratedJacobian::generated_h` (the generated function and the placement of its
+//! `Aid::generated_h` (the generated function and the placement of its
 //! columns, what `linearize_by` pays).
 //!
 //! `cargo bench -p aiding-models --bench aid_jacobians`
@@ -10,9 +10,8 @@
 use aiding_models::constellation::Transmission;
 use aiding_models::generated::*;
 use aiding_models::{
-    Barometer, DopplerErrors, DopplerVelocity, ErrorStateIndex, GeneratedJacobian, GnssPosition,
-    GnssVelocity, Heading, NonHolonomic, Pseudorange, PseudorangeRate, Receiver, ReceiverClock,
-    ZeroVelocity,
+    Aid, Barometer, DopplerErrors, DopplerVelocity, ErrorStateIndex, GnssPosition, GnssVelocity,
+    Heading, NonHolonomic, Pseudorange, PseudorangeRate, Receiver, ReceiverClock, ZeroVelocity,
 };
 use criterion::{Criterion, criterion_group, criterion_main};
 use estimation_core::jacobian::{central_difference, measurement_jacobian};
@@ -112,12 +111,12 @@ fn benches(c: &mut Criterion) {
 }
 
 /// The generated `H` of an aid with appended states, in its layout.
-fn placed<A: GeneratedJacobian<N, M>, const N: usize, const M: usize>(
+fn placed<A: Aid<M>, const N: usize, const M: usize>(
     aid: &A,
 ) -> impl Fn() -> nalgebra::SMatrix<f64, M, N> + '_ {
     move || {
         black_box(aid)
-            .generated_h()
+            .generated_h::<N>()
             .unwrap_or_else(nalgebra::SMatrix::zeros)
     }
 }

@@ -33,6 +33,16 @@ pub trait Aid<const M: usize> {
         AppendedDynamics::default()
     }
 
+    /// The code-generated `H = ∂h/∂δx` at `δx = 0` in an `N`-state layout, where generated
+    /// code covers the layout; `None` (the default) otherwise, and [`linearize_by`] then
+    /// differentiates the model with num-dual. An aid without generated code works at once;
+    /// `cargo run -p codegen` can add it later (`book/src/codegen.md`).
+    ///
+    /// [`linearize_by`]: crate::linearize_by
+    fn generated_h<const N: usize>(&self) -> Option<SMatrix<f64, M, N>> {
+        None
+    }
+
     /// Number of appended states (the sum of the blocks' components).
     fn appended_dimension() -> usize {
         Self::appended_states().iter().map(|(_, c)| c.len()).sum()

@@ -61,6 +61,10 @@ impl<const N: usize> Measurement<N, 1> for Barometer {
 
 // ANCHOR: barometer_aid
 impl Aid<1> for Barometer {
+    fn generated_h<const N: usize>(&self) -> Option<SMatrix<f64, 1, N>> {
+        crate::generated_h::appended::barometer(self)
+    }
+
     const NAME: &'static str = "barometer";
 
     fn measured(&self) -> SVector<f64, 1> {

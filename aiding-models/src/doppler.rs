@@ -110,6 +110,10 @@ const BLOCKS_3: [AppendedBlock; 3] = [
 ];
 
 impl<const K: usize> Aid<3> for DopplerVelocity<K> {
+    fn generated_h<const N: usize>(&self) -> Option<SMatrix<f64, 3, N>> {
+        crate::generated_h::appended::doppler(self)
+    }
+
     const NAME: &'static str = "doppler";
 
     fn measured(&self) -> SVector<f64, 3> {

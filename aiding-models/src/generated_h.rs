@@ -25,14 +25,7 @@ use estimation_core::model::Measurement;
 use ins_models::error_model::JacobianMethod;
 use nalgebra::{SMatrix, SVector};
 
-mod appended;
-
-/// An aid with a code-generated `H` for some error-state layouts.
-pub trait GeneratedJacobian<const N: usize, const M: usize> {
-    /// The generated `H = ∂h/∂δx` at `δx = 0`, or `None` where no generated function covers
-    /// the layout (see the module documentation).
-    fn generated_h(&self) -> Option<SMatrix<f64, M, N>>;
-}
+pub(crate) mod appended;
 
 /// Whether the INS blocks sit where the generator traced them.
 fn canonical(index: &ErrorStateIndex) -> bool {
@@ -55,24 +48,24 @@ fn nine_columns<const M: usize, const N: usize>(
     Some(h)
 }
 
-impl<const N: usize> GeneratedJacobian<N, 3> for GnssPosition {
-    fn generated_h(&self) -> Option<SMatrix<f64, 3, N>> {
-        nine_columns(&self.index, || {
-            gnss_position_h15(&self.c_b_l, &self.lever_arm_b)
-        })
-    }
+/// The generated `H` of [`GnssPosition`] in an `N`-state layout (`None` where no generated
+/// function covers it).
+pub(crate) fn gnss_position<const N: usize>(aid: &GnssPosition) -> Option<SMatrix<f64, 3, N>> {
+    nine_columns(&aid.index, || {
+        gnss_position_h15(&aid.c_b_l, &aid.lever_arm_b)
+    })
 }
 
-impl<const N: usize> GeneratedJacobian<N, 2> for NonHolonomic {
-    fn generated_h(&self) -> Option<SMatrix<f64, 2, N>> {
-        nine_columns(&self.index, || nhc_h15(&self.ins_velocity_enu, &self.c_b_l))
-    }
+/// The generated `H` of [`NonHolonomic`] in an `N`-state layout (`None` where no generated
+/// function covers it).
+pub(crate) fn nhc<const N: usize>(aid: &NonHolonomic) -> Option<SMatrix<f64, 2, N>> {
+    nine_columns(&aid.index, || nhc_h15(&aid.ins_velocity_enu, &aid.c_b_l))
 }
 
-impl<const N: usize> GeneratedJacobian<N, 3> for ZeroVelocity {
-    fn generated_h(&self) -> Option<SMatrix<f64, 3, N>> {
-        nine_columns(&self.index, zupt_h15)
-    }
+/// The generated `H` of [`ZeroVelocity`] in an `N`-state layout (`None` where no generated
+/// function covers it).
+pub(crate) fn zupt<const N: usize>(aid: &ZeroVelocity) -> Option<SMatrix<f64, 3, N>> {
+    nine_columns(&aid.index, zupt_h15)
 }
 
 /// Copies an `M × K` result into `M × N` storage (`K == N` is checked by the caller).
@@ -84,27 +77,27 @@ fn same_size<const M: usize, const K: usize, const N: usize>(
     out
 }
 
-impl<const N: usize> GeneratedJacobian<N, 3> for GnssVelocity {
-    fn generated_h(&self) -> Option<SMatrix<f64, 3, N>> {
-        let i = &self.index;
-        if !canonical(i) || i.gyro_bias != Some(9) {
-            return None;
-        }
-        let args = (
-            self.ins_latitude,
-            &self.c_b_l,
-            &self.omega_ib_b,
-            &self.lever_arm_b,
-        );
-        match (N, i.gyro_scale_factor) {
-            (15, None) => Some(same_size(&gnss_velocity_h15(
-                args.0, args.1, args.2, args.3,
-            ))),
-            (21, Some(15)) => Some(same_size(&gnss_velocity_h21(
-                args.0, args.1, args.2, args.3,
-            ))),
-            _ => None,
-        }
+/// The generated `H` of [`GnssVelocity`] in an `N`-state layout (`None` where no generated
+/// function covers it).
+pub(crate) fn gnss_velocity<const N: usize>(aid: &GnssVelocity) -> Option<SMatrix<f64, 3, N>> {
+    let i = &aid.index;
+    if !canonical(i) || i.gyro_bias != Some(9) {
+        return None;
+    }
+    let args = (
+        aid.ins_latitude,
+        &aid.c_b_l,
+        &aid.omega_ib_b,
+        &aid.lever_arm_b,
+    );
+    match (N, i.gyro_scale_factor) {
+        (15, None) => Some(same_size(&gnss_velocity_h15(
+            args.0, args.1, args.2, args.3,
+        ))),
+        (21, Some(15)) => Some(same_size(&gnss_velocity_h21(
+            args.0, args.1, args.2, args.3,
+        ))),
+        _ => None,
     }
 }
 
@@ -116,7 +109,7 @@ pub fn linearize_by<A, const N: usize, const M: usize>(
     method: JacobianMethod,
 ) -> Linearized<N, M>
 where
-    A: Measurement<N, M> + Aid<M> + GeneratedJacobian<N, M>,
+    A: Measurement<N, M> + Aid<M>,
 {
     let generated = match method {
         JacobianMethod::Generated => aid.generated_h(),
@@ -158,10 +151,10 @@ mod tests {
     /// Generated and num-dual linearizations agree (`H` to 1e-12 relative, same `ν`, `R`).
     fn agree<A, const N: usize, const M: usize>(aid: &A)
     where
-        A: Measurement<N, M> + Aid<M> + GeneratedJacobian<N, M>,
+        A: Measurement<N, M> + Aid<M>,
     {
         assert!(
-            aid.generated_h().is_some(),
+            aid.generated_h::<N>().is_some(),
             "generated H covers this layout"
         );
         let g = linearize_by::<A, N, M>(aid, JacobianMethod::Generated);
@@ -226,7 +219,7 @@ mod tests {
             sigma: 0.01,
             index: moved,
         };
-        assert!(GeneratedJacobian::<9, 3>::generated_h(&zupt).is_none());
+        assert!(Aid::<3>::generated_h::<9>(&zupt).is_none());
         let g = linearize_by::<_, 9, 3>(&zupt, JacobianMethod::Generated);
         assert_eq!(g, linearize::<_, 9, 3>(&zupt));
         assert_eq!(g.h[(0, 0)], -1.0);

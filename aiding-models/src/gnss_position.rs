@@ -52,6 +52,10 @@ impl<const N: usize> Measurement<N, 3> for GnssPosition {
 }
 
 impl Aid<3> for GnssPosition {
+    fn generated_h<const N: usize>(&self) -> Option<SMatrix<f64, 3, N>> {
+        crate::generated_h::gnss_position(self)
+    }
+
     const NAME: &'static str = "gnss_position";
 
     fn measured(&self) -> SVector<f64, 3> {

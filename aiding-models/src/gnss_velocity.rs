@@ -55,6 +55,10 @@ impl<const N: usize> Measurement<N, 3> for GnssVelocity {
 }
 
 impl Aid<3> for GnssVelocity {
+    fn generated_h<const N: usize>(&self) -> Option<SMatrix<f64, 3, N>> {
+        crate::generated_h::gnss_velocity(self)
+    }
+
     const NAME: &'static str = "gnss_velocity";
 
     fn measured(&self) -> SVector<f64, 3> {

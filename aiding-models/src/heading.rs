@@ -66,6 +66,10 @@ impl<const N: usize, const BIAS: bool> Measurement<N, 1> for Heading<BIAS> {
 }
 
 impl<const BIAS: bool> Aid<1> for Heading<BIAS> {
+    fn generated_h<const N: usize>(&self) -> Option<SMatrix<f64, 1, N>> {
+        crate::generated_h::appended::heading(self)
+    }
+
     const NAME: &'static str = "heading";
 
     fn measured(&self) -> SVector<f64, 1> {

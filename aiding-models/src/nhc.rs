@@ -43,6 +43,10 @@ impl<const N: usize> Measurement<N, 2> for NonHolonomic {
 }
 
 impl Aid<2> for NonHolonomic {
+    fn generated_h<const N: usize>(&self) -> Option<SMatrix<f64, 2, N>> {
+        crate::generated_h::nhc(self)
+    }
+
     const NAME: &'static str = "nhc";
 
     fn measured(&self) -> SVector<f64, 2> {

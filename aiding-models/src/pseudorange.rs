@@ -149,6 +149,10 @@ impl<const N: usize> Measurement<N, 1> for Pseudorange {
 }
 
 impl Aid<1> for Pseudorange {
+    fn generated_h<const N: usize>(&self) -> Option<SMatrix<f64, 1, N>> {
+        crate::generated_h::appended::pseudorange(self)
+    }
+
     const NAME: &'static str = "pseudorange";
 
     fn measured(&self) -> SVector<f64, 1> {
@@ -195,6 +199,10 @@ impl<const N: usize> Measurement<N, 1> for PseudorangeRate {
 }
 
 impl Aid<1> for PseudorangeRate {
+    fn generated_h<const N: usize>(&self) -> Option<SMatrix<f64, 1, N>> {
+        crate::generated_h::appended::pseudorange_rate(self)
+    }
+
     const NAME: &'static str = "pseudorange_rate";
 
     fn measured(&self) -> SVector<f64, 1> {

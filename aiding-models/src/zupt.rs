@@ -31,6 +31,10 @@ impl<const N: usize> Measurement<N, 3> for ZeroVelocity {
 }
 
 impl Aid<3> for ZeroVelocity {
+    fn generated_h<const N: usize>(&self) -> Option<SMatrix<f64, 3, N>> {
+        crate::generated_h::zupt(self)
+    }
+
     const NAME: &'static str = "zupt";
 
     fn measured(&self) -> SVector<f64, 3> {

@@ -2,7 +2,7 @@
 //! heading, pseudorange and its rate), traced like the others ([`AidContext`]) on a compact
 //! layout: the INS blocks the aid can read (`ΔR`, `δv`, `ψ`, and the gyro bias and scale
 //! factor for the aids that see the body turn), then the aid's own blocks
-//! ([`Aid::append_states`]). `aiding_models::GeneratedJacobian` places these columns at the
+//! ([`Aid::append_states`]). `aiding_models::Aid::generated_h` places these columns at the
 //! aid's `index` and state offsets in whatever layout the filter runs, so one generated
 //! function serves every layout.
 

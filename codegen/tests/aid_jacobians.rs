@@ -6,15 +6,15 @@
 //! here, since every case draws a new context.
 //!
 //! The aids with appended states (Doppler, barometer, heading, pseudorange and rate) are
-//! checked through `GeneratedJacobian` in the engine's layout (21 INS states, then the
+//! checked through `Aid::generated_h` in the engine's layout (21 INS states, then the
 //! aid's), so the placement of the generated columns is checked with them.
 
 use aiding_models::constellation::Transmission;
 use aiding_models::generated::*;
 use aiding_models::{
-    Aid, Barometer, DopplerErrors, DopplerVelocity, ErrorStateIndex, GeneratedJacobian,
-    GnssPosition, GnssVelocity, Heading, NonHolonomic, Pseudorange, PseudorangeRate, Receiver,
-    ReceiverClock, ZeroVelocity, linearize, linearize_by,
+    Aid, Barometer, DopplerErrors, DopplerVelocity, ErrorStateIndex, GnssPosition, GnssVelocity,
+    Heading, NonHolonomic, Pseudorange, PseudorangeRate, Receiver, ReceiverClock, ZeroVelocity,
+    linearize, linearize_by,
 };
 use estimation_core::jacobian::central_difference;
 use estimation_core::model::Measurement;
@@ -206,7 +206,7 @@ proptest! {
     }
 }
 
-// ---- the aids with appended states, through `GeneratedJacobian` in the engine's layout
+// ---- the aids with appended states, through `Aid::generated_h` in the engine's layout
 
 /// The 21 INS states, then the aid's own (as `nav-cli`'s engines append them).
 const APPENDED_AT: usize = 21;
@@ -327,13 +327,13 @@ fn pseudorange_rate(c: &Context, e: &Extra, index: ErrorStateIndex) -> Pseudoran
     }
 }
 
-/// The generated `H` (placed in the aid's layout by `GeneratedJacobian`) equals
+/// The generated `H` (placed in the aid's layout by `Aid::generated_h`) equals
 /// num-dual's to 1e-12 relative, with the same zeros.
 fn generated_equals_num_dual<A, const N: usize, const M: usize>(
     aid: &A,
 ) -> Result<(), TestCaseError>
 where
-    A: Measurement<N, M> + Aid<M> + GeneratedJacobian<N, M>,
+    A: Measurement<N, M> + Aid<M>,
 {
     let h = aid
         .generated_h()
@@ -370,10 +370,10 @@ fn equals_finite_differences<A, const N: usize, const M: usize>(
     richardson: bool,
 ) -> Result<(), TestCaseError>
 where
-    A: Measurement<N, M> + GeneratedJacobian<N, M>,
+    A: Measurement<N, M> + Aid<M>,
 {
     let h = aid
-        .generated_h()
+        .generated_h::<N>()
         .ok_or_else(|| TestCaseError::fail("no generated H for this layout"))?;
     let fd = finite_differences(aid, step, richardson);
     let e = (h - fd).abs().max();
@@ -460,9 +460,9 @@ fn appended_aids_outside_the_layout_have_no_generated_h() {
             satellite_velocity: Vector3::zeros(),
         },
     );
-    assert!(GeneratedJacobian::<22, 1>::generated_h(&b).is_some());
+    assert!(Aid::<1>::generated_h::<22>(&b).is_some());
     b.state = 22;
-    assert!(GeneratedJacobian::<22, 1>::generated_h(&b).is_none());
+    assert!(Aid::<1>::generated_h::<22>(&b).is_none());
     let lin = linearize_by::<_, 23, 1>(&b, JacobianMethod::Generated);
     assert_eq!((lin.h[(0, 2)], lin.h[(0, 22)]), (-1.0, 1.0));
 }

@@ -6,7 +6,6 @@
 //! is dropped: at `δx = 0` each column is the partial derivative by its own state alone.
 //! A layout whose blocks do not fit `N` falls back to num-dual.
 
-use super::GeneratedJacobian;
 use crate::generated::{
     barometer_h, doppler1_h, doppler3_h, heading_bias_h, heading_h, pseudorange_h,
     pseudorange_rate_h,
@@ -59,70 +58,76 @@ fn placements(index: &ErrorStateIndex, gyro: bool, own: (usize, usize)) -> [Plac
     ]
 }
 
-impl<const N: usize, const K: usize> GeneratedJacobian<N, 3> for DopplerVelocity<K> {
-    fn generated_h(&self) -> Option<SMatrix<f64, 3, N>> {
-        let p = placements(&self.index, true, (self.states, 6 + K));
-        let (lat, v, c, w, l, s) = (
-            self.ins_latitude,
-            &self.ins_velocity_enu,
-            &self.c_b_l,
-            &self.omega_ib_b,
-            &self.lever_arm_b,
-            &self.c_b_s,
-        );
-        match K {
-            1 => place(&doppler1_h(lat, v, c, w, l, s), &p),
-            3 => place(&doppler3_h(lat, v, c, w, l, s), &p),
-            _ => None,
-        }
+/// The generated `H` of [`DopplerVelocity`] in an `N`-state layout (`None` where no generated
+/// function covers it).
+pub(crate) fn doppler<const N: usize, const K: usize>(
+    aid: &DopplerVelocity<K>,
+) -> Option<SMatrix<f64, 3, N>> {
+    let p = placements(&aid.index, true, (aid.states, 6 + K));
+    let (lat, v, c, w, l, s) = (
+        aid.ins_latitude,
+        &aid.ins_velocity_enu,
+        &aid.c_b_l,
+        &aid.omega_ib_b,
+        &aid.lever_arm_b,
+        &aid.c_b_s,
+    );
+    match K {
+        1 => place(&doppler1_h(lat, v, c, w, l, s), &p),
+        3 => place(&doppler3_h(lat, v, c, w, l, s), &p),
+        _ => None,
     }
 }
 
-impl<const N: usize> GeneratedJacobian<N, 1> for Barometer {
-    fn generated_h(&self) -> Option<SMatrix<f64, 1, N>> {
-        let p = placements(&self.index, false, (self.state, 1));
-        place(&barometer_h(&self.c_b_l, &self.lever_arm_b), &p)
+/// The generated `H` of [`Barometer`] in an `N`-state layout (`None` where no generated
+/// function covers it).
+pub(crate) fn barometer<const N: usize>(aid: &Barometer) -> Option<SMatrix<f64, 1, N>> {
+    let p = placements(&aid.index, false, (aid.state, 1));
+    place(&barometer_h(&aid.c_b_l, &aid.lever_arm_b), &p)
+}
+
+/// The generated `H` of [`Heading`] in an `N`-state layout (`None` where no generated
+/// function covers it).
+pub(crate) fn heading<const N: usize, const BIAS: bool>(
+    aid: &Heading<BIAS>,
+) -> Option<SMatrix<f64, 1, N>> {
+    let own = (aid.state, usize::from(BIAS));
+    let p = placements(&aid.index, false, own);
+    match BIAS {
+        true => place(&heading_bias_h(&aid.c_b_l), &p),
+        false => place(&heading_h(&aid.c_b_l), &p),
     }
 }
 
-impl<const N: usize, const BIAS: bool> GeneratedJacobian<N, 1> for Heading<BIAS> {
-    fn generated_h(&self) -> Option<SMatrix<f64, 1, N>> {
-        let own = (self.state, usize::from(BIAS));
-        let p = placements(&self.index, false, own);
-        match BIAS {
-            true => place(&heading_bias_h(&self.c_b_l), &p),
-            false => place(&heading_h(&self.c_b_l), &p),
-        }
-    }
+/// The generated `H` of [`Pseudorange`] in an `N`-state layout (`None` where no generated
+/// function covers it).
+pub(crate) fn pseudorange<const N: usize>(aid: &Pseudorange) -> Option<SMatrix<f64, 1, N>> {
+    let r = &aid.receiver;
+    let p = placements(&r.index, false, (r.clock_index, 2));
+    let h = pseudorange_h(
+        &r.ins_geodetic,
+        &r.c_b_l,
+        &r.lever_arm_b,
+        &aid.satellite.position,
+    );
+    place(&h, &p)
 }
 
-impl<const N: usize> GeneratedJacobian<N, 1> for Pseudorange {
-    fn generated_h(&self) -> Option<SMatrix<f64, 1, N>> {
-        let r = &self.receiver;
-        let p = placements(&r.index, false, (r.clock_index, 2));
-        let h = pseudorange_h(
-            &r.ins_geodetic,
-            &r.c_b_l,
-            &r.lever_arm_b,
-            &self.satellite.position,
-        );
-        place(&h, &p)
-    }
-}
-
-impl<const N: usize> GeneratedJacobian<N, 1> for PseudorangeRate {
-    fn generated_h(&self) -> Option<SMatrix<f64, 1, N>> {
-        let r = &self.receiver;
-        let p = placements(&r.index, true, (r.clock_index, 2));
-        let h = pseudorange_rate_h(
-            &r.ins_geodetic,
-            &r.ins_velocity_enu,
-            &r.c_b_l,
-            &r.omega_ib_b,
-            &r.lever_arm_b,
-            &self.satellite.position,
-            &self.satellite.velocity,
-        );
-        place(&h, &p)
-    }
+/// The generated `H` of [`PseudorangeRate`] in an `N`-state layout (`None` where no generated
+/// function covers it).
+pub(crate) fn pseudorange_rate<const N: usize>(
+    aid: &PseudorangeRate,
+) -> Option<SMatrix<f64, 1, N>> {
+    let r = &aid.receiver;
+    let p = placements(&r.index, true, (r.clock_index, 2));
+    let h = pseudorange_rate_h(
+        &r.ins_geodetic,
+        &r.ins_velocity_enu,
+        &r.c_b_l,
+        &r.omega_ib_b,
+        &r.lever_arm_b,
+        &aid.satellite.position,
+        &aid.satellite.velocity,
+    );
+    place(&h, &p)
 }

@@ -18,8 +18,7 @@ use super::solution::AidOutcome;
 use super::start;
 use super::tight::AugmentedEngine;
 use aiding_models::{
-    Aid, DopplerVelocity, GeneratedJacobian, GnssPosition, Heading, NonHolonomic, ZeroVelocity,
-    linearize_by,
+    Aid, DopplerVelocity, GnssPosition, Heading, NonHolonomic, ZeroVelocity, linearize_by,
 };
 use estimation_core::filter::Gate;
 use estimation_core::model::Measurement;
@@ -73,7 +72,7 @@ impl<const N: usize, const A: usize> AugmentedEngine<N, A> {
         stage: &'static str,
     ) -> Result<AidOutcome, EngineError>
     where
-        T: Measurement<A, M> + Aid<M> + GeneratedJacobian<A, M>,
+        T: Measurement<A, M> + Aid<M>,
     {
         let lin = linearize_by::<T, A, M>(aid, self.settings.engine.jacobian);
         self.apply(T::NAME, &lin, gate, stage)

@@ -8,9 +8,7 @@ use super::propagation::CovariancePropagator;
 use super::settings::{EngineSettings, InitialState, InitialUncertainty};
 use super::solution::{AidOutcome, Solution};
 use super::start::{self, Inertial};
-use aiding_models::{
-    Aid, ErrorStateIndex, GeneratedJacobian, GnssPosition, NonHolonomic, ZeroVelocity, linearize_by,
-};
+use aiding_models::{Aid, ErrorStateIndex, GnssPosition, NonHolonomic, ZeroVelocity, linearize_by};
 use estimation_core::filter::Gate;
 use estimation_core::model::Measurement;
 use ins_models::error_model::ErrorModel;
@@ -122,7 +120,7 @@ impl<const N: usize> Engine<N> {
         stage: &'static str,
     ) -> Result<AidOutcome, EngineError>
     where
-        A: Measurement<N, M> + Aid<M> + GeneratedJacobian<N, M>,
+        A: Measurement<N, M> + Aid<M>,
     {
         self.flush_covariance()?;
         let lin = linearize_by::<A, N, M>(aid, self.settings.jacobian);

@@ -18,8 +18,8 @@ use super::solution::{AidOutcome, Solution};
 use super::start::{self, Inertial};
 use aiding_models::pseudorange_simulator::SatelliteObservation;
 use aiding_models::{
-    Aid, Constellation, ErrorStateIndex, GeneratedJacobian, Linearized, Pseudorange,
-    PseudorangeRate, Receiver, ReceiverClock, linearize_by,
+    Aid, Constellation, ErrorStateIndex, Linearized, Pseudorange, PseudorangeRate, Receiver,
+    ReceiverClock, linearize_by,
 };
 use estimation_core::filter::Gate;
 use estimation_core::model::Measurement;
@@ -275,7 +275,7 @@ impl<const N: usize, const A: usize> AugmentedEngine<N, A> {
 
     fn update<T>(&mut self, aid: &T, stage: &'static str) -> Result<AidOutcome, EngineError>
     where
-        T: Measurement<A, 1> + Aid<1> + GeneratedJacobian<A, 1>,
+        T: Measurement<A, 1> + Aid<1>,
     {
         let gate = self
             .settings
