@@ -1,7 +1,7 @@
 //! Observability benchmarks: rank and null space of the 21-state observability matrix
 //! (63×21 for m = 3, 126×21 for m = 6) and of the stack over 1,000 epochs, on the peers'
 //! seeded problem (`../shared/peers/common.py`), for comparison with numpy's SVD
-//! (`scripts/obs_vs_numpy.sh` runs both in the same session).
+//! (`scripts/obs_vs_numpy.sh` runs both in the same run).
 //!
 //! Run: `cargo bench -p estimation-core --bench observability`.
 

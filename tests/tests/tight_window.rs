@@ -1,4 +1,4 @@
-//! Tightly coupled GNSS/INS (issue 7), simulated (consumer-grade IMU, TCXO receiver clock,
+//! Tightly coupled GNSS/INS, simulated (consumer-grade IMU, TCXO receiver clock,
 //! pseudorange σ 2 m, rate σ 5 cm/s; the loosely coupled filter gets 2 m fixes while four or
 //! more satellites are tracked): with only two or three satellites for 60 s the tightly
 //! coupled position error stays bounded where the loosely coupled filter, without any

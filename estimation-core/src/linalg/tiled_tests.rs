@@ -114,7 +114,7 @@ mod tiled {
 /// The untiled kernels of [`super::kernels`] (the reference), each behind one wrapper that
 /// is never inlined, for the same reason: inlined into the two test functions that call
 /// them, they added about four minutes to the library's cold unit-test build at opt-level 1
-/// (394 s against 162 s, session 13). Only `f64` is referenced.
+/// (394 s against 162 s). Only `f64` is referenced.
 mod reference {
     use crate::linalg::kernels as kernel;
 

@@ -301,7 +301,7 @@ mod tests {
         assert!((rec - p_plus).norm() < 1e-14);
     }
 
-    /// The textbook loop (the kernel of sessions 6–7): `f` by one `kernels::dot` per
+    /// The textbook loop (the first kernel of this filter): `f` by one `kernels::dot` per
     /// column, the recursion in one scalar loop, the columns through memory.
     fn textbook<T: Real>(x: &mut [T], u: &mut [T], d: &mut [T], h: &[T], r: T, nu: T) -> T {
         let n = d.len();
