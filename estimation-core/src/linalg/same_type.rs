@@ -34,6 +34,34 @@ pub(crate) fn slice_mut<T: 'static, U: 'static>(s: &mut [T]) -> Option<&mut [U]>
     }
 }
 
+/// `x` as an array of `U`, when `T` is `U`: for the innermost kernels, where the type test
+/// must fold to a constant at every optimization level.
+#[inline(always)]
+pub(crate) fn array<T: 'static, U: 'static, const L: usize>(x: &[T; L]) -> Option<&[U; L]> {
+    // SAFETY: `T` and `U` are the same type, so `[T; L]` and `[U; L]` are too
+    is::<T, U>().then(|| unsafe { &*(x as *const [T; L] as *const [U; L]) })
+}
+
+/// `x` as a mutable array of `U`, when `T` is `U`.
+#[inline(always)]
+pub(crate) fn array_mut<T: 'static, U: 'static, const L: usize>(
+    x: &mut [T; L],
+) -> Option<&mut [U; L]> {
+    if is::<T, U>() {
+        // SAFETY: as in `array`; the borrow of `x` is moved into the result
+        Some(unsafe { &mut *(x as *mut [T; L] as *mut [U; L]) })
+    } else {
+        None
+    }
+}
+
+/// `x` as a `U`, when `T` is `U`.
+#[inline(always)]
+pub(crate) fn value<T: Copy + 'static, U: Copy + 'static>(x: T) -> Option<U> {
+    // SAFETY: `T` and `U` are the same type
+    is::<T, U>().then(|| unsafe { *(&x as *const T as *const U) })
+}
+
 /// `x` as a `&B` when `A` is `B` (a matrix of `T` as a matrix of `f64`, say).
 #[inline(always)]
 pub(crate) fn view<A: 'static, B: 'static>(x: &A) -> Option<&B> {
@@ -70,6 +98,14 @@ mod tests {
         assert_eq!(view::<f64, f64>(&2.0), Some(&2.0));
         assert!(view::<f64, f32>(&2.0).is_none());
         assert_eq!(back::<f64, f64>(4.0), Some(4.0));
+        assert_eq!(value::<f64, f64>(4.0), Some(4.0));
+        assert_eq!(value::<f64, f32>(4.0), None);
+        let mut b = [1.0f64; 8];
+        assert!(array::<f64, f32, 8>(&b).is_none());
+        if let Some(v) = array_mut::<f64, f64, 8>(&mut b) {
+            v[7] = 2.0;
+        }
+        assert_eq!(array::<f64, f64, 8>(&b).map(|v| v[7]), Some(2.0));
         assert_eq!(back::<f32, f64>(4.0), None);
     }
 }

@@ -15,7 +15,7 @@
 //! contracts them). `tiled_tests` checks the dispatched kernels against the untiled ones bit
 //! for bit, and on an AVX-512 CPU that runs these tiles.
 
-use super::same_type::{back, view, view_mut};
+use super::same_type::{array, array_mut, value};
 #[cfg(target_arch = "x86_64")]
 use super::same_type::{slice, slice_mut};
 #[cfg(target_arch = "x86_64")]
@@ -81,7 +81,7 @@ pub(crate) unsafe fn tile<T: crate::Real, const FMA: bool, const JB: usize>(
                 None => return false,
             },
         };
-        let coef = |j, k| back::<f64, T>(coef(j, k)).unwrap_or(f64::NAN);
+        let coef = |j, k| value::<T, f64>(coef(j, k)).unwrap_or(f64::NAN);
         // SAFETY: the caller's contract (AVX-512F, the tile inside the operands)
         unsafe { x86::tile::<FMA, JB>(out, init, a, rows, inner, i0, j0, &coef) };
         return true;
@@ -105,10 +105,10 @@ pub(crate) fn mgs_step<T: crate::Real>(
     a: &mut [T; 8],
 ) -> bool {
     match (
-        view_mut::<_, [f64; 8]>(w),
-        view::<_, [f64; 8]>(c),
-        back::<f64, T>(dk),
-        view_mut::<_, [f64; 8]>(a),
+        array_mut::<T, f64, 8>(w),
+        array::<T, f64, 8>(c),
+        value::<T, f64>(dk),
+        array_mut::<T, f64, 8>(a),
     ) {
         (Some(w), Some(c), Some(dk), Some(a)) => {
             wide.fused8(w, c, lanes, dk, a);
@@ -123,9 +123,9 @@ pub(crate) fn mgs_step<T: crate::Real>(
 #[inline(always)]
 pub(crate) fn axpy8<T: crate::Real>(wide: Avx512, a: &mut [T; 8], x: &[T; 8], b: T) -> bool {
     match (
-        view_mut::<_, [f64; 8]>(a),
-        view::<_, [f64; 8]>(x),
-        back::<f64, T>(b),
+        array_mut::<T, f64, 8>(a),
+        array::<T, f64, 8>(x),
+        value::<T, f64>(b),
     ) {
         (Some(a), Some(x), Some(b)) => {
             wide.axpy8(a, x, b);
