@@ -130,6 +130,45 @@ mod tests {
     use super::*;
     use nalgebra::{Matrix3, Vector2, Vector3};
 
+    /// A user's aid with no generated code: the height of the antenna, `h + ΔR_U` (the up
+    /// component of the position error, ENU), with a 2 m σ.
+    struct Height {
+        height: f64,
+        measured: f64,
+    }
+
+    impl<const N: usize> Measurement<N, 1> for Height {
+        fn predict<S: estimation_core::Scalar>(&self, x: &SVector<S, N>) -> SVector<S, 1> {
+            SVector::<S, 1>::new(S::from_f64(self.height) + x[2])
+        }
+        fn noise_covariance(&self) -> SMatrix<f64, 1, 1> {
+            SMatrix::<f64, 1, 1>::new(4.0)
+        }
+    }
+
+    impl Aid<1> for Height {
+        const NAME: &'static str = "height";
+        fn measured(&self) -> SVector<f64, 1> {
+            SVector::<f64, 1>::new(self.measured)
+        }
+    }
+
+    #[test]
+    fn an_aid_without_generated_code_linearizes_by_num_dual_at_once() {
+        let aid = Height {
+            height: 1600.0,
+            measured: 1601.5,
+        };
+        let generated = linearize_by::<Height, 15, 1>(&aid, JacobianMethod::Generated);
+        let num_dual: Linearized<15, 1> = linearize(&aid);
+        assert_eq!(generated, num_dual);
+        let mut h = SMatrix::<f64, 1, 15>::zeros();
+        h[(0, 2)] = 1.0;
+        assert_eq!(generated.h, h);
+        assert_eq!(generated.innovation[0], 1.5);
+        assert_eq!(generated.r[(0, 0)], 4.0);
+    }
+
     fn attitude() -> Matrix3<f64> {
         ins_models::attitude::rotation_matrix(&Vector3::new(0.1, -0.2, 2.3))
     }
