@@ -11,20 +11,22 @@
 //! The pseudorange file is the only one whose times repeat (one line per satellite); its
 //! reader groups the lines of an epoch.
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
-use super::IoError;
-use super::text::{Fields, Lines, check_time};
+use super::text::Fields;
+use super::{IoError, RecordFormat, Records};
 
-/// A streaming reader of a file of `C` numeric columns named `names`.
-pub struct ColumnReader<const C: usize> {
-    lines: Lines,
+/// The format of a file of `C` numeric columns named `names`, time first (a
+/// [`RecordFormat`]).
+#[derive(Debug, Clone, Copy)]
+pub struct Columns<const C: usize> {
     names: [&'static str; C],
     expected: &'static str,
-    previous: Option<f64>,
     strict: bool,
-    failed: bool,
 }
+
+/// A streaming reader of a file of `C` numeric columns.
+pub type ColumnReader<const C: usize> = Records<Columns<C>>;
 
 impl<const C: usize> ColumnReader<C> {
     /// Opens `path` (plain or gzip); `expected` is the column count as text for errors;
@@ -35,65 +37,44 @@ impl<const C: usize> ColumnReader<C> {
         expected: &'static str,
         strict: bool,
     ) -> Result<Self, IoError> {
-        Ok(Self {
-            lines: Lines::open(path)?,
+        let format = Columns {
             names,
             expected,
-            previous: None,
             strict,
-            failed: false,
-        })
-    }
-}
-
-/// The `C` floats of one line.
-fn parse<const C: usize>(
-    names: &[&'static str; C],
-    expected: &'static str,
-    path: &Path,
-    line: u64,
-    text: &str,
-) -> Result<[f64; C], IoError> {
-    let split: Vec<&str> = text
-        .split(|c: char| c.is_whitespace() || c == ',')
-        .filter(|f| !f.is_empty())
-        .collect();
-    let fields = Fields {
-        path,
-        line,
-        fields: &split,
-    };
-    if split.len() != C {
-        return Err(fields.count_error(expected));
-    }
-    let mut v = [0.0; C];
-    for (i, name) in names.iter().enumerate() {
-        v[i] = fields.float(i, name)?;
-    }
-    Ok(v)
-}
-
-impl<const C: usize> Iterator for ColumnReader<C> {
-    type Item = Result<[f64; C], IoError>;
-
-    fn next(&mut self) -> Option<Self::Item> {
-        if self.failed {
-            return None;
-        }
-        let path: PathBuf = self.lines.path().to_path_buf();
-        let names = self.names;
-        let expected = self.expected;
-        let result = match self.lines.next_data(&['#', '%'])? {
-            Err(e) => Err(e),
-            Ok((line, text)) => parse(&names, expected, &path, line, text).and_then(|v| {
-                check_time(&path, line, self.previous, v[0], self.strict)?;
-                Ok(v)
-            }),
         };
-        match &result {
-            Ok(v) => self.previous = Some(v[0]),
-            Err(_) => self.failed = true,
+        Records::read(path, format)
+    }
+}
+
+impl<const C: usize> RecordFormat for Columns<C> {
+    type Record = [f64; C];
+
+    /// The `C` floats of one line.
+    fn parse(&mut self, path: &Path, line: u64, text: &str) -> Result<[f64; C], IoError> {
+        let split: Vec<&str> = text
+            .split(|c: char| c.is_whitespace() || c == ',')
+            .filter(|f| !f.is_empty())
+            .collect();
+        let fields = Fields {
+            path,
+            line,
+            fields: &split,
+        };
+        if split.len() != C {
+            return Err(fields.count_error(self.expected));
         }
-        Some(result)
+        let mut v = [0.0; C];
+        for (i, name) in self.names.iter().enumerate() {
+            v[i] = fields.float(i, name)?;
+        }
+        Ok(v)
+    }
+
+    fn time(record: &[f64; C]) -> Option<f64> {
+        Some(record[0])
+    }
+
+    fn strictly_increasing(&self) -> bool {
+        self.strict
     }
 }

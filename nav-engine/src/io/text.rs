@@ -67,38 +67,6 @@ impl Lines {
         }
     }
 
-    /// The file name used in errors.
-    pub(crate) fn path(&self) -> &Path {
-        &self.path
-    }
-
-    /// The next line that is neither blank nor a comment (first non-blank character is one of
-    /// `comment`), with its 1-based line number; `None` at the end of the file.
-    pub(crate) fn next_data(&mut self, comment: &[char]) -> Option<Result<(u64, &str), IoError>> {
-        loop {
-            self.buffer.clear();
-            match self.reader.read_line(&mut self.buffer) {
-                Ok(0) => return None,
-                Ok(_) => {}
-                Err(source) => {
-                    return Some(Err(IoError::Read {
-                        path: self.path.clone(),
-                        line: self.line + 1,
-                        source,
-                    }));
-                }
-            }
-            self.line += 1;
-            let trimmed = self.buffer.trim();
-            if trimmed.is_empty() || trimmed.starts_with(comment) {
-                continue;
-            }
-            // Reborrow after the loop decision to satisfy the borrow checker.
-            let line = self.line;
-            return Some(Ok((line, self.buffer.trim())));
-        }
-    }
-
     /// Reads the next raw line (comments included) with the file name, for parsing it in
     /// place; `None` at the end of the file.
     fn next_raw_located(&mut self) -> Option<Result<(&Path, u64, &str), IoError>> {
@@ -258,9 +226,15 @@ pub trait RecordFormat {
     /// Parses one data line (trimmed, not blank).
     fn parse(&mut self, path: &Path, line: u64, text: &str) -> Result<Self::Record, IoError>;
 
-    /// The record's time, which must increase strictly from line to line (`None`: the
-    /// format orders its records itself).
+    /// The record's time, which must increase from line to line (`None`: the format orders
+    /// its records itself).
     fn time(record: &Self::Record) -> Option<f64>;
+
+    /// Whether equal times on consecutive lines are an error (the default) or allowed (a
+    /// file with several lines per epoch).
+    fn strictly_increasing(&self) -> bool {
+        true
+    }
 }
 
 /// The records of a text file of one [`RecordFormat`], in file order; after the first error
@@ -283,11 +257,6 @@ impl<F: RecordFormat> Records<F> {
         })
     }
 
-    /// The format's state (what it learnt from the headers, say).
-    pub fn format(&self) -> &F {
-        &self.format
-    }
-
     fn next_record(&mut self) -> Option<Result<F::Record, IoError>> {
         loop {
             let (path, line, text) = match self.lines.next_raw_located()? {
@@ -303,9 +272,10 @@ impl<F: RecordFormat> Records<F> {
                     Err(e) => return Some(Err(e)),
                 }
             }
+            let strict = self.format.strictly_increasing();
             let record = self.format.parse(path, line, text).and_then(|r| {
                 if let Some(t) = F::time(&r) {
-                    check_time(path, line, self.previous, t, true)?;
+                    check_time(path, line, self.previous, t, strict)?;
                     self.previous = Some(t);
                 }
                 Ok(r)
