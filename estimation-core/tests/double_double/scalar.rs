@@ -20,18 +20,6 @@ use twofloat::TwoFloat;
 #[derive(Clone, Copy, Debug, Default, PartialEq, PartialOrd)]
 pub struct Dd(pub TwoFloat);
 
-impl Dd {
-    /// The value `hi + lo` (`|lo|` at most half an ulp of `hi`).
-    pub fn hi_lo(self) -> (f64, f64) {
-        (self.0.hi(), self.0.lo())
-    }
-
-    /// The exact quotient `a / b` of two `f64`, to double-double precision.
-    pub fn div_f64(a: f64, b: f64) -> Self {
-        Dd(TwoFloat::new_div(a, b))
-    }
-}
-
 impl fmt::Display for Dd {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         write!(f, "{:e} + {:e}", self.0.hi(), self.0.lo())
@@ -122,7 +110,7 @@ impl num_traits::Signed for Dd {
         if self > other {
             *self - *other
         } else {
-            Dd::from_f64(0.0)
+            Dd::of(0.0)
         }
     }
     fn signum(&self) -> Self {
@@ -256,7 +244,7 @@ impl ComplexField for Dd {
         self
     }
     fn imaginary(self) -> Dd {
-        Dd::from_f64(0.0)
+        Dd::of(0.0)
     }
     fn modulus(self) -> Dd {
         Dd(self.0.abs())
@@ -266,7 +254,7 @@ impl ComplexField for Dd {
     }
     fn argument(self) -> Dd {
         if self.0.hi() >= 0.0 {
-            Dd::from_f64(0.0)
+            Dd::of(0.0)
         } else {
             Dd(twofloat::consts::PI)
         }
@@ -315,7 +303,7 @@ impl ComplexField for Dd {
         (self.0.hi() >= 0.0).then(|| Dd(self.0.sqrt()))
     }
     fn recip(self) -> Dd {
-        Dd::from_f64(1.0) / self
+        Dd::of(1.0) / self
     }
     forward!(
         floor, ceil, round, trunc, fract, sin, cos, tan, asin, acos, atan, sinh, cosh, tanh, asinh,
@@ -393,11 +381,4 @@ impl Real for Dd {
         Dd(TwoFloat::from(2f64.powi(-106)))
     }
     const NAME: &'static str = "double-double";
-}
-
-impl Dd {
-    /// `value` as a double-double (exact).
-    pub fn from_f64(value: f64) -> Dd {
-        Dd(TwoFloat::from(value))
-    }
 }
