@@ -41,27 +41,14 @@ pub fn run(args: Args) -> Result<(), RunError> {
     };
     let s = &result.summary;
     println!(
-        "IMU samples {}, GNSS fixes used {} (rejected by the gate {}, skipped in outages {}), NHC updates {}, ZUPT updates {}",
-        s.imu_samples,
-        s.gnss_accepted,
-        s.gnss_rejected,
-        s.gnss_in_outage,
-        s.nhc_updates,
-        s.zupt_updates
+        "IMU samples {}, GNSS readings skipped in outages {}",
+        s.imu_samples, s.gnss_in_outage
     );
-    for (name, n) in [
-        ("Doppler", s.doppler),
-        ("barometer", s.barometer),
-        ("heading", s.heading),
-        ("pseudorange", s.pseudorange),
-        ("pseudorange-rate", s.pseudorange_rate),
-    ] {
-        if n.accepted + n.rejected > 0 {
-            println!(
-                "{name} updates {} (rejected by the gate {})",
-                n.accepted, n.rejected
-            );
-        }
+    for (name, n) in &s.aids {
+        println!(
+            "{name:>16} updates {} (rejected by the gate {})",
+            n.accepted, n.rejected
+        );
     }
     for a in &result.appended {
         println!("{:>12} = {:+.6e} ± {:.3e}", a.name, a.estimate, a.sigma);

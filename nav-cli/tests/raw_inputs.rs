@@ -114,12 +114,14 @@ fn raw_run_uses_every_fix_after_the_first_outage() {
     let s = result.summary;
     eprintln!(
         "used {}, rejected {}, in outage {}",
-        s.gnss_accepted, s.gnss_rejected, s.gnss_in_outage
+        s.aid("gnss_position").accepted,
+        s.aid("gnss_position").rejected,
+        s.gnss_in_outage
     );
-    assert_eq!(s.gnss_rejected, 0);
+    assert_eq!(s.aid("gnss_position").rejected, 0);
     // 4 Hz from the first fix after the IMU start (243261.749) to 243342.999: 325 epochs,
     // less the 60 skipped in the first outage
-    assert_eq!(s.gnss_accepted, 265);
+    assert_eq!(s.aid("gnss_position").accepted, 265);
     assert_eq!(s.gnss_in_outage, 60);
     std::fs::remove_dir_all(dir).ok();
 }

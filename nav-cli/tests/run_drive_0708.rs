@@ -64,7 +64,7 @@ fn a_short_full_gnss_run_follows_the_rtk_reference() {
         "rms V {}",
         e.all_after_skip.rms_v
     );
-    assert_eq!(result.summary.gnss_rejected, 0);
+    assert_eq!(result.summary.aid("gnss_position").rejected, 0);
     assert_eq!(result.files.len(), 3);
     let csv = std::fs::read_to_string(dir.join("out.csv")).unwrap();
     assert!(csv.starts_with("time,latitude_deg,longitude_deg,height,"));
@@ -144,7 +144,7 @@ fn injected_gnss_outliers_are_gated_and_leave_the_solution_unchanged() {
     c.inputs.gnss = gnss;
     let result = run_config(&c).unwrap();
     assert!(injected >= 4, "{injected}");
-    assert_eq!(result.summary.gnss_rejected, injected);
+    assert_eq!(result.summary.aid("gnss_position").rejected, injected);
     let d = horizontal_distance(
         &last_line(&dir.join("out.nav")),
         &last_line(&clean_dir.join("out.nav")),

@@ -6,11 +6,14 @@
 //! [`raw_run`]), the evaluation protocol ([`evaluate`]) and a simulated flight with truth
 //! ([`flight`]).
 //!
-//! The key design choice is that a run is a stream: readers yield time-ordered records, the
+//! The key design choices: a run is a stream — readers yield time-ordered records, the
 //! engine mechanizes every IMU sample and updates at every aiding epoch, and each solution
 //! epoch goes to a [`Sink`](engine::Sink) (the output files, and any observer a caller adds:
 //! the command line's figures are one). Memory does not grow with the length of the data,
 //! and nothing here prints, parses arguments or draws: the `nav` command (`nav-cli`) does.
+//! And the engine knows its aids only as plug-ins: a list of
+//! [`Sensor`](engine::Sensor)s, each bringing its readings, its model and its states
+//! ([`sensors`] holds the built-in ones, each in one file).
 #![warn(missing_docs)]
 
 pub mod engine;
@@ -19,3 +22,4 @@ pub mod flight;
 pub mod io;
 pub mod raw_run;
 pub mod run;
+pub mod sensors;

@@ -18,9 +18,10 @@ use ins_models::simulator::{
     ImuSimulator, InitialState as Start, Segment, Trajectory, TruthSample,
 };
 use nalgebra::{Vector2, Vector3};
-use nav_engine::engine::{
-    Engine, EngineSettings, InitialState, InitialUncertainty, PositionFix, TightEngine,
-    TightSettings,
+use nav_engine::engine::{Engine, EngineSettings, InitialState, InitialUncertainty, Readings};
+use nav_engine::sensors::{
+    ClockSettings, GnssPositionSensor, GnssPositionSettings, PositionFix, SatelliteEpoch,
+    SatelliteSensor,
 };
 use rand::{SeedableRng, rngs::StdRng};
 use rand_distr::{Distribution, StandardNormal};
@@ -247,16 +248,46 @@ pub fn run_with<const N: usize, const A: usize>(
         covariance_interval: s.covariance_interval,
         ..EngineSettings::default()
     };
-    let mut loose = Engine::new(model.clone(), 0.0, &init, &sigma, engine.clone()).expect("start");
-    let settings = TightSettings {
+    let gnss_settings = GnssPositionSettings::default();
+    let (fixes, fix_feed) = Readings::feed();
+    let loose_gnss = GnssPositionSensor::new(fixes, gnss_settings);
+    let mut loose = Engine::<N, N>::new(
+        model.clone(),
+        0.0,
+        &init,
+        &sigma,
         engine,
+        vec![Box::new(loose_gnss)],
+    )
+    .expect("start");
+    let clock = ClockSettings {
         clock: s.clock,
-        initial_clock: Vector2::zeros(),
-        initial_clock_sigma: Vector2::new(1e4, 10.0),
+        initial: Vector2::zeros(),
+        initial_sigma: Vector2::new(1e4, 10.0),
         sigma_pseudorange: s.sigma.0,
         sigma_pseudorange_rate: s.sigma.1,
+        lever_arm_b: gnss_settings.lever_arm_b,
+        gate_probability: gnss_settings.gate_probability,
     };
-    let mut tight = TightEngine::<N, A>::new(model, 0.0, &init, &sigma, settings).expect("start");
+    let (epochs, epoch_feed) = Readings::feed();
+    let satellites = SatelliteSensor::new(epochs, clock, constellation);
+    let mut tight = Engine::<N, A>::new(
+        model,
+        0.0,
+        &init,
+        &sigma,
+        engine,
+        vec![Box::new(satellites)],
+    )
+    .expect("start");
+    let clock_of = |e: &Engine<'_, N, A>| {
+        let a = e.appended_estimates();
+        (
+            Vector2::new(a[0].estimate, a[1].estimate),
+            Vector2::new(a[0].sigma, a[1].sigma),
+        )
+    };
+    let mut outcomes = Vec::new();
     let mut report = WindowReport {
         satellites: (usize::MAX, 0),
         ..WindowReport::default()
@@ -280,16 +311,20 @@ pub fn run_with<const N: usize, const A: usize>(
         if k.is_multiple_of(epoch_every) {
             let (r_a, v_a) = antenna(&truth);
             let obs = gnss.observe(t, &r_a, &v_a).expect("epoch");
-            let outcomes = tight
-                .update_satellites(&constellation, &obs)
-                .expect("tight update");
+            let tracked = obs.len();
+            epoch_feed.push(SatelliteEpoch {
+                time: t,
+                observations: obs,
+            });
+            outcomes.clear();
+            tight.update_due(&mut outcomes).expect("tight update");
             report.rejected += outcomes.iter().filter(|o| !o.accepted).count();
             if in_window {
-                report.satellites.1 = report.satellites.1.max(obs.len());
+                report.satellites.1 = report.satellites.1.max(tracked);
             } else {
-                report.satellites.0 = report.satellites.0.min(obs.len());
+                report.satellites.0 = report.satellites.0.min(tracked);
             }
-            if obs.len() >= 4 {
+            if tracked >= 4 {
                 let mut n = || -> f64 { StandardNormal.sample(&mut fix_rng) };
                 let (dn, de, du) = (n() * s.sigma_fix, n() * s.sigma_fix, n() * s.sigma_fix);
                 let m = ins_models::earth::meridian_radius(truth.lat) + truth.h;
@@ -300,9 +335,10 @@ pub fn run_with<const N: usize, const A: usize>(
                     geodetic: Vector3::new(truth.lat + dn / m, truth.lon + de / p, truth.h + du),
                     sigma_ned: Vector3::repeat(s.sigma_fix),
                 };
-                loose.update_position(&fix).expect("loose update");
+                fix_feed.push(fix);
+                loose.update_due(&mut Vec::new()).expect("loose update");
             }
-            let (clock, sd) = tight.clock();
+            let (clock, sd) = clock_of(&tight);
             let err = clock - gnss.clock();
             if t > 10.0 {
                 let z = Vector2::new(err[0].abs() / sd[0], err[1].abs() / sd[1]);

@@ -266,11 +266,14 @@ fn nav_run_with_doppler_barometer_and_heading_converges_in_closed_loop() {
     let config = nav_engine::run::config::RunConfig::from_file(&w.config).unwrap();
     let result = nav_engine::run::run_config(&config).unwrap();
     let s = &result.summary;
-    assert_eq!(s.doppler.accepted + s.doppler.rejected, 750);
-    assert_eq!(s.barometer.accepted + s.barometer.rejected, 750);
-    assert_eq!(s.heading.accepted + s.heading.rejected, 750);
+    assert_eq!(s.aid("doppler").accepted + s.aid("doppler").rejected, 750);
+    assert_eq!(
+        s.aid("barometer").accepted + s.aid("barometer").rejected,
+        750
+    );
+    assert_eq!(s.aid("heading").accepted + s.aid("heading").rejected, 750);
     assert!(
-        s.doppler.rejected + s.barometer.rejected + s.heading.rejected < 10,
+        s.aid("doppler").rejected + s.aid("barometer").rejected + s.aid("heading").rejected < 10,
         "{s:?}"
     );
     let truth = injected.appended();

@@ -103,11 +103,15 @@ fn nav_run_with_coupling_tight_beats_loose_in_the_three_satellite_window() {
     };
     let loose = run(&files.loose);
     let tight = run(&files.tight);
-    assert!(loose.summary.gnss_accepted > 100, "{:?}", loose.summary);
-    assert_eq!(loose.summary.pseudorange.accepted, 0);
-    assert_eq!(tight.summary.gnss_accepted, 0);
     assert!(
-        tight.summary.pseudorange.accepted > 1000,
+        loose.summary.aid("gnss_position").accepted > 100,
+        "{:?}",
+        loose.summary
+    );
+    assert_eq!(loose.summary.aid("pseudorange").accepted, 0);
+    assert_eq!(tight.summary.aid("gnss_position").accepted, 0);
+    assert!(
+        tight.summary.aid("pseudorange").accepted > 1000,
         "{:?}",
         tight.summary
     );

@@ -1,14 +1,12 @@
-//! The engine with its state model chosen at run time: each variant is a monomorphized
-//! [`Engine<N>`] (fully unrolled, allocation-free `N × N` algebra).
+//! The engine with its state model and size chosen at run time: each variant is a
+//! monomorphized [`Engine<N, A>`] (fully unrolled, allocation-free `A × A` algebra), picked
+//! from the INS model and the number of states the configured sensors append.
 
-use super::aided::{BarometerReading, DopplerReading, HeadingReading};
-use super::appended::AugmentedSettings;
-use super::core::{Engine, PositionFix};
+use super::core::{AppendedEstimate, Engine};
 use super::error::EngineError;
+use super::sensor::{Due, Fuse};
 use super::settings::{EngineSettings, InitialState, InitialUncertainty};
 use super::solution::{AidOutcome, Solution};
-use super::tight::{AppendedEstimate, AugmentedEngine};
-use aiding_models::pseudorange_simulator::SatelliteObservation;
 use ins_models::error_model::{
     Augmentation, ErrorModel, ErrorModelError, FIFTEEN_STATES, StochasticModel, TWENTY_ONE_STATES,
     WhiteNoise,
@@ -64,23 +62,35 @@ impl ModelSpec {
     }
 }
 
-/// The most states a run appends after the INS states: clock 2, Doppler 3 + 3 + 3,
-/// barometer 1, heading 1. The augmented engines have this fixed size (unused states are
-/// held at zero with zero variance), so two monomorphizations serve every configuration.
-pub const APPENDED_STATES: usize = 13;
+/// The most states the sensors of one run may append together: the size of the engines
+/// with appended states is `N + APPENDED_CAPACITY` (unused states are held at zero with
+/// zero variance), so that two sizes per INS model serve every configuration. A receiver
+/// clock (2), a Doppler sensor with three scale factors (9), a barometer (1), a heading
+/// bias (1) and three more fit.
+pub const APPENDED_CAPACITY: usize = 16;
 
-/// An [`Engine`] of one of the [`StateModel`] sizes, or an [`AugmentedEngine`] of one of
-/// them with [`APPENDED_STATES`] appended.
-#[derive(Debug, Clone)]
-pub enum AnyEngine {
+const S15: usize = FIFTEEN_STATES;
+const S21: usize = TWENTY_ONE_STATES;
+const A15: usize = FIFTEEN_STATES + APPENDED_CAPACITY;
+const A21: usize = TWENTY_ONE_STATES + APPENDED_CAPACITY;
+
+/// A sensor that updates an engine of every size [`AnyEngine`] builds: any type with
+/// `impl<const A: usize> Fuse<A>` is one.
+pub trait AnySize: Fuse<S15> + Fuse<S21> + Fuse<A15> + Fuse<A21> {}
+
+impl<T: Fuse<S15> + Fuse<S21> + Fuse<A15> + Fuse<A21>> AnySize for T {}
+
+/// An [`Engine`] of one of the [`StateModel`] sizes, without or with appended states.
+#[derive(Debug)]
+pub enum AnyEngine<'s> {
     /// 15 states.
-    Fifteen(Box<Engine<FIFTEEN_STATES>>),
+    Fifteen(Box<Engine<'s, S15, S15>>),
     /// 21 states.
-    TwentyOne(Box<Engine<TWENTY_ONE_STATES>>),
+    TwentyOne(Box<Engine<'s, S21, S21>>),
     /// 15 INS states and the appended ones.
-    Augmented15(Box<AugmentedEngine<FIFTEEN_STATES, { FIFTEEN_STATES + APPENDED_STATES }>>),
+    Augmented15(Box<Engine<'s, S15, A15>>),
     /// 21 INS states and the appended ones.
-    Augmented21(Box<AugmentedEngine<TWENTY_ONE_STATES, { TWENTY_ONE_STATES + APPENDED_STATES }>>),
+    Augmented21(Box<Engine<'s, S21, A21>>),
 }
 
 macro_rules! dispatch {
@@ -94,153 +104,73 @@ macro_rules! dispatch {
     };
 }
 
-/// One aiding input of a run, in time order with the others.
-#[derive(Debug, Clone, PartialEq)]
-pub enum Aiding {
-    /// A GNSS position fix (loosely coupled).
-    Position(PositionFix),
-    /// One epoch of pseudoranges and rates (tightly coupled).
-    Satellites {
-        /// GPS seconds of week.
-        time: f64,
-        /// The tracked satellites.
-        observations: Vec<SatelliteObservation>,
-    },
-    /// A Doppler velocity.
-    Doppler(DopplerReading),
-    /// A barometric height.
-    Barometer(BarometerReading),
-    /// A heading.
-    Heading(HeadingReading),
+/// The sensors as sensors of an engine of `A` states (trait upcasting: `Fuse<A>` is a
+/// supertrait of [`AnySize`] for each size built).
+macro_rules! upcast {
+    ($sensors:expr, $a:expr) => {
+        $sensors
+            .into_iter()
+            .map(|s| -> Box<dyn Fuse<{ $a }> + 's> { s })
+            .collect()
+    };
 }
 
-impl Aiding {
-    /// Its time \[s of week\].
-    pub fn time(&self) -> f64 {
-        match self {
-            Aiding::Position(f) => f.time,
-            Aiding::Satellites { time, .. } => *time,
-            Aiding::Doppler(r) => r.time,
-            Aiding::Barometer(r) => r.time,
-            Aiding::Heading(r) => r.time,
-        }
-    }
-
-    /// Whether it is GNSS (and so skipped inside an outage window).
-    pub fn is_gnss(&self) -> bool {
-        matches!(self, Aiding::Position(_) | Aiding::Satellites { .. })
-    }
-}
-
-fn unconfigured(what: &'static str) -> EngineError {
-    EngineError::Setting {
-        what,
-        reason: "this input needs the augmented engine (configure the sensor)".into(),
-    }
-}
-
-impl AnyEngine {
-    /// An engine of the model `spec` at `time`.
+impl<'s> AnyEngine<'s> {
+    /// An engine of the model `spec` at `time` with `sensors` (in the order they update at
+    /// equal times): INS states only if no sensor appends states, else with
+    /// [`APPENDED_CAPACITY`] appended states.
     pub fn new(
         spec: &ModelSpec,
         time: f64,
         init: &InitialState,
         sigma: &InitialUncertainty,
         settings: EngineSettings,
+        sensors: Vec<Box<dyn AnySize + 's>>,
     ) -> Result<Self, EngineError> {
+        let appended: usize = sensors.iter().map(|s| s.appended().len()).sum();
+        if appended > APPENDED_CAPACITY {
+            return Err(EngineError::Setting {
+                what: "sensors",
+                reason: format!(
+                    "{appended} appended states; an engine holds at most {APPENDED_CAPACITY}"
+                ),
+            });
+        }
         let (t, i, s) = (time, init, sigma);
-        Ok(match spec.states {
-            StateModel::Fifteen => {
-                Self::Fifteen(Box::new(Engine::new(spec.model()?, t, i, s, settings)?))
-            }
-            StateModel::TwentyOne => {
-                Self::TwentyOne(Box::new(Engine::new(spec.model()?, t, i, s, settings)?))
-            }
-        })
-    }
-
-    /// An augmented engine of the model `spec` at `time` (clock and sensor states as
-    /// configured in `settings`).
-    pub fn augmented(
-        spec: &ModelSpec,
-        time: f64,
-        init: &InitialState,
-        sigma: &InitialUncertainty,
-        settings: AugmentedSettings,
-    ) -> Result<Self, EngineError> {
-        let (t, i, s) = (time, init, sigma);
-        Ok(match spec.states {
-            StateModel::Fifteen => Self::Augmented15(Box::new(AugmentedEngine::new(
+        Ok(match (spec.states, appended > 0) {
+            (StateModel::Fifteen, false) => Self::Fifteen(Box::new(Engine::new(
                 spec.model()?,
                 t,
                 i,
                 s,
                 settings,
+                upcast!(sensors, S15),
             )?)),
-            StateModel::TwentyOne => Self::Augmented21(Box::new(AugmentedEngine::new(
+            (StateModel::TwentyOne, false) => Self::TwentyOne(Box::new(Engine::new(
                 spec.model()?,
                 t,
                 i,
                 s,
                 settings,
+                upcast!(sensors, S21),
+            )?)),
+            (StateModel::Fifteen, true) => Self::Augmented15(Box::new(Engine::new(
+                spec.model()?,
+                t,
+                i,
+                s,
+                settings,
+                upcast!(sensors, A15),
+            )?)),
+            (StateModel::TwentyOne, true) => Self::Augmented21(Box::new(Engine::new(
+                spec.model()?,
+                t,
+                i,
+                s,
+                settings,
+                upcast!(sensors, A21),
             )?)),
         })
-    }
-
-    /// Updates with one aiding input at the current time (the caller mechanizes to its
-    /// time); every outcome goes to `out`.
-    pub fn update_aiding(
-        &mut self,
-        aiding: &Aiding,
-        out: &mut Vec<AidOutcome>,
-    ) -> Result<(), EngineError> {
-        macro_rules! augmented {
-            ($self:ident, $e:ident => $body:expr) => {
-                match $self {
-                    AnyEngine::Augmented15($e) => $body,
-                    AnyEngine::Augmented21($e) => $body,
-                    _ => return Err(unconfigured("aiding input")),
-                }
-            };
-        }
-        match aiding {
-            Aiding::Position(fix) => out.push(self.update_position(fix)?),
-            Aiding::Satellites { observations, .. } => {
-                let outcomes = augmented!(self, e => {
-                    let constellation = e
-                        .settings()
-                        .clock
-                        .as_ref()
-                        .and_then(|c| c.constellation.clone())
-                        .ok_or_else(|| unconfigured("pseudorange"))?;
-                    e.update_satellites(&constellation, observations)?
-                });
-                out.extend(outcomes);
-            }
-            Aiding::Doppler(r) => out.push(augmented!(self, e => e.update_doppler(r)?)),
-            Aiding::Barometer(r) => out.push(augmented!(self, e => e.update_barometer(r)?)),
-            Aiding::Heading(r) => out.push(augmented!(self, e => e.update_heading(r)?)),
-        }
-        Ok(())
-    }
-
-    /// The appended states' estimates (empty for the INS-only engines).
-    pub fn appended_estimates(&self) -> Vec<AppendedEstimate> {
-        match self {
-            AnyEngine::Augmented15(e) => e.appended_estimates(),
-            AnyEngine::Augmented21(e) => e.appended_estimates(),
-            _ => Vec::new(),
-        }
-    }
-
-    /// Current time \[s of week\].
-    pub fn time(&self) -> f64 {
-        dispatch!(self, e => e.time())
-    }
-
-    /// The navigation state.
-    pub fn navigation(&self) -> &NavState {
-        dispatch!(self, e => e.navigation())
     }
 
     /// See [`Engine::propagate`].
@@ -253,19 +183,54 @@ impl AnyEngine {
         dispatch!(self, e => e.propagate(time, dtheta, dv))
     }
 
-    /// See [`Engine::update_position`].
-    pub fn update_position(&mut self, fix: &PositionFix) -> Result<AidOutcome, EngineError> {
-        dispatch!(self, e => e.update_position(fix))
+    /// See [`Engine::sensor_count`].
+    pub fn sensor_count(&self) -> usize {
+        dispatch!(self, e => e.sensor_count())
     }
 
-    /// See [`Engine::update_nhc`].
-    pub fn update_nhc(&mut self) -> Result<Option<AidOutcome>, EngineError> {
-        dispatch!(self, e => e.update_nhc())
+    /// See [`Engine::due`].
+    pub fn due(&mut self, k: usize) -> Result<Option<Due>, EngineError> {
+        dispatch!(self, e => e.due(k))
     }
 
-    /// See [`Engine::update_zupt`].
-    pub fn update_zupt(&mut self) -> Result<Option<AidOutcome>, EngineError> {
-        dispatch!(self, e => e.update_zupt())
+    /// See [`Engine::is_gnss`].
+    pub fn is_gnss(&self, k: usize) -> bool {
+        dispatch!(self, e => e.is_gnss(k))
+    }
+
+    /// See [`Engine::skip`].
+    pub fn skip(&mut self, k: usize) {
+        dispatch!(self, e => e.skip(k))
+    }
+
+    /// See [`Engine::update`].
+    pub fn update(&mut self, k: usize, out: &mut Vec<AidOutcome>) -> Result<(), EngineError> {
+        dispatch!(self, e => e.update(k, out))
+    }
+
+    /// See [`Engine::update_due`].
+    pub fn update_due(&mut self, out: &mut Vec<AidOutcome>) -> Result<(), EngineError> {
+        dispatch!(self, e => e.update_due(out))
+    }
+
+    /// See [`Engine::outcome_names`].
+    pub fn outcome_names(&self) -> Vec<&'static str> {
+        dispatch!(self, e => e.outcome_names())
+    }
+
+    /// See [`Engine::appended_estimates`].
+    pub fn appended_estimates(&self) -> Vec<AppendedEstimate> {
+        dispatch!(self, e => e.appended_estimates())
+    }
+
+    /// Current time \[s of week\].
+    pub fn time(&self) -> f64 {
+        dispatch!(self, e => e.time())
+    }
+
+    /// The navigation state.
+    pub fn navigation(&self) -> &NavState {
+        dispatch!(self, e => e.navigation())
     }
 
     /// See [`Engine::solution`].
@@ -275,11 +240,6 @@ impl AnyEngine {
 
     /// The settings.
     pub fn settings(&self) -> &EngineSettings {
-        match self {
-            AnyEngine::Fifteen(e) => e.settings(),
-            AnyEngine::TwentyOne(e) => e.settings(),
-            AnyEngine::Augmented15(e) => &e.settings().engine,
-            AnyEngine::Augmented21(e) => &e.settings().engine,
-        }
+        dispatch!(self, e => e.settings())
     }
 }

@@ -1,247 +1,27 @@
-//! The states a run appends after the INS error states: the receiver clock (tightly
-//! coupled) and the error states of the configured sensors (Doppler bias, scale factor and
-//! boresight; barometer bias; heading bias), each block with the stochastic model its aid
-//! declares ([`Aid::appended_dynamics`]).
+//! The states a run appends after the INS error states: each sensor's block (a receiver
+//! clock's bias and drift; a Doppler sensor's bias, scale factor and boresight; a
+//! barometer's bias; …), with the stochastic model the sensor declares
+//! ([`Sensor::appended`](super::Sensor::appended)).
 //!
-//! Layout of an `A`-state [`AugmentedEngine`](super::AugmentedEngine) with `N` INS states:
+//! Layout of an `A`-state [`Engine`](super::Engine) with `N` INS states:
 //!
 //! ```text
 //! 0 … N−1     INS (position, velocity, attitude, instrument errors)
-//! N …         clock bias, drift            (if tightly coupled)
-//!   …         Doppler b (3), k (K), μ (3)  (if a Doppler sensor is configured)
-//!   …         barometer bias               (if a barometer is configured)
-//!   …         heading bias                 (if a heading sensor with a bias is configured)
+//! N …         the first sensor's block, then the next sensor's, in the order of the list
 //!   … A−1     unused: zero, zero variance, Φ = I, Q = 0 (the engine's fixed size)
 //! ```
 //!
 //! Closed loop: each appended state keeps a total estimate `x̂_a`; an accepted update adds
-//! its error estimate `δx̂_a` and resets it, as for the instrument corrections. The aids are
-//! linearized at `δx = 0` with their measurement first corrected by the estimates (see
-//! [`super::AugmentedEngine`]).
+//! its error estimate `δx̂_a` and resets it, as for the instrument corrections. A sensor
+//! linearizes its aid at `δx = 0` with its reading first corrected by its estimates.
 
-use super::settings::EngineSettings;
-use aiding_models::{
-    Aid, AppendedDynamics, Barometer, Constellation, DopplerErrors, DopplerVelocity,
-    ErrorStateIndex, Heading, ReceiverClock,
-};
-use ins_models::error_model::StochasticModel;
-use nalgebra::{DMatrix, Matrix3, Vector2, Vector3};
+use super::sensor::Appended;
+use aiding_models::AppendedDynamics;
+use nalgebra::DMatrix;
 
-/// The receiver clock of a tightly coupled run.
-#[derive(Debug, Clone, PartialEq)]
-pub struct ClockSettings {
-    /// The receiver oscillator (its h₀, h₋₂).
-    pub clock: ReceiverClock,
-    /// Initial clock bias \[m\] and drift \[m/s\] estimates.
-    pub initial: Vector2<f64>,
-    /// Their standard deviations.
-    pub initial_sigma: Vector2<f64>,
-    /// Pseudorange standard deviation \[m\].
-    pub sigma_pseudorange: f64,
-    /// Pseudorange-rate standard deviation \[m/s\].
-    pub sigma_pseudorange_rate: f64,
-    /// The satellites' orbits (`None`: given to each update by the caller).
-    pub constellation: Option<Constellation>,
-}
-
-/// A Doppler velocity sensor (radar, DVL) and its error states.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct DopplerSettings {
-    /// Sensor lever arm from the IMU, body front, right, down \[m\].
-    pub lever_arm_b: Vector3<f64>,
-    /// Nominal mounting `C_B^S` (body to sensor axes).
-    pub c_b_s: Matrix3<f64>,
-    /// Measurement standard deviations, sensor axes \[m/s\].
-    pub sigma: Vector3<f64>,
-    /// Scale-factor states: 1 (common to the three axes) or 3 (one per axis).
-    pub scale_factors: usize,
-    /// Stochastic models of bias, scale factor and boresight.
-    pub errors: DopplerErrors,
-    /// Initial standard deviations of bias \[m/s\], scale factor \[–\], boresight \[rad\].
-    pub initial_sigma: Vector3<f64>,
-    /// χ² gate probability (`None`: no gate).
-    pub gate_probability: Option<f64>,
-}
-
-/// A barometric altimeter and its bias state.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct BarometerSettings {
-    /// Pressure-port lever arm from the IMU, body axes \[m\].
-    pub lever_arm_b: Vector3<f64>,
-    /// Measurement standard deviation \[m\].
-    pub sigma: f64,
-    /// Stochastic model of the bias.
-    pub bias: StochasticModel,
-    /// Initial standard deviation of the bias \[m\].
-    pub initial_sigma: f64,
-    /// χ² gate probability (`None`: no gate).
-    pub gate_probability: Option<f64>,
-}
-
-/// A heading sensor (compass) and its optional bias state.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct HeadingSettings {
-    /// Measurement standard deviation \[rad\].
-    pub sigma: f64,
-    /// Stochastic model of the bias, and its initial standard deviation \[rad\] (`None`: no
-    /// bias state).
-    pub bias: Option<(StochasticModel, f64)>,
-    /// χ² gate probability (`None`: no gate).
-    pub gate_probability: Option<f64>,
-}
-
-/// Everything an [`AugmentedEngine`](super::AugmentedEngine) is told.
-#[derive(Debug, Clone, PartialEq)]
-pub struct AugmentedSettings {
-    /// Filter form, covariance interval, lever arm, GNSS gating, NHC, ZUPT.
-    pub engine: EngineSettings,
-    /// The receiver clock (tightly coupled), if any.
-    pub clock: Option<ClockSettings>,
-    /// A Doppler sensor, if any.
-    pub doppler: Option<DopplerSettings>,
-    /// A barometer, if any.
-    pub barometer: Option<BarometerSettings>,
-    /// A heading sensor, if any.
-    pub heading: Option<HeadingSettings>,
-}
-
-/// Where each appended block starts in the error state.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
-pub struct AppendedLayout {
-    /// Clock bias, drift.
-    pub clock: Option<usize>,
-    /// Doppler bias (3), then scale factor (K), then boresight (3).
-    pub doppler: Option<usize>,
-    /// Barometer bias.
-    pub barometer: Option<usize>,
-    /// Heading bias.
-    pub heading: Option<usize>,
-    /// One past the last appended state used.
-    pub end: usize,
-}
-
-/// A template of the Doppler aid for its appended blocks (names, dynamics).
-pub(crate) fn doppler_template<const K: usize>(d: &DopplerSettings) -> DopplerVelocity<K> {
-    DopplerVelocity {
-        ins_latitude: 0.0,
-        ins_velocity_enu: Vector3::zeros(),
-        c_b_l: Matrix3::identity(),
-        omega_ib_b: Vector3::zeros(),
-        lever_arm_b: d.lever_arm_b,
-        c_b_s: d.c_b_s,
-        velocity_s: Vector3::zeros(),
-        sigma_s: d.sigma,
-        index: ErrorStateIndex::NINE,
-        states: 0,
-        errors: d.errors,
-    }
-}
-
-/// A template of the barometer aid.
-pub(crate) fn barometer_template(b: &BarometerSettings) -> Barometer {
-    Barometer {
-        ins_height: 0.0,
-        c_b_l: Matrix3::identity(),
-        lever_arm_b: b.lever_arm_b,
-        height: 0.0,
-        sigma: b.sigma,
-        index: ErrorStateIndex::NINE,
-        state: 0,
-        bias: b.bias,
-    }
-}
-
-/// A template of the heading aid with a bias state.
-pub(crate) fn heading_template(bias: StochasticModel, sigma: f64) -> Heading<true> {
-    Heading {
-        c_b_l: Matrix3::identity(),
-        heading: 0.0,
-        sigma,
-        index: ErrorStateIndex::NINE,
-        state: 0,
-        bias,
-    }
-}
-
-/// One appended block: name, component names, dynamics and initial standard deviations.
-pub(crate) struct Block {
-    pub names: Vec<String>,
-    pub dynamics: AppendedDynamics,
-    pub sigma: Vec<f64>,
-}
-
-fn block_of<const M: usize, T: Aid<M>>(aid: &T, sigma: Vec<f64>) -> Block {
-    let names = T::appended_states()
-        .iter()
-        .flat_map(|(_, components)| components.iter().map(|c| (*c).to_string()))
-        .collect();
-    Block {
-        names,
-        dynamics: aid.appended_dynamics(),
-        sigma,
-    }
-}
-
-impl AugmentedSettings {
-    /// The appended blocks in layout order, starting at state `n`, and their layout.
-    pub(crate) fn blocks(&self, n: usize) -> (AppendedLayout, Vec<Block>) {
-        let mut layout = AppendedLayout::default();
-        let mut blocks = Vec::new();
-        let mut at = n;
-        let mut place = |slot: &mut Option<usize>, block: Block| {
-            *slot = Some(at);
-            at += block.sigma.len();
-            blocks.push(block);
-        };
-        if let Some(c) = &self.clock {
-            let f = c.clock.dynamics_matrix();
-            let q = c.clock.noise_density();
-            place(
-                &mut layout.clock,
-                Block {
-                    names: vec!["clock_bias".into(), "clock_drift".into()],
-                    dynamics: AppendedDynamics::new(
-                        DMatrix::from_fn(2, 2, |i, j| f[(i, j)]),
-                        DMatrix::from_fn(2, 2, |i, j| q[(i, j)]),
-                    ),
-                    sigma: vec![c.initial_sigma[0], c.initial_sigma[1]],
-                },
-            );
-        }
-        if let Some(d) = &self.doppler {
-            let s = d.initial_sigma;
-            let k = if d.scale_factors == 1 { 1 } else { 3 };
-            let mut sigma = vec![s[0]; 3];
-            sigma.extend(std::iter::repeat_n(s[1], k));
-            sigma.extend([s[2]; 3]);
-            let block = if k == 1 {
-                block_of::<3, _>(&doppler_template::<1>(d), sigma)
-            } else {
-                block_of::<3, _>(&doppler_template::<3>(d), sigma)
-            };
-            place(&mut layout.doppler, block);
-        }
-        if let Some(b) = &self.barometer {
-            place(
-                &mut layout.barometer,
-                block_of::<1, _>(&barometer_template(b), vec![b.initial_sigma]),
-            );
-        }
-        if let Some(h) = &self.heading
-            && let Some((model, sigma)) = h.bias
-        {
-            place(
-                &mut layout.heading,
-                block_of::<1, _>(&heading_template(model, h.sigma), vec![sigma]),
-            );
-        }
-        layout.end = at;
-        (layout, blocks)
-    }
-}
-
-/// The block-diagonal continuous dynamics of the blocks, padded with zeros to `p` states.
-pub(crate) fn stacked_dynamics(blocks: &[Block], p: usize) -> AppendedDynamics {
+/// The block-diagonal continuous dynamics of the blocks.
+pub(crate) fn stacked_dynamics(blocks: &[Appended]) -> AppendedDynamics {
+    let p: usize = blocks.iter().map(Appended::len).sum();
     let mut f = DMatrix::zeros(p, p);
     let mut qc = DMatrix::zeros(p, p);
     let mut at = 0;
@@ -279,6 +59,8 @@ pub fn van_loan(d: &AppendedDynamics, dt: f64) -> (DMatrix<f64>, DMatrix<f64>) {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use aiding_models::ReceiverClock;
+    use ins_models::error_model::StochasticModel;
 
     /// Van Loan reproduces the closed forms: the clock's `Φ`, `Q_d` (Brown & Hwang 2012,
     /// eq. 9.3.11) and a Gauss–Markov state's `e^{−Δt/τ}`, `σ²(1 − e^{−2Δt/τ})`.

@@ -1,67 +1,133 @@
-//! One closed-loop error-state GNSS/INS filter of `N` states: mechanization at the IMU
-//! rate, covariance propagation, aiding updates with χ² gating, feedback and reset.
+//! The closed-loop error-state GNSS/INS filter: `N` INS error states (15 or 21) followed by
+//! the states the sensors append, `A` in all. Mechanization at the IMU rate, covariance
+//! propagation every few samples, each sensor's updates at its readings' times with its
+//! gate, feedback and reset.
+//!
+//! With no sensor appending states the engine is `Engine<N, N>`; a tightly coupled run is
+//! the same engine with the receiver clock's states appended by its sensor.
 
+use super::appended::stacked_dynamics;
 use super::correction::{ImuCorrection, InstrumentOffsets};
 use super::error::EngineError;
 use super::filter::ErrorFilter;
-use super::propagation::CovariancePropagator;
+use super::propagation::{CovariancePropagator, Flush};
+use super::sensor::{Due, Fuse, Fusion};
 use super::settings::{EngineSettings, InitialState, InitialUncertainty};
 use super::solution::{AidOutcome, Solution};
 use super::start::{self, Inertial};
-use aiding_models::{Aid, ErrorStateIndex, GnssPosition, NonHolonomic, ZeroVelocity, linearize_by};
-use estimation_core::filter::Gate;
-use estimation_core::model::Measurement;
+use aiding_models::ErrorStateIndex;
 use ins_models::error_model::ErrorModel;
 use ins_models::mechanization::NavState;
-use nalgebra::Vector3;
+use nalgebra::{SVector, Vector3};
+use std::ops::Range;
 
-/// A GNSS position fix of the antenna.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct PositionFix {
-    /// GPS seconds of week.
-    pub time: f64,
-    /// Latitude, longitude \[rad\], height \[m\].
-    pub geodetic: Vector3<f64>,
-    /// Standard deviations north, east, down \[m\].
-    pub sigma_ned: Vector3<f64>,
+/// One appended state's estimate.
+#[derive(Debug, Clone, PartialEq)]
+pub struct AppendedEstimate {
+    /// The state's name (`b_dx`, `k_d`, `μ_x`, `b_h`, `b_ψ`, `clock_bias`, …).
+    pub name: String,
+    /// Total estimate (units of the state).
+    pub estimate: f64,
+    /// Its standard deviation.
+    pub sigma: f64,
 }
 
-/// The closed-loop integration filter with an `N`-state error model.
-#[derive(Debug, Clone)]
-pub struct Engine<const N: usize> {
+/// The closed-loop filter of `N` INS error states and `A − N` appended states, with its
+/// sensors.
+pub struct Engine<'s, const N: usize, const A: usize> {
     inertial: Inertial,
-    filter: ErrorFilter<N>,
-    propagator: CovariancePropagator<N>,
+    filter: ErrorFilter<A>,
+    propagator: CovariancePropagator<N, A>,
     index: ErrorStateIndex,
     instruments: InstrumentOffsets,
     settings: EngineSettings,
-    rejected_in_a_row: usize,
+    sensors: Vec<Box<dyn Fuse<A> + 's>>,
+    /// Each sensor's states.
+    blocks: Vec<Range<usize>>,
+    /// Total estimates of the appended states (entries below `N` unused, zero).
+    estimates: SVector<f64, A>,
+    names: Vec<String>,
+    angular_rate: Vector3<f64>,
 }
 
-impl<const N: usize> Engine<N> {
-    /// A filter at `time` with the initial state and uncertainty.
+impl<const N: usize, const A: usize> std::fmt::Debug for Engine<'_, N, A> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Engine")
+            .field("time", &self.inertial.time)
+            .field("navigation", &self.inertial.ins.state)
+            .field("filter", &self.filter.kind())
+            .field(
+                "sensors",
+                &self.sensors.iter().map(|s| s.name()).collect::<Vec<_>>(),
+            )
+            .field("appended", &self.names)
+            .finish_non_exhaustive()
+    }
+}
+
+impl<'s, const N: usize, const A: usize> Engine<'s, N, A> {
+    /// A filter at `time` with the initial state and uncertainty and the sensors, in the
+    /// order they update at equal times. `A` must hold the `N` INS states and every sensor's
+    /// appended block (states past the last block are held at zero with zero variance).
     pub fn new(
         model: ErrorModel<N>,
         time: f64,
         init: &InitialState,
         sigma: &InitialUncertainty,
         settings: EngineSettings,
+        mut sensors: Vec<Box<dyn Fuse<A> + 's>>,
     ) -> Result<Self, EngineError> {
+        let mut blocks = Vec::with_capacity(sensors.len());
+        let mut appended = Vec::new();
+        let mut at = N;
+        for s in &sensors {
+            let a = s.appended();
+            a.check(s.name())?;
+            blocks.push(at..at + a.len());
+            at += a.len();
+            appended.push(a);
+        }
+        if at > A {
+            return Err(EngineError::Setting {
+                what: "engine state size",
+                reason: format!(
+                    "{A} states for an {N}-state INS model and {} appended states",
+                    at - N
+                ),
+            });
+        }
         let (index, instruments) = start::offsets(model.layout(), time)?;
-        let sd = start::ins_sigma::<N>(&index, &instruments, sigma);
+        let mut sd = start::ins_sigma::<A>(&index, &instruments, sigma);
+        let mut estimates = SVector::<f64, A>::zeros();
+        let mut names = Vec::new();
+        for (a, block) in appended.iter().zip(&blocks) {
+            for (k, i) in block.clone().enumerate() {
+                sd[i] = a.sigma[k];
+                estimates[i] = a.initial[k];
+            }
+            names.extend(a.names.iter().cloned());
+        }
         let filter = start::initial_filter(settings.filter, &sd, time)?;
+        for s in &mut sensors {
+            s.start(time);
+        }
         Ok(Self {
-            inertial: Inertial::new(init, time, &settings),
+            inertial: Inertial::new(init, time),
             filter,
-            propagator: CovariancePropagator::with_jacobian(
+            propagator: CovariancePropagator::new(
                 model,
+                stacked_dynamics(&appended),
                 settings.covariance_interval,
                 settings.jacobian,
             ),
             index,
             instruments,
             settings,
-            rejected_in_a_row: 0,
+            sensors,
+            blocks,
+            estimates,
+            names,
+            angular_rate: Vector3::zeros(),
         })
     }
 
@@ -80,8 +146,8 @@ impl<const N: usize> Engine<N> {
         &self.inertial.correction
     }
 
-    /// The error filter.
-    pub fn filter(&self) -> &ErrorFilter<N> {
+    /// The error filter (INS states, then the appended states).
+    pub fn filter(&self) -> &ErrorFilter<A> {
         &self.filter
     }
 
@@ -90,8 +156,36 @@ impl<const N: usize> Engine<N> {
         &self.settings
     }
 
+    /// Number of sensors.
+    pub fn sensor_count(&self) -> usize {
+        self.sensors.len()
+    }
+
+    /// The outcome names of every sensor, in sensor order.
+    pub fn outcome_names(&self) -> Vec<&'static str> {
+        self.sensors
+            .iter()
+            .flat_map(|s| s.outcome_names())
+            .collect()
+    }
+
+    /// Every appended state's total estimate and standard deviation, in layout order.
+    pub fn appended_estimates(&self) -> Vec<AppendedEstimate> {
+        let sd = self.filter.standard_deviations();
+        self.names
+            .iter()
+            .enumerate()
+            .map(|(k, name)| AppendedEstimate {
+                name: name.clone(),
+                estimate: self.estimates[N + k],
+                sigma: sd[N + k],
+            })
+            .collect()
+    }
+
     /// Mechanizes one raw IMU increment ending at `time` (the interval is
-    /// `time − self.time()`); propagates the covariance when its interval is complete.
+    /// `time − self.time()`), shows the corrected increment to every sensor, and
+    /// propagates the covariance when its interval is complete.
     pub fn propagate(
         &mut self,
         time: f64,
@@ -99,81 +193,79 @@ impl<const N: usize> Engine<N> {
         dv: &Vector3<f64>,
     ) -> Result<(), EngineError> {
         let imu = self.inertial.step(time, dtheta, dv)?;
+        self.angular_rate = imu.dtheta / imu.dt;
+        for (s, block) in self.sensors.iter_mut().zip(&self.blocks) {
+            s.advance(&imu, &mut self.estimates.as_mut_slice()[block.clone()]);
+        }
         if self.propagator.add(&imu) {
-            self.flush_covariance()?;
+            self.propagator
+                .flush(&self.inertial.ins.state, &mut self.filter)
+                .map_err(start::filter_error(self.inertial.time, "propagate"))?;
         }
         Ok(())
     }
 
-    fn flush_covariance(&mut self) -> Result<(), EngineError> {
-        self.propagator
-            .flush(&self.inertial.ins.state, &mut self.filter)
-            .map_err(start::filter_error(self.inertial.time, "propagate"))
+    /// When sensor `k`'s next reading is due (`None`: no more, or no such sensor).
+    pub fn due(&mut self, k: usize) -> Result<Option<Due>, EngineError> {
+        match self.sensors.get_mut(k) {
+            Some(s) => s.next(),
+            None => Ok(None),
+        }
     }
 
-    /// Linearizes `aid` (`H` by the configured Jacobian method: generated by default),
-    /// updates with gating, feeds the estimate back and resets it.
-    fn update<A, const M: usize>(
-        &mut self,
-        aid: &A,
-        gate: Gate<f64>,
-        stage: &'static str,
-    ) -> Result<AidOutcome, EngineError>
-    where
-        A: Measurement<N, M> + Aid<M>,
-    {
-        self.flush_covariance()?;
-        let lin = linearize_by::<A, N, M>(aid, self.settings.jacobian);
-        let (outcome, _) = start::update(
-            &mut self.filter,
-            &mut self.inertial,
-            &self.instruments,
-            A::NAME,
-            &lin,
-            gate,
-            stage,
-        )?;
-        Ok(outcome)
+    /// Whether sensor `k`'s readings are GNSS.
+    pub fn is_gnss(&self, k: usize) -> bool {
+        self.sensors.get(k).is_some_and(|s| s.is_gnss())
     }
 
-    /// GNSS position update at the current time (the caller mechanizes to the fix time).
-    pub fn update_position(&mut self, fix: &PositionFix) -> Result<AidOutcome, EngineError> {
-        let aid = start::position_aid(&self.inertial.ins.state, fix, &self.settings, self.index);
-        let gate = start::gnss_gate(&self.settings, self.rejected_in_a_row);
-        let outcome = self.update::<GnssPosition, 3>(&aid, gate, "update gnss_position")?;
-        self.rejected_in_a_row = if outcome.accepted {
-            0
-        } else {
-            self.rejected_in_a_row + 1
+    /// Drops sensor `k`'s next reading unused.
+    pub fn skip(&mut self, k: usize) {
+        if let Some(s) = self.sensors.get_mut(k) {
+            s.skip();
+        }
+    }
+
+    /// Updates with sensor `k`'s next reading at the current time (the caller mechanizes to
+    /// its time); every outcome goes to `out`.
+    pub fn update(&mut self, k: usize, out: &mut Vec<AidOutcome>) -> Result<(), EngineError> {
+        let Some(sensor) = self.sensors.get_mut(k) else {
+            return Ok(());
         };
-        Ok(outcome)
+        let mut fusion = Fusion {
+            inertial: &mut self.inertial,
+            filter: &mut self.filter,
+            propagator: &mut self.propagator,
+            instruments: &self.instruments,
+            settings: &self.settings,
+            estimates: &mut self.estimates,
+            ins_states: N,
+            index: self.index,
+            angular_rate: self.angular_rate,
+            block: self.blocks[k].clone(),
+            outcomes: out,
+        };
+        sensor.update(&mut fusion)
     }
 
-    /// Non-holonomic constraint at the current time, if configured and moving.
-    pub fn update_nhc(&mut self) -> Result<Option<AidOutcome>, EngineError> {
-        match start::nhc_aid(&self.inertial.ins.state, &self.settings, self.index) {
-            None => Ok(None),
-            Some(aid) => self
-                .update::<NonHolonomic, 2>(&aid, Gate::None, "update nhc")
-                .map(Some),
+    /// Updates with every sensor whose reading or constraint is due at or before the
+    /// current time, in sensor order (a step-by-step run: push readings to the sensors'
+    /// [`Feed`](super::Feed)s, [`propagate`](Self::propagate), then this).
+    pub fn update_due(&mut self, out: &mut Vec<AidOutcome>) -> Result<(), EngineError> {
+        for k in 0..self.sensors.len() {
+            while let Some(due) = self.due(k)? {
+                let t = match due {
+                    Due::At(t) | Due::Epoch(t) => t,
+                };
+                if t > self.time() {
+                    break;
+                }
+                self.update(k, out)?;
+                if matches!(due, Due::Epoch(_)) {
+                    break;
+                }
+            }
         }
-    }
-
-    /// Zero-velocity update at the current time, if configured and the static detector
-    /// fires on the last sample's corrected rates.
-    pub fn update_zupt(&mut self) -> Result<Option<AidOutcome>, EngineError> {
-        let at_rest = self.inertial.at_rest();
-        match start::zupt_aid(
-            &self.inertial.ins.state,
-            &self.settings,
-            at_rest,
-            self.index,
-        ) {
-            None => Ok(None),
-            Some(aid) => self
-                .update::<ZeroVelocity, 3>(&aid, Gate::None, "update zupt")
-                .map(Some),
-        }
+        Ok(())
     }
 
     /// The solution at the current time.

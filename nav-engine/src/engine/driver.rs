@@ -1,13 +1,15 @@
-//! The streaming loop: IMU samples and GNSS fixes in time order through the engine, one
-//! sample in memory at a time.
+//! The streaming loop: IMU samples and the sensors' readings in time order through the
+//! engine, one sample in memory at a time.
 //!
-//! A GNSS epoch between two IMU samples splits the later sample's increments linearly at the
-//! fix time (as KF-GINS does), so the update happens at the fix's own time. Fixes inside a
-//! configured outage window are skipped.
+//! A reading between two IMU samples splits the later sample's increments linearly at the
+//! reading's time (as KF-GINS does), so the update happens at the reading's own time;
+//! readings of equal time update in sensor order. Constraints (NHC, ZUPT) apply after the
+//! IMU sample at which they fall due. GNSS readings inside a configured outage window are
+//! skipped.
 
-use super::any::{Aiding, AnyEngine};
-use super::core::PositionFix;
+use super::any::AnyEngine;
 use super::error::EngineError;
+use super::sensor::Due;
 use super::solution::{AidOutcome, Solution};
 use crate::evaluate::TIME_TOLERANCE;
 use crate::io::IoError;
@@ -56,30 +58,14 @@ impl RunPlan {
 }
 
 /// Counts of what happened.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[derive(Debug, Clone, PartialEq, Eq, Default)]
 pub struct RunSummary {
     /// IMU samples mechanized.
     pub imu_samples: u64,
-    /// GNSS fixes used.
-    pub gnss_accepted: u64,
-    /// GNSS fixes rejected by the gate.
-    pub gnss_rejected: u64,
-    /// GNSS fixes skipped for a configured outage.
+    /// GNSS readings skipped for a configured outage.
     pub gnss_in_outage: u64,
-    /// Non-holonomic updates.
-    pub nhc_updates: u64,
-    /// Zero-velocity updates.
-    pub zupt_updates: u64,
-    /// Doppler velocity updates.
-    pub doppler: AidCount,
-    /// Barometer updates.
-    pub barometer: AidCount,
-    /// Heading updates.
-    pub heading: AidCount,
-    /// Pseudorange updates (tightly coupled).
-    pub pseudorange: AidCount,
-    /// Pseudorange-rate updates (tightly coupled).
-    pub pseudorange_rate: AidCount,
+    /// Updates of each aid, by outcome name, in sensor order.
+    pub aids: Vec<(&'static str, AidCount)>,
 }
 
 /// Updates of one aid: used, and rejected by its gate.
@@ -92,89 +78,99 @@ pub struct AidCount {
 }
 
 impl RunSummary {
+    /// A summary with a zero count for each outcome name.
+    pub fn new(names: impl IntoIterator<Item = &'static str>) -> Self {
+        let mut s = Self::default();
+        for name in names {
+            if !s.aids.iter().any(|(n, _)| *n == name) {
+                s.aids.push((name, AidCount::default()));
+            }
+        }
+        s
+    }
+
+    /// The count of the outcomes named `name` (zero if none).
+    pub fn aid(&self, name: &str) -> AidCount {
+        self.aids
+            .iter()
+            .find(|(n, _)| *n == name)
+            .map_or_else(AidCount::default, |(_, c)| *c)
+    }
+
     fn count(&mut self, o: &AidOutcome) {
-        let (accepted, rejected) = match o.aid {
-            "gnss_position" => (&mut self.gnss_accepted, &mut self.gnss_rejected),
-            "doppler" => (&mut self.doppler.accepted, &mut self.doppler.rejected),
-            "barometer" => (&mut self.barometer.accepted, &mut self.barometer.rejected),
-            "heading" => (&mut self.heading.accepted, &mut self.heading.rejected),
-            "pseudorange" => (
-                &mut self.pseudorange.accepted,
-                &mut self.pseudorange.rejected,
-            ),
-            "pseudorange_rate" => (
-                &mut self.pseudorange_rate.accepted,
-                &mut self.pseudorange_rate.rejected,
-            ),
-            _ => return,
+        let k = match self.aids.iter().position(|(n, _)| *n == o.aid) {
+            Some(k) => k,
+            None => {
+                self.aids.push((o.aid, AidCount::default()));
+                self.aids.len() - 1
+            }
         };
+        let c = &mut self.aids[k].1;
         if o.accepted {
-            *accepted += 1;
+            c.accepted += 1;
         } else {
-            *rejected += 1;
+            c.rejected += 1;
         }
     }
 }
 
-/// The next input at or after `after` (strictly after with `strict`), GNSS in outages
-/// skipped and counted.
-fn next_input<G>(
-    inputs: &mut G,
-    after: f64,
+/// Readings before this are stale: dropped unused.
+#[derive(Debug, Clone, Copy)]
+struct Floor {
+    time: f64,
+    /// Whether a reading at `time` itself is stale (at the start: the state is the start).
     strict: bool,
+}
+
+impl Floor {
+    fn stale(&self, t: f64) -> bool {
+        t < self.time || (self.strict && t == self.time)
+    }
+}
+
+/// The sensor with the earliest reading due at or before `until` (ties: the first
+/// sensor), stale readings and GNSS readings in outages dropped on the way.
+fn next_reading(
+    engine: &mut AnyEngine<'_>,
+    until: f64,
+    floor: Floor,
     plan: &RunPlan,
     summary: &mut RunSummary,
-) -> Result<Option<Aiding>, EngineError>
-where
-    G: Iterator<Item = Result<Aiding, IoError>>,
-{
-    for input in inputs.by_ref() {
-        let input = input?;
-        let t = input.time();
-        if t < after || (strict && t == after) {
-            continue;
+) -> Result<Option<(usize, f64)>, EngineError> {
+    let mut best: Option<(usize, f64)> = None;
+    for k in 0..engine.sensor_count() {
+        while let Some(Due::At(t)) = engine.due(k)? {
+            if floor.stale(t) {
+                engine.skip(k);
+                continue;
+            }
+            if engine.is_gnss(k) && plan.in_outage(t) {
+                summary.gnss_in_outage += 1;
+                engine.skip(k);
+                continue;
+            }
+            if best.is_none_or(|(_, b)| t < b) {
+                best = Some((k, t));
+            }
+            break;
         }
-        if input.is_gnss() && plan.in_outage(input.time()) {
-            summary.gnss_in_outage += 1;
-            continue;
-        }
-        return Ok(Some(input));
     }
-    Ok(None)
+    Ok(best.filter(|&(_, t)| t <= until))
 }
 
-/// Runs the loop over IMU samples and GNSS position fixes (see [`integrate_aided`]).
-pub fn integrate<I, G, S>(
-    make: impl FnOnce(f64) -> Result<AnyEngine, EngineError>,
+/// Runs the loop. `make` builds the engine (with its sensors) at the time of the first IMU
+/// sample at or after the start; the solution is reported at that time and after every
+/// later sample. The sensors' readings after the start update at their own times (each
+/// sensor's times must increase; readings before the last update are dropped); GNSS
+/// readings in an outage window are skipped.
+pub fn integrate<'s, I, S>(
+    make: impl FnOnce(f64) -> Result<AnyEngine<'s>, EngineError>,
     imu: I,
-    gnss: G,
     plan: &RunPlan,
     sink: &mut S,
-) -> Result<(AnyEngine, RunSummary), EngineError>
+) -> Result<(AnyEngine<'s>, RunSummary), EngineError>
 where
     I: IntoIterator<Item = Result<ImuIncrement, IoError>>,
-    G: IntoIterator<Item = Result<PositionFix, IoError>>,
-    S: Sink,
-{
-    let inputs = gnss.into_iter().map(|f| f.map(Aiding::Position));
-    integrate_aided(make, imu, inputs, plan, sink)
-}
-
-/// Runs the loop. `make` builds the engine at the time of the first IMU sample at or after
-/// the start; the solution is reported at that time and after every later sample. The
-/// aiding inputs (GNSS and sensors, merged in time order; times after the start must
-/// increase, equal times are taken in stream order) update at their own times; GNSS inputs
-/// in an outage window are skipped.
-pub fn integrate_aided<I, G, S>(
-    make: impl FnOnce(f64) -> Result<AnyEngine, EngineError>,
-    imu: I,
-    inputs: G,
-    plan: &RunPlan,
-    sink: &mut S,
-) -> Result<(AnyEngine, RunSummary), EngineError>
-where
-    I: IntoIterator<Item = Result<ImuIncrement, IoError>>,
-    G: IntoIterator<Item = Result<Aiding, IoError>>,
     S: Sink,
 {
     let mut imu = imu.into_iter();
@@ -194,14 +190,20 @@ where
         }
     };
     let mut engine = make(t0)?;
-    let mut summary = RunSummary::default();
+    let mut summary = RunSummary::new(engine.outcome_names());
     sink.epoch(&engine.solution())?;
-    let mut inputs = inputs.into_iter();
-    let mut next = next_input(&mut inputs, t0, true, plan, &mut summary)?;
+    let mut floor = Floor {
+        time: t0,
+        strict: true,
+    };
     let mut outcomes = Vec::new();
-    let settings = engine.settings().clone();
-    let mut next_nhc = settings.nhc.map(|n| t0 + n.interval);
-    let mut next_zupt = settings.zupt.map(|z| t0 + z.interval);
+    let report = |outcomes: &[AidOutcome], summary: &mut RunSummary, sink: &mut S| {
+        for o in outcomes {
+            summary.count(o);
+            sink.aid(o)?;
+        }
+        Ok::<(), EngineError>(())
+    };
     for sample in imu {
         let s = sample?;
         if plan.end_time.is_some_and(|end| s.time > end) {
@@ -217,8 +219,7 @@ where
             });
         }
         let mut used = 0.0;
-        while let Some(input) = next.take_if(|a| a.time() <= s.time) {
-            let time = input.time();
+        while let Some((k, time)) = next_reading(&mut engine, s.time, floor, plan, &mut summary)? {
             let upto = (time - t_prev) / dt;
             if time > engine.time() {
                 let part = upto - used;
@@ -227,12 +228,12 @@ where
                 used = upto;
             }
             outcomes.clear();
-            engine.update_aiding(&input, &mut outcomes)?;
-            for o in &outcomes {
-                summary.count(o);
-                sink.aid(o)?;
-            }
-            next = next_input(&mut inputs, time, false, plan, &mut summary)?;
+            engine.update(k, &mut outcomes)?;
+            report(&outcomes, &mut summary, sink)?;
+            floor = Floor {
+                time,
+                strict: false,
+            };
         }
         if s.time > engine.time() {
             let part = 1.0 - used;
@@ -240,19 +241,14 @@ where
             summary.imu_samples += u64::from(used == 0.0);
         }
         let t = engine.time();
-        if let Some(due) = next_nhc.filter(|&due| t >= due) {
-            if let Some(o) = engine.update_nhc()? {
-                summary.nhc_updates += 1;
-                sink.aid(&o)?;
+        for k in 0..engine.sensor_count() {
+            if let Some(Due::Epoch(due)) = engine.due(k)?
+                && t >= due
+            {
+                outcomes.clear();
+                engine.update(k, &mut outcomes)?;
+                report(&outcomes, &mut summary, sink)?;
             }
-            next_nhc = settings.nhc.map(|n| (due + n.interval).max(t));
-        }
-        if let Some(due) = next_zupt.filter(|&due| t >= due) {
-            if let Some(o) = engine.update_zupt()? {
-                summary.zupt_updates += 1;
-                sink.aid(&o)?;
-            }
-            next_zupt = settings.zupt.map(|z| (due + z.interval).max(t));
         }
         sink.epoch(&engine.solution())?;
     }

@@ -29,8 +29,20 @@ pub enum EngineError {
     Filter {
         /// GPS seconds of week.
         time: f64,
-        /// `"start"`, `"propagate"`, `"update gnss_position"`, …
+        /// `"start"` or `"propagate"`.
         stage: &'static str,
+        /// The estimation error.
+        #[source]
+        source: EstimationError,
+    },
+    /// An aid's update failed (non-finite innovation, singular `S`, …); the filter and the
+    /// navigation state are unchanged by it.
+    #[error("t = {time:.3} s: update {aid} failed")]
+    Update {
+        /// GPS seconds of week.
+        time: f64,
+        /// The outcome name of the aid (`gnss_position`, `nhc`, …).
+        aid: &'static str,
         /// The estimation error.
         #[source]
         source: EstimationError,

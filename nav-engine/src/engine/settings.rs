@@ -1,9 +1,10 @@
-//! What the engine is told: initial state and uncertainty, lever arm, gating, constraints.
+//! What the engine is told: initial state and uncertainty, and how it filters (each
+//! sensor brings its own settings).
 
 use super::correction::ImuCorrection;
 use estimation_core::filter::FilterKind;
 use ins_models::error_model::JacobianMethod;
-use nalgebra::{Vector2, Vector3};
+use nalgebra::Vector3;
 
 /// Initial navigation state and instrument corrections.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -38,41 +39,8 @@ pub struct InitialUncertainty {
     pub accel_scale_factor: Vector3<f64>,
 }
 
-/// The non-holonomic constraint: applied every `interval` seconds while the vehicle moves
-/// faster than `min_speed`.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct NhcSettings {
-    /// Standard deviation of the lateral and vertical body velocity \[m/s\].
-    pub sigma: Vector2<f64>,
-    /// Seconds between two applications.
-    pub interval: f64,
-    /// Speed below which the constraint is not applied \[m/s\].
-    pub min_speed: f64,
-}
-
-/// Zero-velocity updates while the rest detector fires over the last `window` IMU samples
-/// ([`ins_models::alignment::RestDetector`]): mean angular-rate magnitude below
-/// `gyro_tolerance`, mean specific force within `accel_tolerance` of gravity, spread of the
-/// specific-force magnitude below `accel_std` (`window` 1: the last sample alone).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct ZuptSettings {
-    /// Standard deviation of each velocity component at rest \[m/s\].
-    pub sigma: f64,
-    /// Seconds between two applications.
-    pub interval: f64,
-    /// Angular-rate threshold \[rad/s\].
-    pub gyro_tolerance: f64,
-    /// Specific-force threshold about gravity \[m/s²\].
-    pub accel_tolerance: f64,
-    /// IMU samples in the detector's window (at least 1).
-    pub window: usize,
-    /// Largest standard deviation of the specific-force magnitude over the window
-    /// \[m/s²\] (`∞`: no test).
-    pub accel_std: f64,
-}
-
 /// How the engine runs.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub struct EngineSettings {
     /// The measurement-update form.
     pub filter: FilterKind,
@@ -83,24 +51,6 @@ pub struct EngineSettings {
     /// [`aiding_models::linearize_by`] for `H`: `written-out` and `num-dual` both take
     /// num-dual's `H`).
     pub jacobian: JacobianMethod,
-    /// GNSS antenna lever arm from the IMU, body front, right, down \[m\].
-    pub lever_arm_b: Vector3<f64>,
-    /// χ² gate probability of the GNSS updates (`None`: no gate).
-    pub gate_probability: Option<f64>,
-    /// A fixed NIS threshold instead of the probability gate (for inputs whose standard
-    /// deviations are known to be optimistic).
-    pub gate_nis: Option<f64>,
-    /// After this many consecutive rejected GNSS fixes the next one is used ungated, so a
-    /// filter that has drifted cannot lock itself out.
-    pub gate_reopen_after: usize,
-    /// Scale on the GNSS position standard deviations of the input file.
-    pub gnss_sigma_scale: f64,
-    /// Lower bound on the GNSS position standard deviations \[m\].
-    pub gnss_sigma_floor: f64,
-    /// Non-holonomic constraint, if used.
-    pub nhc: Option<NhcSettings>,
-    /// Zero-velocity updates, if used.
-    pub zupt: Option<ZuptSettings>,
 }
 
 impl Default for EngineSettings {
@@ -109,14 +59,6 @@ impl Default for EngineSettings {
             filter: FilterKind::Joseph,
             covariance_interval: 1,
             jacobian: JacobianMethod::default(),
-            lever_arm_b: Vector3::zeros(),
-            gate_probability: Some(0.9999),
-            gate_nis: None,
-            gate_reopen_after: 8,
-            gnss_sigma_scale: 1.0,
-            gnss_sigma_floor: 0.0,
-            nhc: None,
-            zupt: None,
         }
     }
 }

@@ -20,10 +20,11 @@
 pub mod errors;
 
 use crate::engine::{
-    AnyEngine, EngineError, EngineSettings, InitialState, InitialUncertainty, ModelSpec,
-    PositionFix, RunPlan, StateModel, integrate,
+    AnyEngine, AnySize, EngineError, EngineSettings, InitialState, InitialUncertainty, ModelSpec,
+    Readings, RunPlan, StateModel, integrate,
 };
 use crate::io::kfgins_imu::ImuIncrement;
+use crate::sensors::{GnssPositionSensor, GnssPositionSettings, PositionFix};
 use aiding_models::simulate::GnssReceiver;
 use errors::{FlightErrors, FlightSink};
 use estimation_core::filter::FilterKind;
@@ -283,27 +284,29 @@ pub fn fly(spec: &FlightSpec) -> Result<FlightReport, FlightError> {
     let settings = EngineSettings {
         filter: spec.filter,
         covariance_interval: spec.covariance_interval,
-        lever_arm_b: spec.lever_arm_b,
         ..EngineSettings::default()
     };
+    let gnss = GnssPositionSensor::new(
+        Readings::new(data.fixes.iter().copied().map(Ok)),
+        GnssPositionSettings {
+            lever_arm_b: spec.lever_arm_b,
+            ..GnssPositionSettings::default()
+        },
+    );
+    let sensors: Vec<Box<dyn AnySize + '_>> = vec![Box::new(gnss)];
     let plan = RunPlan {
         start_time: data.truth[0].t,
         ..RunPlan::default()
     };
     let mut sink = FlightSink::new(&data.truth);
-    let make = |t0| AnyEngine::new(&model, t0, &init, &sigma, settings);
-    let (_, summary) = integrate(
-        make,
-        data.imu.iter().copied().map(Ok),
-        data.fixes.iter().copied().map(Ok),
-        &plan,
-        &mut sink,
-    )?;
+    let make = |t0| AnyEngine::new(&model, t0, &init, &sigma, settings, sensors);
+    let (_, summary) = integrate(make, data.imu.iter().copied().map(Ok), &plan, &mut sink)?;
+    let fixes = summary.aid("gnss_position");
     Ok(FlightReport {
         duration_s: data.truth.last().map_or(0.0, |t| t.t),
         imu_samples: summary.imu_samples,
-        fixes_used: summary.gnss_accepted,
-        fixes_rejected: summary.gnss_rejected,
+        fixes_used: fixes.accepted,
+        fixes_rejected: fixes.rejected,
         errors: sink.finish(),
     })
 }

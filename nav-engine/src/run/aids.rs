@@ -1,13 +1,16 @@
-//! The sensors of a run beyond GNSS position: their settings from the configuration (unit
-//! conversions here) and their readings files, merged with the GNSS stream in time order.
+//! The sensors of a run from its configuration: their settings (unit conversions here)
+//! and their readings files, in update order.
 
 use super::config::{ClockPreset, Coupling, ErrorStateConfig, RunConfig};
-use crate::engine::{
-    Aiding, AugmentedSettings, BarometerReading, BarometerSettings, ClockSettings, DopplerReading,
-    DopplerSettings, EngineError, EngineSettings, HeadingReading, HeadingSettings,
-};
+use crate::engine::{AnySize, EngineError, Readings};
 use crate::io::IoError;
 use crate::io::aid_text::ColumnReader;
+use crate::sensors::{
+    BarometerReading, BarometerSensor, BarometerSettings, ClockSettings, DopplerReading,
+    DopplerSensor, DopplerSettings, GnssPositionSensor, GnssPositionSettings, HeadingReading,
+    HeadingSensor, HeadingSettings, NhcSensor, NhcSettings, PositionFix, SatelliteEpoch,
+    SatelliteSensor, ZuptSensor, ZuptSettings,
+};
 use aiding_models::pseudorange_simulator::SatelliteObservation;
 use aiding_models::{Constellation, ConstellationDesign, DopplerErrors, ReceiverClock};
 use ins_models::attitude::rotation_matrix;
@@ -18,12 +21,6 @@ use std::iter::Peekable;
 /// Whether the run is tightly coupled.
 pub fn is_tight(c: &RunConfig) -> bool {
     c.filter.coupling == Coupling::Tight
-}
-
-/// Whether the configuration needs the augmented engine: tightly coupled, or a sensor with
-/// appended states.
-pub fn has_sensors(c: &RunConfig) -> bool {
-    is_tight(c) || c.doppler.is_some() || c.barometer.is_some() || c.heading.is_some()
 }
 
 /// The clock settings of a tightly coupled run (the simulated GPS constellation of
@@ -48,12 +45,13 @@ pub fn clock_settings(c: &RunConfig) -> Result<Option<ClockSettings>, EngineErro
         initial_sigma: Vector2::new(t.initial_clock_sigma[0], t.initial_clock_sigma[1]),
         sigma_pseudorange: t.sigma_pseudorange,
         sigma_pseudorange_rate: t.sigma_pseudorange_rate,
-        constellation: Some(Constellation::walker(&ConstellationDesign::GPS)),
+        lever_arm_b: v3(c.filter.lever_arm),
+        gate_probability: gate(c.filter.gate_probability),
     }))
 }
 
 /// The pseudorange epochs of the `[tight]` file: consecutive lines of one time grouped.
-pub fn satellite_epochs(c: &RunConfig) -> Result<Inputs<'static>, IoError> {
+pub fn satellite_epochs(c: &RunConfig) -> Result<Readings<'static, SatelliteEpoch>, IoError> {
     let path = c
         .tight
         .as_ref()
@@ -65,7 +63,7 @@ pub fn satellite_epochs(c: &RunConfig) -> Result<Inputs<'static>, IoError> {
         "4",
         false,
     )?;
-    Ok(Box::new(SatelliteEpochs {
+    Ok(Readings::new(SatelliteEpochs {
         lines: r.peekable(),
         path,
     }))
@@ -78,7 +76,7 @@ struct SatelliteEpochs {
 }
 
 impl Iterator for SatelliteEpochs {
-    type Item = Result<Aiding, IoError>;
+    type Item = Result<SatelliteEpoch, IoError>;
 
     fn next(&mut self) -> Option<Self::Item> {
         let first = match self.lines.next()? {
@@ -106,7 +104,7 @@ impl Iterator for SatelliteEpochs {
                 _ => None,
             };
         }
-        Some(Ok(Aiding::Satellites { time, observations }))
+        Some(Ok(SatelliteEpoch { time, observations }))
     }
 }
 
@@ -129,154 +127,121 @@ fn v3(a: [f64; 3]) -> Vector3<f64> {
     Vector3::new(a[0], a[1], a[2])
 }
 
-/// The augmented engine's settings: the engine's, the clock and the configured sensors.
-pub fn augmented_settings(
-    c: &RunConfig,
-    engine: EngineSettings,
-) -> Result<AugmentedSettings, EngineError> {
-    let doppler = c.doppler.as_ref().map(|d| {
-        let deg = 1f64.to_radians();
-        DopplerSettings {
-            lever_arm_b: v3(d.lever_arm),
-            c_b_s: rotation_matrix(&(-v3(d.mounting_deg) * deg)),
-            sigma: v3(d.sigma),
-            scale_factors: d.scale_factors,
-            errors: DopplerErrors {
-                bias: model(&d.bias, 1.0),
-                scale_factor: model(&d.scale_factor, 1.0),
-                boresight: model(&d.boresight_deg, deg),
-            },
-            initial_sigma: Vector3::new(
-                d.bias.sigma,
-                d.scale_factor.sigma,
-                d.boresight_deg.sigma * deg,
-            ),
-            gate_probability: gate(d.gate_probability),
-        }
-    });
-    let barometer = c.barometer.as_ref().map(|b| BarometerSettings {
-        lever_arm_b: v3(b.lever_arm),
-        sigma: b.sigma,
-        bias: model(&b.bias, 1.0),
-        initial_sigma: b.bias.sigma,
-        gate_probability: gate(b.gate_probability),
-    });
-    let heading = c.heading.as_ref().map(|h| {
-        let deg = 1f64.to_radians();
-        HeadingSettings {
-            sigma: h.sigma_deg * deg,
-            bias: h.bias_deg.as_ref().map(|b| (model(b, deg), b.sigma * deg)),
-            gate_probability: gate(h.gate_probability),
-        }
-    });
-    Ok(AugmentedSettings {
-        engine,
-        clock: clock_settings(c)?,
-        doppler,
-        barometer,
-        heading,
-    })
+/// The GNSS position settings of the `[filter]` table.
+pub fn gnss_position_settings(c: &RunConfig) -> GnssPositionSettings {
+    let f = &c.filter;
+    GnssPositionSettings {
+        lever_arm_b: v3(f.lever_arm),
+        gate_probability: gate(f.gate_probability),
+        gate_nis: f.gate_nis,
+        gate_reopen_after: f.gate_reopen_after,
+        sigma_scale: f.gnss_sigma_scale,
+        sigma_floor: f.gnss_sigma_floor,
+    }
 }
 
-/// A stream of aiding inputs.
-pub type Inputs<'a> = Box<dyn Iterator<Item = Result<Aiding, IoError>> + 'a>;
+/// The Doppler sensor's settings.
+fn doppler_settings(d: &super::config::DopplerConfig) -> DopplerSettings {
+    let deg = 1f64.to_radians();
+    DopplerSettings {
+        lever_arm_b: v3(d.lever_arm),
+        c_b_s: rotation_matrix(&(-v3(d.mounting_deg) * deg)),
+        sigma: v3(d.sigma),
+        scale_factors: d.scale_factors,
+        errors: DopplerErrors {
+            bias: model(&d.bias, 1.0),
+            scale_factor: model(&d.scale_factor, 1.0),
+            boresight: model(&d.boresight_deg, deg),
+        },
+        initial_sigma: Vector3::new(
+            d.bias.sigma,
+            d.scale_factor.sigma,
+            d.boresight_deg.sigma * deg,
+        ),
+        gate_probability: gate(d.gate_probability),
+    }
+}
 
-/// The readings of the configured sensors, one stream each (file formats in
-/// [`crate::io::aid_text`]).
-pub fn sensor_streams(c: &RunConfig) -> Result<Vec<Inputs<'static>>, IoError> {
-    let mut streams: Vec<Inputs<'static>> = Vec::new();
+/// The sensors of a run, in the order they update at equal times: GNSS (the position
+/// fixes `gnss`, or the pseudoranges of `[tight]` on the simulated GPS constellation of
+/// [`Constellation::walker`]: no ephemeris is decoded), the Doppler sensor, the barometer
+/// and the heading sensor with their readings files (formats in [`crate::io::aid_text`]),
+/// then the non-holonomic constraint and the zero-velocity update.
+pub fn sensors<'s>(
+    c: &RunConfig,
+    gnss: Readings<'s, PositionFix>,
+) -> Result<Vec<Box<dyn AnySize + 's>>, EngineError> {
+    let mut list: Vec<Box<dyn AnySize + 's>> = Vec::new();
+    match clock_settings(c)? {
+        Some(clock) => list.push(Box::new(SatelliteSensor::new(
+            satellite_epochs(c)?,
+            clock,
+            Constellation::walker(&ConstellationDesign::GPS),
+        ))),
+        None => list.push(Box::new(GnssPositionSensor::new(
+            gnss,
+            gnss_position_settings(c),
+        ))),
+    }
     if let Some(d) = &c.doppler {
         let r = ColumnReader::<4>::open(&d.file, ["time", "v_x", "v_y", "v_z"], "4", true)?;
-        streams.push(Box::new(r.map(|v| {
-            v.map(|v| {
-                Aiding::Doppler(DopplerReading {
-                    time: v[0],
-                    velocity_s: Vector3::new(v[1], v[2], v[3]),
-                })
+        let readings = Readings::new(r.map(|v| {
+            v.map(|v| DopplerReading {
+                time: v[0],
+                velocity_s: Vector3::new(v[1], v[2], v[3]),
             })
-        })));
+        }));
+        list.push(Box::new(DopplerSensor::new(readings, doppler_settings(d))));
     }
     if let Some(b) = &c.barometer {
         let r = ColumnReader::<2>::open(&b.file, ["time", "height"], "2", true)?;
-        streams.push(Box::new(r.map(|v| {
-            v.map(|v| {
-                Aiding::Barometer(BarometerReading {
-                    time: v[0],
-                    height: v[1],
-                })
+        let readings = Readings::new(r.map(|v| {
+            v.map(|v| BarometerReading {
+                time: v[0],
+                height: v[1],
             })
-        })));
+        }));
+        let settings = BarometerSettings {
+            lever_arm_b: v3(b.lever_arm),
+            sigma: b.sigma,
+            bias: model(&b.bias, 1.0),
+            initial_sigma: b.bias.sigma,
+            gate_probability: gate(b.gate_probability),
+        };
+        list.push(Box::new(BarometerSensor::new(readings, settings)));
     }
     if let Some(h) = &c.heading {
         let r = ColumnReader::<2>::open(&h.file, ["time", "heading_deg"], "2", true)?;
-        streams.push(Box::new(r.map(|v| {
-            v.map(|v| {
-                Aiding::Heading(HeadingReading {
-                    time: v[0],
-                    heading: v[1].to_radians(),
-                })
+        let readings = Readings::new(r.map(|v| {
+            v.map(|v| HeadingReading {
+                time: v[0],
+                heading: v[1].to_radians(),
             })
+        }));
+        let deg = 1f64.to_radians();
+        let settings = HeadingSettings {
+            sigma: h.sigma_deg * deg,
+            bias: h.bias_deg.as_ref().map(|b| (model(b, deg), b.sigma * deg)),
+            gate_probability: gate(h.gate_probability),
+        };
+        list.push(Box::new(HeadingSensor::new(readings, settings)));
+    }
+    if let Some(n) = &c.nhc {
+        list.push(Box::new(NhcSensor::new(NhcSettings {
+            sigma: Vector2::new(n.sigma[0], n.sigma[1]),
+            interval: n.interval,
+            min_speed: n.min_speed,
         })));
     }
-    Ok(streams)
-}
-
-/// Time-ordered streams merged into one (equal times: the earlier stream first); an error
-/// of any stream is passed on at once.
-pub struct Merged<'a> {
-    streams: Vec<Peekable<Inputs<'a>>>,
-}
-
-impl<'a> Merged<'a> {
-    /// Merges `streams`.
-    pub fn new(streams: Vec<Inputs<'a>>) -> Self {
-        Self {
-            streams: streams.into_iter().map(Iterator::peekable).collect(),
-        }
+    if let Some(z) = &c.zupt {
+        list.push(Box::new(ZuptSensor::new(ZuptSettings {
+            sigma: z.sigma,
+            interval: z.interval,
+            gyro_tolerance: z.gyro_tolerance_dps.to_radians(),
+            accel_tolerance: z.accel_tolerance,
+            window: z.window.max(1),
+            accel_std: z.accel_std.unwrap_or(f64::INFINITY),
+        })));
     }
-}
-
-impl Iterator for Merged<'_> {
-    type Item = Result<Aiding, IoError>;
-
-    fn next(&mut self) -> Option<Self::Item> {
-        let mut best: Option<(usize, f64)> = None;
-        for (k, s) in self.streams.iter_mut().enumerate() {
-            match s.peek() {
-                None => {}
-                Some(Err(_)) => return s.next(),
-                Some(Ok(a)) => {
-                    let t = a.time();
-                    if best.is_none_or(|(_, b)| t < b) {
-                        best = Some((k, t));
-                    }
-                }
-            }
-        }
-        best.and_then(|(k, _)| self.streams[k].next())
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    fn stream(times: &[f64]) -> Inputs<'static> {
-        let v: Vec<Result<Aiding, IoError>> = times
-            .iter()
-            .map(|&time| Ok(Aiding::Barometer(BarometerReading { time, height: 0.0 })))
-            .collect();
-        Box::new(v.into_iter())
-    }
-
-    #[test]
-    fn merged_streams_come_out_in_time_order() {
-        let m = Merged::new(vec![
-            stream(&[1.0, 3.0, 5.0]),
-            stream(&[2.0, 3.0, 4.0]),
-            stream(&[]),
-        ]);
-        let times: Vec<f64> = m.map(|a| a.unwrap().time()).collect();
-        assert_eq!(times, [1.0, 2.0, 3.0, 3.0, 4.0, 5.0]);
-    }
+    Ok(list)
 }

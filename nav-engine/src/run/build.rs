@@ -1,12 +1,9 @@
 //! From the configuration file to the engine's settings (unit conversions in one place).
 
 use super::config::{ImuNoise, RunConfig};
-use crate::engine::{
-    EngineSettings, ImuCorrection, InitialState, InitialUncertainty, ModelSpec, NhcSettings,
-    ZuptSettings,
-};
+use crate::engine::{EngineSettings, ImuCorrection, InitialState, InitialUncertainty, ModelSpec};
 use ins_models::error_model::{StochasticModel, WhiteNoise};
-use nalgebra::{Vector2, Vector3};
+use nalgebra::Vector3;
 
 /// rad/s per deg/h.
 const DEG_PER_HOUR: f64 = std::f64::consts::PI / 180.0 / 3600.0;
@@ -90,24 +87,5 @@ pub fn settings(c: &RunConfig) -> EngineSettings {
         filter: f.kind,
         covariance_interval: f.covariance_interval,
         jacobian: f.jacobian,
-        lever_arm_b: v3(f.lever_arm, 1.0),
-        gate_probability: f.gate_probability.filter(|&p| p > 0.0),
-        gate_nis: f.gate_nis,
-        gate_reopen_after: f.gate_reopen_after,
-        gnss_sigma_scale: f.gnss_sigma_scale,
-        gnss_sigma_floor: f.gnss_sigma_floor,
-        nhc: c.nhc.as_ref().map(|n| NhcSettings {
-            sigma: Vector2::new(n.sigma[0], n.sigma[1]),
-            interval: n.interval,
-            min_speed: n.min_speed,
-        }),
-        zupt: c.zupt.as_ref().map(|z| ZuptSettings {
-            sigma: z.sigma,
-            interval: z.interval,
-            gyro_tolerance: z.gyro_tolerance_dps.to_radians(),
-            accel_tolerance: z.accel_tolerance,
-            window: z.window.max(1),
-            accel_std: z.accel_std.unwrap_or(f64::INFINITY),
-        }),
     }
 }

@@ -11,8 +11,8 @@ pub mod output;
 use std::path::PathBuf;
 
 use crate::engine::{
-    AidOutcome, Aiding, AnyEngine, AppendedEstimate, Discard, EngineError, PositionFix, RunPlan,
-    RunSummary, Sink, Solution, integrate_aided,
+    AidOutcome, AnyEngine, AppendedEstimate, Discard, EngineError, Readings, RunPlan, RunSummary,
+    Sink, Solution, integrate,
 };
 use crate::evaluate::{
     Evaluation, EvaluationConfig, EvaluationError, Outages, Reference, evaluate,
@@ -20,6 +20,7 @@ use crate::evaluate::{
 use crate::io::IoError;
 use crate::io::kfgins_gnss::KfGinsGnssReader;
 use crate::io::kfgins_imu::KfGinsImuReader;
+use crate::sensors::PositionFix;
 use config::{ConfigError, RunConfig};
 use nalgebra::Vector3;
 use output::RunOutput;
@@ -163,7 +164,7 @@ pub fn position_fix(g: &crate::io::kfgins_gnss::GnssFix) -> PositionFix {
 
 /// Runs a configuration on given IMU and GNSS streams (the configuration's input files are
 /// not opened): integrates, writes, evaluates, with `observer` fed every epoch.
-pub fn run_streams<I, G>(
+pub fn run_streams<'s, I, G>(
     c: &RunConfig,
     imu: I,
     gnss: G,
@@ -172,6 +173,7 @@ pub fn run_streams<I, G>(
 where
     I: IntoIterator<Item = Result<crate::io::kfgins_imu::ImuIncrement, IoError>>,
     G: IntoIterator<Item = Result<crate::io::kfgins_gnss::GnssFix, IoError>>,
+    G::IntoIter: 's,
 {
     let plan = RunPlan {
         start_time: c.inputs.start_time,
@@ -182,17 +184,8 @@ where
     let init = build::initial_state(c);
     let sigma = build::initial_uncertainty(c);
     let settings = build::settings(c);
-    let gnss: aids::Inputs<'_> = if aids::is_tight(c) {
-        aids::satellite_epochs(c)?
-    } else {
-        Box::new(
-            gnss.into_iter()
-                .map(|r| r.map(|g| Aiding::Position(position_fix(&g)))),
-        )
-    };
-    let mut streams = vec![gnss];
-    streams.extend(aids::sensor_streams(c)?);
-    let inputs = aids::Merged::new(streams);
+    let gnss = Readings::new(gnss.into_iter().map(|r| r.map(|g| position_fix(&g))));
+    let sensors = aids::sensors(c, gnss)?;
     let o = &c.output;
     for path in [&o.navresult, &o.solution_csv, &o.innovations_csv]
         .into_iter()
@@ -225,17 +218,10 @@ where
     if let Some(r) = &reference {
         out = out.with_evaluation_tap(r.epochs.iter().map(|e| e.time).collect());
     }
-    let augmented = match aids::has_sensors(c) {
-        true => Some(aids::augmented_settings(c, settings.clone())?),
-        false => None,
-    };
-    let make = |t0| match augmented {
-        Some(a) => AnyEngine::augmented(&spec, t0, &init, &sigma, a),
-        None => AnyEngine::new(&spec, t0, &init, &sigma, settings),
-    };
+    let make = |t0| AnyEngine::new(&spec, t0, &init, &sigma, settings, sensors);
     observer.start(c, &plan)?;
     let mut tee = Tee { out, observer };
-    let (engine, summary) = integrate_aided(make, imu, inputs, &plan, &mut tee)?;
+    let (engine, summary) = integrate(make, imu, &plan, &mut tee)?;
     let Tee { out, observer } = tee;
     let (mut files, tap) = out.finish()?;
     files.extend(observer.finish()?);

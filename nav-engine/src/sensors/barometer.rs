@@ -1,0 +1,103 @@
+//! A barometric altimeter with a bias state: the [`Barometer`] aid, closed loop (the
+//! reading corrected by the bias estimate, `z' = z − b̂`).
+
+use super::appended::{block_of, gate};
+use crate::engine::{Appended, Due, EngineError, Fuse, Fusion, Readings, Sensor, Timed};
+use aiding_models::{Barometer, ErrorStateIndex};
+use ins_models::error_model::StochasticModel;
+use nalgebra::{Matrix3, Vector3};
+
+/// A barometric height reading.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BarometerReading {
+    /// GPS seconds of week.
+    pub time: f64,
+    /// Height of the pressure port \[m\] (same datum as the INS height).
+    pub height: f64,
+}
+
+impl Timed for BarometerReading {
+    fn time(&self) -> f64 {
+        self.time
+    }
+}
+
+/// A barometric altimeter and its bias state.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BarometerSettings {
+    /// Pressure-port lever arm from the IMU, body axes \[m\].
+    pub lever_arm_b: Vector3<f64>,
+    /// Measurement standard deviation \[m\].
+    pub sigma: f64,
+    /// Stochastic model of the bias.
+    pub bias: StochasticModel,
+    /// Initial standard deviation of the bias \[m\].
+    pub initial_sigma: f64,
+    /// χ² gate probability (`None`: no gate).
+    pub gate_probability: Option<f64>,
+}
+
+fn template(b: &BarometerSettings) -> Barometer {
+    Barometer {
+        ins_height: 0.0,
+        c_b_l: Matrix3::identity(),
+        lever_arm_b: b.lever_arm_b,
+        height: 0.0,
+        sigma: b.sigma,
+        index: ErrorStateIndex::NINE,
+        state: 0,
+        bias: b.bias,
+    }
+}
+
+/// The barometer sensor.
+#[derive(Debug)]
+pub struct BarometerSensor<'s> {
+    readings: Readings<'s, BarometerReading>,
+    settings: BarometerSettings,
+}
+
+impl<'s> BarometerSensor<'s> {
+    /// A sensor of these readings.
+    pub fn new(readings: Readings<'s, BarometerReading>, settings: BarometerSettings) -> Self {
+        Self { readings, settings }
+    }
+}
+
+impl Sensor for BarometerSensor<'_> {
+    fn name(&self) -> &'static str {
+        "barometer"
+    }
+
+    fn appended(&self) -> Appended {
+        block_of::<1, _>(&template(&self.settings), vec![self.settings.initial_sigma])
+    }
+
+    fn next(&mut self) -> Result<Option<Due>, EngineError> {
+        self.readings.due()
+    }
+
+    fn skip(&mut self) {
+        let _ = self.readings.take();
+    }
+}
+
+impl<const A: usize> Fuse<A> for BarometerSensor<'_> {
+    fn update(&mut self, fusion: &mut Fusion<'_, A>) -> Result<(), EngineError> {
+        let Some(r) = self.readings.take()? else {
+            return Ok(());
+        };
+        let nav = fusion.navigation();
+        let aid = Barometer {
+            ins_height: nav.h,
+            c_b_l: nav.c_b_l,
+            height: r.height - fusion.estimates()[0],
+            index: fusion.index(),
+            state: fusion.first_state(),
+            ..template(&self.settings)
+        };
+        fusion
+            .fuse::<_, 1>(&aid, gate(self.settings.gate_probability))
+            .map(|_| ())
+    }
+}

@@ -1,0 +1,70 @@
+//! The non-holonomic constraint of a land vehicle: no lateral or vertical body velocity
+//! ([`NonHolonomic`]), applied at intervals while the vehicle moves.
+
+use crate::engine::{Due, EngineError, Fuse, Fusion, Sensor};
+use aiding_models::NonHolonomic;
+use estimation_core::filter::Gate;
+use nalgebra::Vector2;
+
+/// The non-holonomic constraint: applied every `interval` seconds while the vehicle moves
+/// faster than `min_speed`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct NhcSettings {
+    /// Standard deviation of the lateral and vertical body velocity \[m/s\].
+    pub sigma: Vector2<f64>,
+    /// Seconds between two applications.
+    pub interval: f64,
+    /// Speed below which the constraint is not applied \[m/s\].
+    pub min_speed: f64,
+}
+
+/// The constraint as a sensor (no readings: due every `interval`).
+#[derive(Debug, Clone)]
+pub struct NhcSensor {
+    settings: NhcSettings,
+    due: f64,
+}
+
+impl NhcSensor {
+    /// The constraint with these settings.
+    pub fn new(settings: NhcSettings) -> Self {
+        Self {
+            settings,
+            due: f64::INFINITY,
+        }
+    }
+}
+
+impl Sensor for NhcSensor {
+    fn name(&self) -> &'static str {
+        "nhc"
+    }
+
+    fn start(&mut self, time: f64) {
+        self.due = time + self.settings.interval;
+    }
+
+    fn next(&mut self) -> Result<Option<Due>, EngineError> {
+        Ok(Some(Due::Epoch(self.due)))
+    }
+
+    fn skip(&mut self) {}
+}
+
+impl<const A: usize> Fuse<A> for NhcSensor {
+    fn update(&mut self, fusion: &mut Fusion<'_, A>) -> Result<(), EngineError> {
+        let s = self.settings;
+        self.due = (self.due + s.interval).max(fusion.time());
+        let nav = fusion.navigation();
+        if nav.v_l.norm() < s.min_speed {
+            return Ok(());
+        }
+        let aid = NonHolonomic {
+            ins_velocity_enu: nav.v_l,
+            c_b_l: nav.c_b_l,
+            sigma: s.sigma,
+            index: fusion.index(),
+        };
+        fusion.fuse::<_, 2>(&aid, Gate::None).map(|_| ())
+    }
+}
