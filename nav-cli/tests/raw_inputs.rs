@@ -77,8 +77,12 @@ fn raw_config_has_the_filter_and_noise_of_the_kfgins_config() {
     assert_eq!(raw.filter, kf.filter, "[filter]");
     assert_eq!(raw.imu_noise, kf.imu_noise, "[imu_noise]");
     assert_eq!(raw.initial_std, kf.initial_std, "[initial_std]");
-    assert_eq!(raw.nhc, kf.nhc, "[nhc]");
-    assert_eq!(raw.zupt, kf.zupt, "[zupt]");
+    let aids = |a: &[nav_engine::run::aid_table::AidTable]| {
+        a.iter()
+            .map(|t| (t.kind.clone(), t.table.clone()))
+            .collect::<Vec<_>>()
+    };
+    assert_eq!(aids(&raw.aid), aids(&kf.aid), "[[aid]]");
     assert_eq!(raw.outages, kf.outages, "[outages]");
 }
 

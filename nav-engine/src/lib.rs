@@ -21,5 +21,6 @@ pub mod evaluate;
 pub mod flight;
 pub mod io;
 pub mod raw_run;
+pub mod registry;
 pub mod run;
 pub mod sensors;

@@ -234,7 +234,8 @@ correlation_time = 10.0
 states = "{states}"
 covariance_interval = 5
 
-[doppler]
+[[aid]]
+kind = "doppler"
 file = "doppler.txt"
 sigma = [0.02, 0.02, 0.02]
 lever_arm = [1.0, 0.0, 0.5]
@@ -243,12 +244,14 @@ bias = {{ sigma = 0.1 }}
 scale_factor = {{ sigma = 0.02 }}
 boresight_deg = {{ sigma = 1.1459156 }}
 
-[barometer]
+[[aid]]
+kind = "barometer"
 file = "baro.txt"
 sigma = 0.5
 bias = {{ sigma = 5.0 }}
 
-[heading]
+[[aid]]
+kind = "heading"
 file = "heading.txt"
 sigma_deg = 0.5
 bias_deg = {{ sigma = 2.8647890 }}

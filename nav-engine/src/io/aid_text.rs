@@ -28,18 +28,22 @@ pub struct Columns<const C: usize> {
 /// A streaming reader of a file of `C` numeric columns.
 pub type ColumnReader<const C: usize> = Records<Columns<C>>;
 
+/// Column counts as text, for the errors of a line with the wrong count.
+const COUNTS: [&str; 17] = [
+    "0", "1", "2", "3", "4", "5", "6", "7", "8", "9", "10", "11", "12", "13", "14", "15", "16",
+];
+
 impl<const C: usize> ColumnReader<C> {
-    /// Opens `path` (plain or gzip); `expected` is the column count as text for errors;
-    /// `strict` requires strictly increasing times (else non-decreasing).
+    /// Opens `path` (plain or gzip); `strict` requires strictly increasing times (else
+    /// non-decreasing).
     pub fn open(
         path: impl AsRef<Path>,
         names: [&'static str; C],
-        expected: &'static str,
         strict: bool,
     ) -> Result<Self, IoError> {
         let format = Columns {
             names,
-            expected,
+            expected: COUNTS.get(C).copied().unwrap_or("as many as the names"),
             strict,
         };
         Records::read(path, format)

@@ -6,9 +6,10 @@
 
 use super::{AlignmentOptions, RawInputs};
 use crate::io::raw_convert::{RawImuConversion, mounting_rotation};
+use crate::run::aid_table::AidTable;
 use crate::run::config::{
     ConfigError, EvaluationConfigFile, FilterConfig, ImuNoise, Initial, InitialStd, Inputs,
-    NhcConfig, OutageConfig, Output, RunConfig, ZuptConfig,
+    OutageConfig, Output, RunConfig,
 };
 use crate::run::{RunError, RunObserver, RunResult, run_streams};
 use ins_models::alignment::course::StationaryConfig;
@@ -78,14 +79,19 @@ pub struct RawRunConfig {
     /// Filter choices (the lever arm is also the alignment's).
     #[serde(default)]
     pub filter: FilterConfig,
-    /// Non-holonomic constraint.
-    pub nhc: Option<NhcConfig>,
-    /// Zero-velocity updates.
-    pub zupt: Option<ZuptConfig>,
     /// GNSS outages.
     pub outages: Option<OutageConfig>,
     /// Evaluation.
     pub evaluation: Option<EvaluationConfigFile>,
+    /// The aids beside GNSS (as in [`RunConfig::aid`]).
+    #[serde(default)]
+    pub aid: Vec<AidTable>,
+    /// The configuration file.
+    #[serde(skip)]
+    pub path: PathBuf,
+    /// Its directory.
+    #[serde(skip)]
+    pub base: PathBuf,
 }
 
 /// Whether the TOML file at `path` is a raw-run configuration (has a `[raw]` table).
@@ -118,7 +124,12 @@ impl RawRunConfig {
                 message: e.message().to_owned(),
             }
         })?;
+        for a in &mut c.aid {
+            a.locate(&text);
+        }
         let base = path.parent().unwrap_or(Path::new(""));
+        c.path = path.to_path_buf();
+        c.base = base.to_path_buf();
         for p in [&mut c.raw.imu_csv, &mut c.raw.imu_tag, &mut c.raw.pos] {
             if p.is_relative() {
                 *p = base.join(&*p);
@@ -182,14 +193,12 @@ impl RawRunConfig {
             initial_std: self.initial_std.clone(),
             imu_noise: self.imu_noise.clone(),
             filter: self.filter.clone(),
-            nhc: self.nhc.clone(),
-            zupt: self.zupt.clone(),
             outages: self.outages.clone(),
             evaluation: self.evaluation.clone(),
-            doppler: None,
-            barometer: None,
-            heading: None,
             tight: None,
+            aid: self.aid.clone(),
+            path: self.path.clone(),
+            base: self.base.clone(),
         }
     }
 }

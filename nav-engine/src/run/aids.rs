@@ -1,20 +1,19 @@
-//! The sensors of a run from its configuration: their settings (unit conversions here)
-//! and their readings files, in update order.
+//! The sensors of a run from its configuration: GNSS from `[inputs]`, `[filter]` and
+//! `[tight]` (unit conversions here), then each `[[aid]]` table through the registry.
 
-use super::config::{ClockPreset, Coupling, ErrorStateConfig, RunConfig};
+use super::RunError;
+use super::aid_table::AidTable;
+use super::config::{ClockPreset, ConfigError, Coupling, RunConfig};
 use crate::engine::{AnySize, EngineError, Readings};
 use crate::io::IoError;
 use crate::io::aid_text::ColumnReader;
+use crate::registry::{AidContext, AidError, Registry, gate_probability};
 use crate::sensors::{
-    BarometerReading, BarometerSensor, BarometerSettings, ClockSettings, DopplerReading,
-    DopplerSensor, DopplerSettings, GnssPositionSensor, GnssPositionSettings, HeadingReading,
-    HeadingSensor, HeadingSettings, NhcSensor, NhcSettings, PositionFix, SatelliteEpoch,
-    SatelliteSensor, ZuptSensor, ZuptSettings,
+    ClockSettings, GnssPositionSensor, GnssPositionSettings, PositionFix, SatelliteEpoch,
+    SatelliteSensor,
 };
 use aiding_models::pseudorange_simulator::SatelliteObservation;
-use aiding_models::{Constellation, ConstellationDesign, DopplerErrors, ReceiverClock};
-use ins_models::attitude::rotation_matrix;
-use ins_models::error_model::StochasticModel;
+use aiding_models::{Constellation, ConstellationDesign, ReceiverClock};
 use nalgebra::{Vector2, Vector3};
 use std::iter::Peekable;
 
@@ -46,7 +45,7 @@ pub fn clock_settings(c: &RunConfig) -> Result<Option<ClockSettings>, EngineErro
         sigma_pseudorange: t.sigma_pseudorange,
         sigma_pseudorange_rate: t.sigma_pseudorange_rate,
         lever_arm_b: v3(c.filter.lever_arm),
-        gate_probability: gate(c.filter.gate_probability),
+        gate_probability: gate_probability(c.filter.gate_probability),
     }))
 }
 
@@ -60,7 +59,6 @@ pub fn satellite_epochs(c: &RunConfig) -> Result<Readings<'static, SatelliteEpoc
     let r = ColumnReader::<4>::open(
         &path,
         ["time", "satellite", "pseudorange", "pseudorange_rate"],
-        "4",
         false,
     )?;
     Ok(Readings::new(SatelliteEpochs {
@@ -108,21 +106,6 @@ impl Iterator for SatelliteEpochs {
     }
 }
 
-/// The model of a configured error state, its values multiplied by `scale` (unit change).
-fn model(e: &ErrorStateConfig, scale: f64) -> StochasticModel {
-    match e.correlation_time {
-        Some(tau) => StochasticModel::GaussMarkov {
-            sigma: e.sigma * scale,
-            correlation_time: tau,
-        },
-        None => StochasticModel::RandomConstant,
-    }
-}
-
-fn gate(p: Option<f64>) -> Option<f64> {
-    p.filter(|&p| p > 0.0)
-}
-
 fn v3(a: [f64; 3]) -> Vector3<f64> {
     Vector3::new(a[0], a[1], a[2])
 }
@@ -132,7 +115,7 @@ pub fn gnss_position_settings(c: &RunConfig) -> GnssPositionSettings {
     let f = &c.filter;
     GnssPositionSettings {
         lever_arm_b: v3(f.lever_arm),
-        gate_probability: gate(f.gate_probability),
+        gate_probability: gate_probability(f.gate_probability),
         gate_nis: f.gate_nis,
         gate_reopen_after: f.gate_reopen_after,
         sigma_scale: f.gnss_sigma_scale,
@@ -140,37 +123,47 @@ pub fn gnss_position_settings(c: &RunConfig) -> GnssPositionSettings {
     }
 }
 
-/// The Doppler sensor's settings.
-fn doppler_settings(d: &super::config::DopplerConfig) -> DopplerSettings {
-    let deg = 1f64.to_radians();
-    DopplerSettings {
-        lever_arm_b: v3(d.lever_arm),
-        c_b_s: rotation_matrix(&(-v3(d.mounting_deg) * deg)),
-        sigma: v3(d.sigma),
-        scale_factors: d.scale_factors,
-        errors: DopplerErrors {
-            bias: model(&d.bias, 1.0),
-            scale_factor: model(&d.scale_factor, 1.0),
-            boresight: model(&d.boresight_deg, deg),
+/// A located configuration error of an `[[aid]]` table: at the key it is about (the
+/// `file` key for a readings file that cannot be read), else at the table's header.
+fn located(c: &RunConfig, table: &AidTable, e: &AidError) -> ConfigError {
+    let at = match e {
+        AidError::UnknownKind { .. } => table.kind_position(),
+        AidError::Settings { source, .. } => match e.key() {
+            Some(key) => {
+                let unknown = source.message().starts_with("unknown field");
+                table.position(&key, !unknown)
+            }
+            None => table.header(),
         },
-        initial_sigma: Vector3::new(
-            d.bias.sigma,
-            d.scale_factor.sigma,
-            d.boresight_deg.sigma * deg,
-        ),
-        gate_probability: gate(d.gate_probability),
+        AidError::Sensor {
+            source: EngineError::Input(_),
+            ..
+        } => table.position("file", true),
+        AidError::Sensor { .. } => table.header(),
+    };
+    let mut message = e.to_string();
+    let mut source = std::error::Error::source(e);
+    while let Some(s) = source {
+        message = format!("{message}: {s}");
+        source = s.source();
+    }
+    ConfigError::Invalid {
+        path: c.path.clone(),
+        line: at.line,
+        column: at.column,
+        message,
     }
 }
 
 /// The sensors of a run, in the order they update at equal times: GNSS (the position
 /// fixes `gnss`, or the pseudoranges of `[tight]` on the simulated GPS constellation of
-/// [`Constellation::walker`]: no ephemeris is decoded), the Doppler sensor, the barometer
-/// and the heading sensor with their readings files (formats in [`crate::io::aid_text`]),
-/// then the non-holonomic constraint and the zero-velocity update.
+/// [`Constellation::walker`]: no ephemeris is decoded), then each `[[aid]]` table in the
+/// order of the file, built by `registry`.
 pub fn sensors<'s>(
     c: &RunConfig,
+    registry: &Registry,
     gnss: Readings<'s, PositionFix>,
-) -> Result<Vec<Box<dyn AnySize + 's>>, EngineError> {
+) -> Result<Vec<Box<dyn AnySize + 's>>, RunError> {
     let mut list: Vec<Box<dyn AnySize + 's>> = Vec::new();
     match clock_settings(c)? {
         Some(clock) => list.push(Box::new(SatelliteSensor::new(
@@ -183,65 +176,100 @@ pub fn sensors<'s>(
             gnss_position_settings(c),
         ))),
     }
-    if let Some(d) = &c.doppler {
-        let r = ColumnReader::<4>::open(&d.file, ["time", "v_x", "v_y", "v_z"], "4", true)?;
-        let readings = Readings::new(r.map(|v| {
-            v.map(|v| DopplerReading {
-                time: v[0],
-                velocity_s: Vector3::new(v[1], v[2], v[3]),
-            })
-        }));
-        list.push(Box::new(DopplerSensor::new(readings, doppler_settings(d))));
-    }
-    if let Some(b) = &c.barometer {
-        let r = ColumnReader::<2>::open(&b.file, ["time", "height"], "2", true)?;
-        let readings = Readings::new(r.map(|v| {
-            v.map(|v| BarometerReading {
-                time: v[0],
-                height: v[1],
-            })
-        }));
-        let settings = BarometerSettings {
-            lever_arm_b: v3(b.lever_arm),
-            sigma: b.sigma,
-            bias: model(&b.bias, 1.0),
-            initial_sigma: b.bias.sigma,
-            gate_probability: gate(b.gate_probability),
-        };
-        list.push(Box::new(BarometerSensor::new(readings, settings)));
-    }
-    if let Some(h) = &c.heading {
-        let r = ColumnReader::<2>::open(&h.file, ["time", "heading_deg"], "2", true)?;
-        let readings = Readings::new(r.map(|v| {
-            v.map(|v| HeadingReading {
-                time: v[0],
-                heading: v[1].to_radians(),
-            })
-        }));
-        let deg = 1f64.to_radians();
-        let settings = HeadingSettings {
-            sigma: h.sigma_deg * deg,
-            bias: h.bias_deg.as_ref().map(|b| (model(b, deg), b.sigma * deg)),
-            gate_probability: gate(h.gate_probability),
-        };
-        list.push(Box::new(HeadingSensor::new(readings, settings)));
-    }
-    if let Some(n) = &c.nhc {
-        list.push(Box::new(NhcSensor::new(NhcSettings {
-            sigma: Vector2::new(n.sigma[0], n.sigma[1]),
-            interval: n.interval,
-            min_speed: n.min_speed,
-        })));
-    }
-    if let Some(z) = &c.zupt {
-        list.push(Box::new(ZuptSensor::new(ZuptSettings {
-            sigma: z.sigma,
-            interval: z.interval,
-            gyro_tolerance: z.gyro_tolerance_dps.to_radians(),
-            accel_tolerance: z.accel_tolerance,
-            window: z.window.max(1),
-            accel_std: z.accel_std.unwrap_or(f64::INFINITY),
-        })));
+    let context = AidContext::new(&c.base);
+    for table in &c.aid {
+        let sensor = registry
+            .build(&table.kind, table.table.clone(), &context)
+            .map_err(|e| located(c, table, &e))?;
+        list.push(sensor);
     }
     Ok(list)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::path::Path;
+
+    const HEAD: &str = "[inputs]\nimu = \"imu.txt\"\ngnss = \"gnss.txt\"\nstart_time = 0.0\n\n\
+        [output]\n\n\
+        [initial]\nposition = [40.0, -105.0, 1600.0]\nvelocity_ned = [0.0, 0.0, 0.0]\n\
+        attitude_deg = [0.0, 0.0, 0.0]\n\n\
+        [initial_std]\nposition_ned = [1.0, 1.0, 1.0]\nvelocity_ned = [0.1, 0.1, 0.1]\n\
+        attitude_deg = [1.0, 1.0, 1.0]\ngyro_bias_dph = [1.0, 1.0, 1.0]\n\
+        accel_bias_mgal = [1.0, 1.0, 1.0]\ngyro_scale_ppm = [1.0, 1.0, 1.0]\n\
+        accel_scale_ppm = [1.0, 1.0, 1.0]\n\n\
+        [imu_noise]\narw = 0.1\nvrw = 0.1\ngyro_bias_std = 1.0\naccel_bias_std = 1.0\n\
+        gyro_scale_std = 1.0\naccel_scale_std = 1.0\ncorrelation_time = 1.0\n";
+
+    /// The error of building the sensors of `HEAD` followed by `aids`, and the line of
+    /// `aids` it points at (1 = the first line after `HEAD`).
+    fn error(aids: &str) -> (usize, usize, String) {
+        let text = format!("{HEAD}{aids}");
+        let head_lines = HEAD.matches('\n').count();
+        let mut c = RunConfig::parse(&text, Path::new("run.toml")).expect("parses");
+        c.base = std::env::temp_dir();
+        let gnss = Readings::new(std::iter::empty());
+        match sensors(&c, &crate::sensors::registry(), gnss) {
+            Err(RunError::Config(ConfigError::Invalid {
+                path,
+                line,
+                column,
+                message,
+            })) => {
+                assert_eq!(path, Path::new("run.toml"));
+                (line - head_lines, column, message)
+            }
+            Err(e) => panic!("not a located error: {e}"),
+            Ok(_) => panic!("no error"),
+        }
+    }
+
+    #[test]
+    fn aid_tables_become_sensors_in_file_order() {
+        let text = format!(
+            "{HEAD}\n[[aid]]\nkind = \"zupt\"\nsigma = 0.01\ninterval = 0.1\n\
+             gyro_tolerance_dps = 0.5\naccel_tolerance = 0.1\n\n\
+             [[aid]]\nkind = \"nhc\"\nsigma = [0.1, 0.1]\ninterval = 0.1\nmin_speed = 0.5\n"
+        );
+        let c = RunConfig::parse(&text, Path::new("run.toml")).expect("parses");
+        let gnss = Readings::new(std::iter::empty());
+        let list = sensors(&c, &crate::sensors::registry(), gnss).expect("builds");
+        let names: Vec<_> = list.iter().map(|s| s.name()).collect();
+        assert_eq!(names, ["gnss_position", "zupt", "nhc"]);
+    }
+
+    #[test]
+    fn a_bad_aid_table_is_an_error_at_its_key() {
+        let (line, column, message) = error("[[aid]]\nkind = \"odometer\"\n");
+        assert_eq!((line, column), (2, 8), "{message}");
+        assert!(message.contains("unknown aid kind `odometer`"), "{message}");
+        assert!(message.contains("barometer"), "{message}");
+
+        let nhc = "[[aid]]\nkind = \"nhc\"\nsigma = [0.1, 0.1]\ninterval = 0.1\nmin_speed = 0.5\n";
+        let (line, column, message) = error(&format!("{nhc}bogus = 3\n"));
+        assert_eq!((line, column), (6, 1), "{message}");
+        assert!(message.contains("unknown field `bogus`"), "{message}");
+
+        let (line, column, message) = error(&nhc.replace("interval = 0.1", "interval = \"x\""));
+        assert_eq!((line, column), (4, 12), "{message}");
+        assert!(message.contains("invalid type"), "{message}");
+
+        let (line, column, message) = error("[[aid]]\nkind = \"nhc\"\nsigma = [0.1, 0.1]\n");
+        assert_eq!((line, column), (1, 1), "{message}");
+        assert!(message.contains("missing field `interval`"), "{message}");
+
+        let baro = "[[aid]]\nkind = \"barometer\"\nfile = \"no-such-readings.txt\"\n\
+                    sigma = 0.5\nbias = { sigma = 5.0 }\n";
+        let (line, column, message) = error(baro);
+        assert_eq!((line, column), (3, 8), "{message}");
+        assert!(message.contains("no-such-readings.txt"), "{message}");
+    }
+
+    #[test]
+    fn an_aid_table_without_kind_is_a_parse_error() {
+        let text = format!("{HEAD}[[aid]]\nsigma = 1.0\n");
+        let e = RunConfig::parse(&text, Path::new("run.toml")).unwrap_err();
+        assert!(e.to_string().contains("needs `kind"), "{e}");
+    }
 }

@@ -8,7 +8,9 @@
 use serde::Deserialize;
 use std::path::{Path, PathBuf};
 
+use super::aid_table::AidTable;
 use crate::engine::{StateModel, kind_by_name};
+use crate::registry::default_gate;
 use estimation_core::filter::FilterKind;
 
 /// The whole configuration.
@@ -28,23 +30,24 @@ pub struct RunConfig {
     /// Filter choices.
     #[serde(default)]
     pub filter: FilterConfig,
-    /// Non-holonomic constraint (absent: not used).
-    pub nhc: Option<NhcConfig>,
-    /// Zero-velocity updates (absent: not used).
-    pub zupt: Option<ZuptConfig>,
     /// GNSS outages (absent: none).
     pub outages: Option<OutageConfig>,
     /// Evaluation against a reference (absent: none).
     pub evaluation: Option<EvaluationConfigFile>,
-    /// A Doppler velocity sensor (absent: none).
-    pub doppler: Option<DopplerConfig>,
-    /// A barometric altimeter (absent: none).
-    pub barometer: Option<BarometerConfig>,
-    /// A heading sensor (absent: none).
-    pub heading: Option<HeadingConfig>,
     /// Tightly coupled GNSS: pseudoranges, receiver clock (needed by
     /// `[filter] coupling = "tight"`).
     pub tight: Option<TightConfig>,
+    /// The aids beside GNSS, one `[[aid]]` table each (`kind = "nhc"`, `"zupt"`,
+    /// `"doppler"`, `"barometer"`, `"heading"`, or a kind a program registers), in the
+    /// order they update at equal times.
+    #[serde(default)]
+    pub aid: Vec<AidTable>,
+    /// The configuration file (errors name it; empty for a configuration made in code).
+    #[serde(skip)]
+    pub path: PathBuf,
+    /// The directory the aids' relative paths are resolved against.
+    #[serde(skip)]
+    pub base: PathBuf,
 }
 
 /// Inputs.
@@ -143,10 +146,6 @@ pub struct ImuNoise {
 
 fn default_interval() -> usize {
     1
-}
-
-fn default_gate() -> Option<f64> {
-    Some(0.9999)
 }
 
 fn default_reopen() -> usize {
@@ -262,117 +261,6 @@ impl Default for FilterConfig {
     }
 }
 
-/// Non-holonomic constraint.
-#[derive(Debug, Clone, PartialEq, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct NhcConfig {
-    /// Std of the lateral and vertical body velocity \[m/s\].
-    pub sigma: [f64; 2],
-    /// Seconds between applications.
-    pub interval: f64,
-    /// Speed below which it is not applied \[m/s\].
-    pub min_speed: f64,
-}
-
-/// Zero-velocity updates with a static detector.
-#[derive(Debug, Clone, PartialEq, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct ZuptConfig {
-    /// Std of each velocity component \[m/s\].
-    pub sigma: f64,
-    /// Seconds between applications.
-    pub interval: f64,
-    /// Angular-rate threshold \[deg/s\].
-    pub gyro_tolerance_dps: f64,
-    /// Specific-force threshold about gravity \[m/s²\].
-    pub accel_tolerance: f64,
-    /// IMU samples in the rest detector's sliding window (1: the last sample alone).
-    #[serde(default = "default_one")]
-    pub window: usize,
-    /// Largest standard deviation of the specific-force magnitude over the window
-    /// \[m/s²\] (absent: no test).
-    pub accel_std: Option<f64>,
-}
-
-/// An appended error state's stochastic model: its standard deviation (the initial one,
-/// and the steady-state one of a Gauss–Markov process) and, if given, its correlation time
-/// (absent: a random constant).
-#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct ErrorStateConfig {
-    /// Standard deviation (units of the state).
-    pub sigma: f64,
-    /// Correlation time \[s\] (absent: random constant).
-    pub correlation_time: Option<f64>,
-}
-
-fn default_one() -> usize {
-    1
-}
-
-/// A Doppler velocity sensor (radar, DVL): readings in the sensor axes, bias, scale factor
-/// and boresight states appended.
-#[derive(Debug, Clone, PartialEq, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct DopplerConfig {
-    /// Readings file `sow v_x v_y v_z` (see `crate::io::aid_text`).
-    pub file: PathBuf,
-    /// Standard deviations of the three axes \[m/s\].
-    pub sigma: [f64; 3],
-    /// Lever arm from the IMU, body front, right, down \[m\].
-    #[serde(default)]
-    pub lever_arm: [f64; 3],
-    /// Mounting: rotation vector θ of the sensor axes from the body axes \[deg\],
-    /// `C_B^S = exp(−[θ×])` (zero: sensor axes = body axes).
-    #[serde(default)]
-    pub mounting_deg: [f64; 3],
-    /// Scale-factor states: 1 (common) or 3 (per axis).
-    #[serde(default = "default_one")]
-    pub scale_factors: usize,
-    /// Bias \[m/s\].
-    pub bias: ErrorStateConfig,
-    /// Scale factor \[–\].
-    pub scale_factor: ErrorStateConfig,
-    /// Boresight angles \[deg\].
-    pub boresight_deg: ErrorStateConfig,
-    /// χ² gate probability (0 disables the gate).
-    #[serde(default = "default_gate")]
-    pub gate_probability: Option<f64>,
-}
-
-/// A barometric altimeter with a bias state.
-#[derive(Debug, Clone, PartialEq, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct BarometerConfig {
-    /// Readings file `sow height`.
-    pub file: PathBuf,
-    /// Standard deviation of a reading \[m\].
-    pub sigma: f64,
-    /// Pressure-port lever arm, body front, right, down \[m\].
-    #[serde(default)]
-    pub lever_arm: [f64; 3],
-    /// Bias \[m\].
-    pub bias: ErrorStateConfig,
-    /// χ² gate probability (0 disables the gate).
-    #[serde(default = "default_gate")]
-    pub gate_probability: Option<f64>,
-}
-
-/// A heading sensor (compass) with an optional bias state.
-#[derive(Debug, Clone, PartialEq, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct HeadingConfig {
-    /// Readings file `sow heading_deg`.
-    pub file: PathBuf,
-    /// Standard deviation of a reading \[deg\].
-    pub sigma_deg: f64,
-    /// Bias \[deg\] (absent: no bias state).
-    pub bias_deg: Option<ErrorStateConfig>,
-    /// χ² gate probability (0 disables the gate).
-    #[serde(default = "default_gate")]
-    pub gate_probability: Option<f64>,
-}
-
 /// GNSS outages: windows given here, or the `outages` array of a JSON file (`info.json`).
 #[derive(Debug, Clone, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -442,7 +330,7 @@ impl RunConfig {
 
     /// Parses configuration text (`path` only names it in errors).
     pub fn parse(text: &str, path: &Path) -> Result<Self, ConfigError> {
-        toml::from_str(text).map_err(|e: toml::de::Error| {
+        let mut config: Self = toml::from_str(text).map_err(|e: toml::de::Error| {
             let (line, column) = e
                 .span()
                 .map(|s| line_column(text, s.start))
@@ -453,10 +341,16 @@ impl RunConfig {
                 column,
                 message: e.message().to_owned(),
             }
-        })
+        })?;
+        for a in &mut config.aid {
+            a.locate(text);
+        }
+        config.path = path.to_path_buf();
+        Ok(config)
     }
 
     pub(crate) fn resolve(&mut self, base: &Path) {
+        self.base = base.to_path_buf();
         let join = |p: &mut PathBuf| {
             if p.is_relative() {
                 *p = base.join(&*p);
@@ -478,15 +372,6 @@ impl RunConfig {
             && let Some(f) = &mut o.file
         {
             join(f);
-        }
-        if let Some(d) = &mut self.doppler {
-            join(&mut d.file);
-        }
-        if let Some(b) = &mut self.barometer {
-            join(&mut b.file);
-        }
-        if let Some(h) = &mut self.heading {
-            join(&mut h.file);
         }
         if let Some(t) = &mut self.tight {
             join(&mut t.pseudoranges);

@@ -3,6 +3,7 @@
 //! and as CSV, innovations and NIS, and, given a reference, the evaluation of
 //! `book/src/data-and-evaluation.md`.
 
+pub mod aid_table;
 pub mod aids;
 pub mod build;
 pub mod config;
@@ -20,6 +21,7 @@ use crate::evaluate::{
 use crate::io::IoError;
 use crate::io::kfgins_gnss::KfGinsGnssReader;
 use crate::io::kfgins_imu::KfGinsImuReader;
+use crate::registry::Registry;
 use crate::sensors::PositionFix;
 use config::{ConfigError, RunConfig};
 use nalgebra::Vector3;
@@ -138,6 +140,16 @@ pub fn run_config_observed(
     c: &RunConfig,
     observer: &mut dyn RunObserver,
 ) -> Result<RunResult, RunError> {
+    run_config_with(c, &crate::sensors::registry(), observer)
+}
+
+/// [`run_config_observed`] with the aids of `registry` (the built-in ones and a program's
+/// own: [`crate::registry`]).
+pub fn run_config_with(
+    c: &RunConfig,
+    registry: &Registry,
+    observer: &mut dyn RunObserver,
+) -> Result<RunResult, RunError> {
     let imu = crate::io::read_ahead::ReadAhead::new(KfGinsImuReader::open(&c.inputs.imu)?);
     // tightly coupled: the pseudoranges of `[tight]` replace the position fixes
     let gnss: Box<dyn Iterator<Item = Result<crate::io::kfgins_gnss::GnssFix, IoError>>> =
@@ -146,7 +158,7 @@ pub fn run_config_observed(
         } else {
             Box::new(KfGinsGnssReader::open(&c.inputs.gnss)?)
         };
-    run_streams(c, imu, gnss, observer)
+    run_streams_with(c, registry, imu, gnss, observer)
 }
 
 /// The GNSS position fix of a GNSS record.
@@ -175,6 +187,22 @@ where
     G: IntoIterator<Item = Result<crate::io::kfgins_gnss::GnssFix, IoError>>,
     G::IntoIter: 's,
 {
+    run_streams_with(c, &crate::sensors::registry(), imu, gnss, observer)
+}
+
+/// [`run_streams`] with the aids of `registry`.
+pub fn run_streams_with<'s, I, G>(
+    c: &RunConfig,
+    registry: &Registry,
+    imu: I,
+    gnss: G,
+    observer: &mut dyn RunObserver,
+) -> Result<RunResult, RunError>
+where
+    I: IntoIterator<Item = Result<crate::io::kfgins_imu::ImuIncrement, IoError>>,
+    G: IntoIterator<Item = Result<crate::io::kfgins_gnss::GnssFix, IoError>>,
+    G::IntoIter: 's,
+{
     let plan = RunPlan {
         start_time: c.inputs.start_time,
         end_time: c.inputs.end_time,
@@ -185,7 +213,7 @@ where
     let sigma = build::initial_uncertainty(c);
     let settings = build::settings(c);
     let gnss = Readings::new(gnss.into_iter().map(|r| r.map(|g| position_fix(&g))));
-    let sensors = aids::sensors(c, gnss)?;
+    let sensors = aids::sensors(c, registry, gnss)?;
     let o = &c.output;
     for path in [&o.navresult, &o.solution_csv, &o.innovations_csv]
         .into_iter()

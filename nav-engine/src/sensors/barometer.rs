@@ -3,9 +3,56 @@
 
 use super::appended::{block_of, gate};
 use crate::engine::{Appended, Due, EngineError, Fuse, Fusion, Readings, Sensor, Timed};
+use crate::registry::{
+    AidConfig, AidContext, BoxedSensor, ErrorStateConfig, default_gate, gate_probability,
+};
 use aiding_models::{Barometer, ErrorStateIndex};
 use ins_models::error_model::StochasticModel;
 use nalgebra::{Matrix3, Vector3};
+use serde::Deserialize;
+use std::path::PathBuf;
+
+/// `[[aid]] kind = "barometer"`: a barometric altimeter with a bias state.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BarometerConfig {
+    /// Readings file `sow height` (see [`crate::io::aid_text`]).
+    pub file: PathBuf,
+    /// Standard deviation of a reading \[m\].
+    pub sigma: f64,
+    /// Pressure-port lever arm, body front, right, down \[m\].
+    #[serde(default)]
+    pub lever_arm: [f64; 3],
+    /// Bias \[m\].
+    pub bias: ErrorStateConfig,
+    /// χ² gate probability (0 disables the gate).
+    #[serde(default = "default_gate")]
+    pub gate_probability: Option<f64>,
+}
+
+impl AidConfig for BarometerConfig {
+    const KIND: &'static str = "barometer";
+    const ABOUT: &'static str = "barometric height (`sow height`), with a bias state";
+
+    fn sensor(self, context: &AidContext) -> Result<BoxedSensor, EngineError> {
+        let r = context.columns(&self.file, ["time", "height"])?;
+        let readings = Readings::new(r.map(|v| {
+            v.map(|v| BarometerReading {
+                time: v[0],
+                height: v[1],
+            })
+        }));
+        let l = self.lever_arm;
+        let settings = BarometerSettings {
+            lever_arm_b: Vector3::new(l[0], l[1], l[2]),
+            sigma: self.sigma,
+            bias: self.bias.model(1.0),
+            initial_sigma: self.bias.sigma,
+            gate_probability: gate_probability(self.gate_probability),
+        };
+        Ok(Box::new(BarometerSensor::new(readings, settings)))
+    }
+}
 
 /// A barometric height reading.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -10,9 +10,90 @@
 
 use super::appended::{block_of, gate};
 use crate::engine::{Appended, Due, EngineError, Fuse, Fusion, Readings, Sensor, Timed};
+use crate::registry::{
+    AidConfig, AidContext, BoxedSensor, ErrorStateConfig, default_gate, gate_probability,
+};
 use aiding_models::{DopplerErrors, DopplerVelocity, ErrorStateIndex};
 use ins_models::attitude::rotation_matrix;
 use nalgebra::{Matrix3, Vector3};
+use serde::Deserialize;
+use std::path::PathBuf;
+
+fn one() -> usize {
+    1
+}
+
+/// `[[aid]] kind = "doppler"`: a Doppler velocity sensor (radar, DVL), readings in the
+/// sensor axes, bias, scale-factor and boresight states appended.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DopplerConfig {
+    /// Readings file `sow v_x v_y v_z` (see [`crate::io::aid_text`]).
+    pub file: PathBuf,
+    /// Standard deviations of the three axes \[m/s\].
+    pub sigma: [f64; 3],
+    /// Lever arm from the IMU, body front, right, down \[m\].
+    #[serde(default)]
+    pub lever_arm: [f64; 3],
+    /// Mounting: rotation vector θ of the sensor axes from the body axes \[deg\],
+    /// `C_B^S = exp(−[θ×])` (zero: sensor axes = body axes).
+    #[serde(default)]
+    pub mounting_deg: [f64; 3],
+    /// Scale-factor states: 1 (common) or 3 (per axis).
+    #[serde(default = "one")]
+    pub scale_factors: usize,
+    /// Bias \[m/s\].
+    pub bias: ErrorStateConfig,
+    /// Scale factor \[–\].
+    pub scale_factor: ErrorStateConfig,
+    /// Boresight angles \[deg\].
+    pub boresight_deg: ErrorStateConfig,
+    /// χ² gate probability (0 disables the gate).
+    #[serde(default = "default_gate")]
+    pub gate_probability: Option<f64>,
+}
+
+impl AidConfig for DopplerConfig {
+    const KIND: &'static str = "doppler";
+    const ABOUT: &'static str =
+        "velocity over the ground in the sensor axes (`sow v_x v_y v_z`), bias, scale, boresight";
+
+    fn sensor(self, context: &AidContext) -> Result<BoxedSensor, EngineError> {
+        if !matches!(self.scale_factors, 1 | 3) {
+            return Err(EngineError::Setting {
+                what: "scale_factors",
+                reason: format!("{} (1 or 3)", self.scale_factors),
+            });
+        }
+        let r = context.columns(&self.file, ["time", "v_x", "v_y", "v_z"])?;
+        let readings = Readings::new(r.map(|v| {
+            v.map(|v| DopplerReading {
+                time: v[0],
+                velocity_s: Vector3::new(v[1], v[2], v[3]),
+            })
+        }));
+        let deg = 1f64.to_radians();
+        let v3 = |a: [f64; 3]| Vector3::new(a[0], a[1], a[2]);
+        let settings = DopplerSettings {
+            lever_arm_b: v3(self.lever_arm),
+            c_b_s: rotation_matrix(&(-v3(self.mounting_deg) * deg)),
+            sigma: v3(self.sigma),
+            scale_factors: self.scale_factors,
+            errors: DopplerErrors {
+                bias: self.bias.model(1.0),
+                scale_factor: self.scale_factor.model(1.0),
+                boresight: self.boresight_deg.model(deg),
+            },
+            initial_sigma: Vector3::new(
+                self.bias.sigma,
+                self.scale_factor.sigma,
+                self.boresight_deg.sigma * deg,
+            ),
+            gate_probability: gate_probability(self.gate_probability),
+        };
+        Ok(Box::new(DopplerSensor::new(readings, settings)))
+    }
+}
 
 /// A Doppler velocity reading.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -3,9 +3,51 @@
 
 use super::appended::{block_of, gate};
 use crate::engine::{Appended, Due, EngineError, Fuse, Fusion, Readings, Sensor, Timed};
+use crate::registry::{
+    AidConfig, AidContext, BoxedSensor, ErrorStateConfig, default_gate, gate_probability,
+};
 use aiding_models::{ErrorStateIndex, Heading};
 use ins_models::error_model::StochasticModel;
 use nalgebra::Matrix3;
+use serde::Deserialize;
+use std::path::PathBuf;
+
+/// `[[aid]] kind = "heading"`: a heading sensor (compass) with an optional bias state.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct HeadingConfig {
+    /// Readings file `sow heading_deg` (see [`crate::io::aid_text`]).
+    pub file: PathBuf,
+    /// Standard deviation of a reading \[deg\].
+    pub sigma_deg: f64,
+    /// Bias \[deg\] (absent: no bias state).
+    pub bias_deg: Option<ErrorStateConfig>,
+    /// χ² gate probability (0 disables the gate).
+    #[serde(default = "default_gate")]
+    pub gate_probability: Option<f64>,
+}
+
+impl AidConfig for HeadingConfig {
+    const KIND: &'static str = "heading";
+    const ABOUT: &'static str = "heading of the body x axis (`sow heading_deg`), optional bias";
+
+    fn sensor(self, context: &AidContext) -> Result<BoxedSensor, EngineError> {
+        let r = context.columns(&self.file, ["time", "heading_deg"])?;
+        let readings = Readings::new(r.map(|v| {
+            v.map(|v| HeadingReading {
+                time: v[0],
+                heading: v[1].to_radians(),
+            })
+        }));
+        let deg = 1f64.to_radians();
+        let settings = HeadingSettings {
+            sigma: self.sigma_deg * deg,
+            bias: self.bias_deg.map(|b| (b.model(deg), b.sigma * deg)),
+            gate_probability: gate_probability(self.gate_probability),
+        };
+        Ok(Box::new(HeadingSensor::new(readings, settings)))
+    }
+}
 
 /// A heading reading.
 #[derive(Debug, Clone, Copy, PartialEq)]

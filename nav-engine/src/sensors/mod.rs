@@ -1,6 +1,10 @@
 //! The aids of a run as engine sensors ([`Sensor`](crate::engine::Sensor) and
 //! [`Fuse`](crate::engine::Fuse)), one file each: each takes its readings, its settings
-//! and its states, and updates through the aid model of `aiding-models`.
+//! and its states, and updates through the aid model of `aiding-models`; those a
+//! configuration names in `[[aid]]` tables also bring their settings type
+//! ([`AidConfig`](crate::registry::AidConfig)) and are registered here.
+
+use crate::registry::Registry;
 
 mod appended;
 mod barometer;
@@ -11,10 +15,21 @@ mod nhc;
 mod satellites;
 mod zupt;
 
-pub use barometer::{BarometerReading, BarometerSensor, BarometerSettings};
-pub use doppler::{DopplerReading, DopplerSensor, DopplerSettings};
+pub use barometer::{BarometerConfig, BarometerReading, BarometerSensor, BarometerSettings};
+pub use doppler::{DopplerConfig, DopplerReading, DopplerSensor, DopplerSettings};
 pub use gnss_position::{GnssPositionSensor, GnssPositionSettings, PositionFix};
-pub use heading::{HeadingReading, HeadingSensor, HeadingSettings};
-pub use nhc::{NhcSensor, NhcSettings};
+pub use heading::{HeadingConfig, HeadingReading, HeadingSensor, HeadingSettings};
+pub use nhc::{NhcConfig, NhcSensor, NhcSettings};
 pub use satellites::{ClockSettings, SatelliteEpoch, SatelliteSensor};
-pub use zupt::{ZuptSensor, ZuptSettings};
+pub use zupt::{ZuptConfig, ZuptSensor, ZuptSettings};
+
+/// The built-in aids a configuration can name, one line each.
+pub fn registry() -> Registry {
+    let mut r = Registry::new();
+    r.register::<NhcConfig>()
+        .register::<ZuptConfig>()
+        .register::<DopplerConfig>()
+        .register::<BarometerConfig>()
+        .register::<HeadingConfig>();
+    r
+}

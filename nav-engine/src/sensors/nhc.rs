@@ -2,9 +2,36 @@
 //! ([`NonHolonomic`]), applied at intervals while the vehicle moves.
 
 use crate::engine::{Due, EngineError, Fuse, Fusion, Sensor};
+use crate::registry::{AidConfig, AidContext, BoxedSensor};
 use aiding_models::NonHolonomic;
 use estimation_core::filter::Gate;
 use nalgebra::Vector2;
+use serde::Deserialize;
+
+/// `[[aid]] kind = "nhc"`: the non-holonomic constraint.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct NhcConfig {
+    /// Std of the lateral and vertical body velocity \[m/s\].
+    pub sigma: [f64; 2],
+    /// Seconds between applications.
+    pub interval: f64,
+    /// Speed below which it is not applied \[m/s\].
+    pub min_speed: f64,
+}
+
+impl AidConfig for NhcConfig {
+    const KIND: &'static str = "nhc";
+    const ABOUT: &'static str = "non-holonomic constraint: no lateral or vertical body velocity";
+
+    fn sensor(self, _: &AidContext) -> Result<BoxedSensor, EngineError> {
+        Ok(Box::new(NhcSensor::new(NhcSettings {
+            sigma: Vector2::new(self.sigma[0], self.sigma[1]),
+            interval: self.interval,
+            min_speed: self.min_speed,
+        })))
+    }
+}
 
 /// The non-holonomic constraint: applied every `interval` seconds while the vehicle moves
 /// faster than `min_speed`.

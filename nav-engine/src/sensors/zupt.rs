@@ -1,10 +1,52 @@
 //! Zero-velocity updates while a rest detector fires ([`ZeroVelocity`]).
 
 use crate::engine::{Due, EngineError, Fuse, Fusion, Sensor};
+use crate::registry::{AidConfig, AidContext, BoxedSensor};
 use aiding_models::ZeroVelocity;
 use estimation_core::filter::Gate;
 use ins_models::alignment::{RestConfig, RestDetector};
 use ins_models::mechanization::ImuIncrement;
+use serde::Deserialize;
+
+fn one() -> usize {
+    1
+}
+
+/// `[[aid]] kind = "zupt"`: zero-velocity updates with a static detector.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ZuptConfig {
+    /// Std of each velocity component \[m/s\].
+    pub sigma: f64,
+    /// Seconds between applications.
+    pub interval: f64,
+    /// Angular-rate threshold \[deg/s\].
+    pub gyro_tolerance_dps: f64,
+    /// Specific-force threshold about gravity \[m/s²\].
+    pub accel_tolerance: f64,
+    /// IMU samples in the rest detector's sliding window (1: the last sample alone).
+    #[serde(default = "one")]
+    pub window: usize,
+    /// Largest standard deviation of the specific-force magnitude over the window
+    /// \[m/s²\] (absent: no test).
+    pub accel_std: Option<f64>,
+}
+
+impl AidConfig for ZuptConfig {
+    const KIND: &'static str = "zupt";
+    const ABOUT: &'static str = "zero-velocity update while a rest detector fires";
+
+    fn sensor(self, _: &AidContext) -> Result<BoxedSensor, EngineError> {
+        Ok(Box::new(ZuptSensor::new(ZuptSettings {
+            sigma: self.sigma,
+            interval: self.interval,
+            gyro_tolerance: self.gyro_tolerance_dps.to_radians(),
+            accel_tolerance: self.accel_tolerance,
+            window: self.window.max(1),
+            accel_std: self.accel_std.unwrap_or(f64::INFINITY),
+        })))
+    }
+}
 
 /// Zero-velocity updates while the rest detector fires over the last `window` IMU samples
 /// ([`RestDetector`]): mean angular-rate magnitude below `gyro_tolerance`, mean specific
