@@ -17,7 +17,8 @@
 //! | [`Pseudorange`], [`PseudorangeRate`] | `pseudorange.rs` | one satellite's pseudorange / rate, with the receiver clock ([`ReceiverClock`], `clock.rs`) as appended states, on a simulated [`Constellation`] (`constellation.rs`, `pseudorange_simulator.rs`) |
 //! | [`DopplerVelocity`] | `doppler.rs` | sensor-frame velocity (radar, DVL), bias, scale factor, boresight |
 //! | [`Barometer`] | `barometer.rs` | barometric height with a Gauss–Markov bias |
-//! | [`Heading`] | `heading.rs` | heading (magnetometer), wrapped residual, optional bias |
+//! | [`Heading`] | `heading.rs` | heading (compass), wrapped residual, optional bias |
+//! | [`Magnetometer`] | `magnetometer.rs` | the earth's field in body axes, hard-iron bias |
 //!
 //! A new aid is one file: a struct holding its linearization context, one
 //! `impl Measurement<N, M>` (the predicted measurement) and one `impl Aid<M>` (its name, its
@@ -33,6 +34,7 @@ pub use error_state::true_attitude;
 mod gnss_position;
 mod gnss_velocity;
 mod index;
+mod magnetometer;
 mod nhc;
 mod zupt;
 
@@ -65,6 +67,7 @@ pub use generated_h::linearize_by;
 pub use gnss_position::GnssPosition;
 pub use gnss_velocity::GnssVelocity;
 pub use index::ErrorStateIndex;
+pub use magnetometer::Magnetometer;
 pub use nhc::NonHolonomic;
 pub use zupt::ZeroVelocity;
 

@@ -155,23 +155,41 @@ impl AidError {
 }
 
 type Build = fn(toml::Table, &AidContext) -> Result<BoxedSensor, AidError>;
+type Check = fn(toml::Table) -> Result<(), AidError>;
 
-fn build<T: AidConfig>(table: toml::Table, context: &AidContext) -> Result<BoxedSensor, AidError> {
-    let settings =
-        T::deserialize(toml::Value::Table(table)).map_err(|source| AidError::Settings {
-            kind: T::KIND,
-            source,
-        })?;
-    settings.sensor(context).map_err(|source| AidError::Sensor {
+fn settings<T: AidConfig>(table: toml::Table) -> Result<T, AidError> {
+    T::deserialize(toml::Value::Table(table)).map_err(|source| AidError::Settings {
         kind: T::KIND,
         source,
     })
 }
 
+fn build<T: AidConfig>(table: toml::Table, context: &AidContext) -> Result<BoxedSensor, AidError> {
+    settings::<T>(table)?
+        .sensor(context)
+        .map_err(|source| AidError::Sensor {
+            kind: T::KIND,
+            source,
+        })
+}
+
+fn check<T: AidConfig>(table: toml::Table) -> Result<(), AidError> {
+    settings::<T>(table).map(|_| ())
+}
+
+/// One registered aid.
+#[derive(Debug, Clone, Copy)]
+struct Kind {
+    name: &'static str,
+    about: &'static str,
+    build: Build,
+    check: Check,
+}
+
 /// The aids a configuration may name, by kind.
 #[derive(Debug, Clone, Default)]
 pub struct Registry {
-    kinds: Vec<(&'static str, &'static str, Build)>,
+    kinds: Vec<Kind>,
 }
 
 impl Registry {
@@ -182,14 +200,29 @@ impl Registry {
 
     /// Registers `T` under [`AidConfig::KIND`] (replacing an aid of the same kind).
     pub fn register<T: AidConfig>(&mut self) -> &mut Self {
-        self.kinds.retain(|(k, _, _)| *k != T::KIND);
-        self.kinds.push((T::KIND, T::ABOUT, build::<T>));
+        self.kinds.retain(|k| k.name != T::KIND);
+        self.kinds.push(Kind {
+            name: T::KIND,
+            about: T::ABOUT,
+            build: build::<T>,
+            check: check::<T>,
+        });
         self
     }
 
     /// The registered kinds, each with its line of description.
     pub fn kinds(&self) -> impl Iterator<Item = (&'static str, &'static str)> + '_ {
-        self.kinds.iter().map(|(k, about, _)| (*k, *about))
+        self.kinds.iter().map(|k| (k.name, k.about))
+    }
+
+    fn find(&self, kind: &str) -> Result<&Kind, AidError> {
+        self.kinds
+            .iter()
+            .find(|k| k.name == kind)
+            .ok_or_else(|| AidError::UnknownKind {
+                kind: kind.to_owned(),
+                known: self.kinds.iter().map(|k| k.name).collect(),
+            })
     }
 
     /// The sensor of one `[[aid]]` table (without its `kind` key).
@@ -199,12 +232,12 @@ impl Registry {
         table: toml::Table,
         context: &AidContext,
     ) -> Result<BoxedSensor, AidError> {
-        match self.kinds.iter().find(|(k, _, _)| *k == kind) {
-            Some((_, _, build)) => build(table, context),
-            None => Err(AidError::UnknownKind {
-                kind: kind.to_owned(),
-                known: self.kinds.iter().map(|(k, _, _)| *k).collect(),
-            }),
-        }
+        (self.find(kind)?.build)(table, context)
+    }
+
+    /// Whether one `[[aid]]` table names a registered kind and fits its settings type
+    /// (nothing is opened).
+    pub fn check(&self, kind: &str, table: toml::Table) -> Result<(), AidError> {
+        (self.find(kind)?.check)(table)
     }
 }

@@ -30,7 +30,13 @@ pub struct Injected {
     pub barometer: f64,
     /// Heading bias \[rad\].
     pub heading: f64,
+    /// Magnetometer hard-iron bias, body axes \[µT\].
+    pub magnetometer: [f64; 3],
 }
+
+/// The simulated local magnetic field, ENU \[µT\], and the magnetometer's noise \[µT\].
+pub const MAGNETIC_FIELD_ENU: [f64; 3] = [-1.0, 33.0, -36.0];
+const MAGNETOMETER_SIGMA: f64 = 0.2;
 
 impl Default for Injected {
     fn default() -> Self {
@@ -38,6 +44,7 @@ impl Default for Injected {
             doppler: [0.05, -0.03, 0.04, 0.01, 0.01, -0.008, 0.012],
             barometer: 3.0,
             heading: 0.02,
+            magnetometer: [1.5, -0.8, 2.0],
         }
     }
 }
@@ -162,11 +169,13 @@ pub fn simulate_with(
     );
     let mut imu_file = io(KfGinsImuWriter::create(dir.join("imu.txt")));
     let mut gnss_file = io(KfGinsGnssWriter::create(dir.join("gnss.txt")));
-    let (mut dop, mut bar, mut hdg) = (
+    let (mut dop, mut bar, mut hdg, mut mag) = (
         String::from("# sow v_x v_y v_z\n"),
         String::from("# sow height\n"),
         String::from("# sow heading_deg\n"),
+        String::from("# sow m_x m_y m_z\n"),
     );
+    let mut mag_noise = estimation_core::random::SplitMix64::new(seed + 5);
     let mut first: Option<TruthSample> = None;
     let mut last = sim.truth();
     let samples = (seconds * IMU_HZ).round() as u64;
@@ -184,6 +193,12 @@ pub fn simulate_with(
                 "{t:.4} {:.5}",
                 compass.measure(&truth).to_degrees()
             ));
+            // the field in body axes, the hard-iron bias and white noise
+            let c_l_b = truth.nav_state(0.0).c_b_l.transpose();
+            let m = c_l_b * Vector3::from(MAGNETIC_FIELD_ENU)
+                + Vector3::from(injected.magnetometer)
+                + Vector3::from_fn(|_, _| MAGNETOMETER_SIGMA * noise * mag_noise.normal());
+            io(writeln!(mag, "{t:.4} {:.4} {:.4} {:.4}", m[0], m[1], m[2]));
         }
         if k % GNSS_EVERY == 0 {
             let p = gnss.position(&truth);
@@ -204,6 +219,7 @@ pub fn simulate_with(
         ("doppler.txt", &dop),
         ("baro.txt", &bar),
         ("heading.txt", &hdg),
+        ("magnetometer.txt", &mag),
     ] {
         io(std::fs::write(dir.join(name), text));
     }

@@ -313,6 +313,59 @@ fn nav_run_with_doppler_barometer_and_heading_converges_in_closed_loop() {
     let _ = std::fs::remove_dir_all(&dir);
 }
 
+/// A magnetometer added by its `[[aid]]` table beside the other sensors: its three
+/// hard-iron bias states end within 3σ of the injected bias, well below their 5 µT prior,
+/// and its updates are consistent (mean NIS of the 3-dimensional updates within 4σ of 3).
+#[test]
+fn nav_run_with_a_magnetometer_estimates_its_hard_iron_bias() {
+    use scenario_tests::sensor_run::{Injected, MAGNETIC_FIELD_ENU, simulate};
+    let dir = std::env::temp_dir().join(format!("sextant-magnetometer-{}", std::process::id()));
+    let injected = Injected::default();
+    let f = MAGNETIC_FIELD_ENU;
+    let table = format!(
+        "\n[[aid]]\nkind = \"magnetometer\"\nfile = \"magnetometer.txt\"\n\
+         field_enu = [{}, {}, {}]\nsigma = [0.2, 0.2, 0.2]\nbias = {{ sigma = 5.0 }}\n",
+        f[0], f[1], f[2]
+    );
+    let w = simulate(&dir, 150.0, 11, &injected, &table);
+    let config = nav_engine::run::config::RunConfig::from_file(&w.config).unwrap();
+    let result = nav_engine::run::run_config(&config).unwrap();
+    let m = result.summary.aid("magnetometer");
+    assert_eq!(m.accepted + m.rejected, 750);
+    let bias: Vec<_> = result
+        .appended
+        .iter()
+        .filter(|a| a.name.starts_with("b_m"))
+        .collect();
+    assert_eq!(bias.len(), 3);
+    for (a, t) in bias.iter().zip(injected.magnetometer) {
+        println!(
+            "{}: {:+.4} ± {:.4} µT, injected {t:+.4}",
+            a.name, a.estimate, a.sigma
+        );
+        assert!(
+            (a.estimate - t).abs() < 3.0 * a.sigma,
+            "{}: {} vs {t}",
+            a.name,
+            a.estimate
+        );
+        assert!(a.sigma < 0.1 * 5.0, "{}: σ {}", a.name, a.sigma);
+    }
+    let nis: Vec<f64> = std::fs::read_to_string(&w.innovations)
+        .unwrap()
+        .lines()
+        .filter(|l| l.contains(",magnetometer,"))
+        .filter_map(|l| l.split(',').nth(3).and_then(|v| v.parse().ok()))
+        .collect();
+    let mean = nis.iter().sum::<f64>() / nis.len() as f64;
+    println!("magnetometer NIS: mean {mean:.3} over {}", nis.len());
+    assert!(
+        (mean - 3.0).abs() < 4.0 * (6.0 / nis.len() as f64).sqrt(),
+        "{mean}"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
 /// The closed loop is exact: with a perfect IMU, noise-free readings and injected Doppler,
 /// barometer and heading errors, the engine's corrected-reading model (`z' = (z − b̂) ⊘
 /// (1 + k̂)`, mounting `exp(−[μ̂×]) C_B^S`), its feedback and its `H` reproduce the readings:

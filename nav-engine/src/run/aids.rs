@@ -2,12 +2,11 @@
 //! `[tight]` (unit conversions here), then each `[[aid]]` table through the registry.
 
 use super::RunError;
-use super::aid_table::AidTable;
-use super::config::{ClockPreset, ConfigError, Coupling, RunConfig};
+use super::config::{ClockPreset, Coupling, RunConfig, aid_error};
 use crate::engine::{AnySize, EngineError, Readings};
 use crate::io::IoError;
 use crate::io::aid_text::ColumnReader;
-use crate::registry::{AidContext, AidError, Registry, gate_probability};
+use crate::registry::{AidContext, Registry, gate_probability};
 use crate::sensors::{
     ClockSettings, GnssPositionSensor, GnssPositionSettings, PositionFix, SatelliteEpoch,
     SatelliteSensor,
@@ -123,38 +122,6 @@ pub fn gnss_position_settings(c: &RunConfig) -> GnssPositionSettings {
     }
 }
 
-/// A located configuration error of an `[[aid]]` table: at the key it is about (the
-/// `file` key for a readings file that cannot be read), else at the table's header.
-fn located(c: &RunConfig, table: &AidTable, e: &AidError) -> ConfigError {
-    let at = match e {
-        AidError::UnknownKind { .. } => table.kind_position(),
-        AidError::Settings { source, .. } => match e.key() {
-            Some(key) => {
-                let unknown = source.message().starts_with("unknown field");
-                table.position(&key, !unknown)
-            }
-            None => table.header(),
-        },
-        AidError::Sensor {
-            source: EngineError::Input(_),
-            ..
-        } => table.position("file", true),
-        AidError::Sensor { .. } => table.header(),
-    };
-    let mut message = e.to_string();
-    let mut source = std::error::Error::source(e);
-    while let Some(s) = source {
-        message = format!("{message}: {s}");
-        source = s.source();
-    }
-    ConfigError::Invalid {
-        path: c.path.clone(),
-        line: at.line,
-        column: at.column,
-        message,
-    }
-}
-
 /// The sensors of a run, in the order they update at equal times: GNSS (the position
 /// fixes `gnss`, or the pseudoranges of `[tight]` on the simulated GPS constellation of
 /// [`Constellation::walker`]: no ephemeris is decoded), then each `[[aid]]` table in the
@@ -180,7 +147,7 @@ pub fn sensors<'s>(
     for table in &c.aid {
         let sensor = registry
             .build(&table.kind, table.table.clone(), &context)
-            .map_err(|e| located(c, table, &e))?;
+            .map_err(|e| aid_error(&c.path, table, &e))?;
         list.push(sensor);
     }
     Ok(list)
@@ -207,11 +174,22 @@ mod tests {
     fn error(aids: &str) -> (usize, usize, String) {
         let text = format!("{HEAD}{aids}");
         let head_lines = HEAD.matches('\n').count();
-        let mut c = RunConfig::parse(&text, Path::new("run.toml")).expect("parses");
+        let registry = crate::sensors::registry();
+        let mut c = match RunConfig::parse_with(&text, Path::new("run.toml"), &registry) {
+            Ok(c) => c,
+            // an error of the settings is found when the file is read
+            Err(super::super::config::ConfigError::Invalid {
+                line,
+                column,
+                message,
+                ..
+            }) => return (line - head_lines, column, message),
+            Err(e) => panic!("{e}"),
+        };
         c.base = std::env::temp_dir();
         let gnss = Readings::new(std::iter::empty());
         match sensors(&c, &crate::sensors::registry(), gnss) {
-            Err(RunError::Config(ConfigError::Invalid {
+            Err(RunError::Config(super::super::config::ConfigError::Invalid {
                 path,
                 line,
                 column,

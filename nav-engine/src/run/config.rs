@@ -9,8 +9,9 @@ use serde::Deserialize;
 use std::path::{Path, PathBuf};
 
 use super::aid_table::AidTable;
+use crate::engine::EngineError;
 use crate::engine::{StateModel, kind_by_name};
-use crate::registry::default_gate;
+use crate::registry::{AidError, Registry, default_gate};
 use estimation_core::filter::FilterKind;
 
 /// The whole configuration.
@@ -328,8 +329,27 @@ impl RunConfig {
         Ok(config)
     }
 
-    /// Parses configuration text (`path` only names it in errors).
+    /// [`from_file`](Self::from_file) with the aids of `registry` (the built-in ones and a
+    /// program's own).
+    pub fn from_file_with(path: &Path, registry: &Registry) -> Result<Self, ConfigError> {
+        let text = std::fs::read_to_string(path).map_err(|source| ConfigError::Read {
+            path: path.to_path_buf(),
+            source,
+        })?;
+        let mut config = Self::parse_with(&text, path, registry)?;
+        let base = path.parent().unwrap_or(Path::new(""));
+        config.resolve(base);
+        Ok(config)
+    }
+
+    /// Parses configuration text (`path` only names it in errors), every `[[aid]]` table
+    /// checked against the built-in aids ([`crate::sensors::registry`]).
     pub fn parse(text: &str, path: &Path) -> Result<Self, ConfigError> {
+        Self::parse_with(text, path, &crate::sensors::registry())
+    }
+
+    /// [`parse`](Self::parse) with the aids of `registry`.
+    pub fn parse_with(text: &str, path: &Path, registry: &Registry) -> Result<Self, ConfigError> {
         let mut config: Self = toml::from_str(text).map_err(|e: toml::de::Error| {
             let (line, column) = e
                 .span()
@@ -344,6 +364,9 @@ impl RunConfig {
         })?;
         for a in &mut config.aid {
             a.locate(text);
+            registry
+                .check(&a.kind, a.table.clone())
+                .map_err(|e| aid_error(path, a, &e))?;
         }
         config.path = path.to_path_buf();
         Ok(config)
@@ -393,4 +416,34 @@ fn line_column(text: &str, offset: usize) -> (usize, usize) {
         .map_or(before.len(), |i| before.len() - i - 1)
         + 1;
     (line, column)
+}
+
+/// A located configuration error of an `[[aid]]` table of the file `path`: at the key it is
+/// about (the `file` key for a readings file that cannot be read), else at the table's
+/// header; the message carries the whole chain of causes.
+pub(crate) fn aid_error(path: &Path, table: &AidTable, e: &AidError) -> ConfigError {
+    let at = match e {
+        AidError::UnknownKind { .. } => table.kind_position(),
+        AidError::Settings { source, .. } => match e.key() {
+            Some(key) => table.position(&key, !source.message().starts_with("unknown field")),
+            None => table.header(),
+        },
+        AidError::Sensor {
+            source: EngineError::Input(_),
+            ..
+        } => table.position("file", true),
+        AidError::Sensor { .. } => table.header(),
+    };
+    let mut message = e.to_string();
+    let mut source = std::error::Error::source(e);
+    while let Some(s) = source {
+        message = format!("{message}: {s}");
+        source = s.source();
+    }
+    ConfigError::Invalid {
+        path: path.to_path_buf(),
+        line: at.line,
+        column: at.column,
+        message,
+    }
 }

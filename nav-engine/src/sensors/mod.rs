@@ -11,6 +11,7 @@ mod barometer;
 mod doppler;
 mod gnss_position;
 mod heading;
+mod magnetometer;
 mod nhc;
 mod satellites;
 mod zupt;
@@ -19,6 +20,7 @@ pub use barometer::{BarometerConfig, BarometerReading, BarometerSensor, Baromete
 pub use doppler::{DopplerConfig, DopplerReading, DopplerSensor, DopplerSettings};
 pub use gnss_position::{GnssPositionSensor, GnssPositionSettings, PositionFix};
 pub use heading::{HeadingConfig, HeadingReading, HeadingSensor, HeadingSettings};
+pub use magnetometer::{FieldReading, MagnetometerConfig, MagnetometerSensor};
 pub use nhc::{NhcConfig, NhcSensor, NhcSettings};
 pub use satellites::{ClockSettings, SatelliteEpoch, SatelliteSensor};
 pub use zupt::{ZuptConfig, ZuptSensor, ZuptSettings};
@@ -30,6 +32,7 @@ pub fn registry() -> Registry {
         .register::<ZuptConfig>()
         .register::<DopplerConfig>()
         .register::<BarometerConfig>()
-        .register::<HeadingConfig>();
+        .register::<HeadingConfig>()
+        .register::<MagnetometerConfig>();
     r
 }
