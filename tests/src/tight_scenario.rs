@@ -2,9 +2,11 @@
 //! a grade preset, one receiver clock, all seeded; a window in which only the few highest
 //! satellites are tracked.
 //!
-//! - **Tightly coupled** ([`nav_engine::engine::TightEngine`]): every tracked satellite's
-//!   pseudorange and rate update the INS + clock error state, inside the window too.
-//! - **Loosely coupled** ([`nav_engine::engine::Engine`]): a position fix (truth + noise of
+//! - **Tightly coupled** ([`nav_engine::engine::Engine`] with a
+//!   [`nav_engine::sensors::SatelliteSensor`]): every tracked satellite's pseudorange and
+//!   rate update the INS + clock error state, inside the window too.
+//! - **Loosely coupled** (the same engine with a
+//!   [`nav_engine::sensors::GnssPositionSensor`]): a position fix (truth + noise of
 //!   `sigma_fix`) at every epoch with at least four satellites; in the window there is none,
 //!   so the filter coasts free-inertially.
 
