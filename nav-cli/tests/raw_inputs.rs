@@ -110,6 +110,7 @@ fn raw_run_uses_every_fix_after_the_first_outage() {
     c.inputs.end_time = Some(243_343.0);
     let result = run_streams(
         &c,
+        &nav_engine::sensors::registry(),
         run.increments().unwrap(),
         run.fixes().unwrap(),
         &mut nav_engine::engine::Discard,

@@ -163,6 +163,10 @@ where
         dispatch!(self, f => f.propagate(x_pred, phi, q))
     }
 
+    fn propagate_by<S: super::Transition<T, N>>(&mut self, t: &S) -> Result<()> {
+        dispatch!(self, f => f.propagate_by(t))
+    }
+
     fn correct<M: Dim>(
         &mut self,
         innovation: &OVector<T, M>,

@@ -4,7 +4,7 @@ use super::validate::{
     CheckedNoise, ensure_finite_fast, validate_correct_inputs, validate_covariance,
     validate_initial_covariance,
 };
-use super::{CovarianceUpdate, Filter, Gate, Joseph, UpdateReport};
+use super::{CovarianceUpdate, Filter, Gate, Gaussian, Joseph, Transition, UpdateReport};
 use crate::linalg::steps::{self, innovation_terms};
 use crate::linalg::{Cholesky, ensure_finite, ensure_shape};
 use crate::{Real, Result};
@@ -53,6 +53,31 @@ where
     let p_pred = steps::congruence_plus(phi, p, q);
     ensure_finite_fast("predicted covariance P(−)", &p_pred)?;
     Ok(p_pred)
+}
+
+/// `(Φ x, Φ P Φᵀ + Q)` by the transition `t`'s own product, validated: a finite predicted
+/// state, a usable `Q`, a finite predicted covariance.
+pub(crate) fn predicted_by<T: Real, N: Dim, S: Transition<T, N>>(
+    p: &OMatrix<T, N, N>,
+    x: &OVector<T, N>,
+    t: &S,
+    q_checked: &mut CheckedNoise<T, N>,
+) -> Result<Gaussian<T, N>>
+where
+    DefaultAllocator: Allocator<N, N> + Allocator<N>,
+{
+    let n = p.nrows();
+    let x_pred = t.state(x);
+    ensure_shape("predicted state", &x_pred, n, 1)?;
+    ensure_finite_fast("predicted state", &x_pred)?;
+    q_checked.validate("process noise Q", t.noise(), n)?;
+    let p_pred = t.covariance(p);
+    ensure_shape("predicted covariance P(−)", &p_pred, n, n)?;
+    ensure_finite_fast("predicted covariance P(−)", &p_pred)?;
+    Ok(Gaussian {
+        x: x_pred,
+        p: p_pred,
+    })
 }
 
 impl<T: Real, N: Dim, F: CovarianceUpdate> Kalman<T, N, F>
@@ -202,6 +227,13 @@ where
     ) -> Result<()> {
         let p = predicted_covariance(&self.p, &x_pred, phi, q, &mut self.q_checked)?;
         self.x = x_pred;
+        self.p = p;
+        Ok(())
+    }
+
+    fn propagate_by<S: Transition<T, N>>(&mut self, t: &S) -> Result<()> {
+        let Gaussian { x, p } = predicted_by(&self.p, &self.x, t, &mut self.q_checked)?;
+        self.x = x;
         self.p = p;
         Ok(())
     }

@@ -27,6 +27,7 @@ mod gating;
 mod kalman;
 mod report;
 mod sequential;
+mod transition;
 pub(crate) mod validate;
 
 pub use any::{AnyFilter, FilterKind, UnknownFilterKind};
@@ -39,6 +40,7 @@ pub use form::{Conventional, CovarianceForm, CovarianceUpdate, DeVries, Joseph, 
 pub use gating::{Gate, chi_square_quantile};
 pub use kalman::Kalman;
 pub use report::UpdateReport;
+pub use transition::{Dense, Transition};
 
 use crate::Real;
 use crate::Result;
@@ -85,6 +87,15 @@ where
     ) -> Result<UpdateReport<T, M>>
     where
         DefaultAllocator: Allocator<M> + Allocator<M, M> + Allocator<M, N> + Allocator<N, M>;
+
+    /// Time update by a [`Transition`]: `x̂(−) = Φ x̂`, `P(−) = Φ P Φᵀ + Q` formed by the
+    /// transition's own product where the filter propagates `P` (a sparse `Φ`'s kernels),
+    /// from the dense `Φ` otherwise. Equal to [`propagate`](Self::propagate) with
+    /// `t.state(x̂)`, `t.phi()`, `t.noise()` up to the round-off of the product.
+    fn propagate_by<S: Transition<T, N>>(&mut self, t: &S) -> Result<()> {
+        let x_pred = t.state(self.state());
+        self.propagate(x_pred, &t.phi(), t.noise())
+    }
 
     /// The belief `(x̂, P)` as plain data.
     fn belief(&self) -> Gaussian<T, N> {

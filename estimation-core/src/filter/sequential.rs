@@ -1,6 +1,7 @@
 //! Sequential scalar processing of a vector measurement.
 
-use super::kalman::predicted_covariance;
+use super::Transition;
+use super::kalman::{predicted_by, predicted_covariance};
 use super::validate::{
     CheckedNoise, is_diagonal, validate_correct_inputs, validate_covariance,
     validate_initial_covariance,
@@ -107,6 +108,13 @@ where
     ) -> Result<()> {
         let p = predicted_covariance(&self.p, &x_pred, phi, q, &mut self.q_checked)?;
         self.x = x_pred;
+        self.p = p;
+        Ok(())
+    }
+
+    fn propagate_by<S: Transition<T, N>>(&mut self, t: &S) -> Result<()> {
+        let super::Gaussian { x, p } = predicted_by(&self.p, &self.x, t, &mut self.q_checked)?;
+        self.x = x;
         self.p = p;
         Ok(())
     }

@@ -38,4 +38,4 @@ pub use model::{
 pub use nav_point::{EarthShape, NavPoint};
 pub use phi::{phi_rates, phi_to_psi, psi_to_phi, transport_rate_error};
 pub use psi::{InstrumentErrors, gravity_gradient, psi_rates};
-pub use sparse::{FSparsity, propagate_covariance_sparse};
+pub use sparse::{FSparsity, SparseStep, propagate_covariance_sparse};

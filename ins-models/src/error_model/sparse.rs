@@ -22,7 +22,8 @@
 
 use super::{ErrorModel, NavPoint};
 use crate::transport_rate::Azimuth;
-use nalgebra::{Matrix3, Rotation3, SMatrix, Vector3};
+use estimation_core::filter::Transition;
+use nalgebra::{Const, Matrix3, Rotation3, SMatrix, SVector, Vector3};
 
 /// The positions of the non-zeros of an `N × N` dynamics matrix `F`, row by row: the
 /// fixed structure that [`propagate`](Self::propagate) exploits. Entries outside the
@@ -188,6 +189,39 @@ impl<const N: usize> FSparsity<N> {
                 ps[i + j * N] = ps[j + i * N];
             }
         }
+    }
+}
+
+/// One time step `Φ = I + A` (`A` zero outside `pattern`) with its `Q_d`, as a
+/// [`Transition`] of the core filters: `Φ P Φᵀ + Q_d` by [`FSparsity::propagate`], `Φ x` as
+/// `x + A x`, and the dense `Φ` for the factored filters.
+#[derive(Debug, Clone, Copy)]
+pub struct SparseStep<'a, const N: usize> {
+    /// The pattern of `A`.
+    pub pattern: &'a FSparsity<N>,
+    /// `A = Φ − I`.
+    pub step: &'a SMatrix<f64, N, N>,
+    /// `Q_d`.
+    pub qd: &'a SMatrix<f64, N, N>,
+}
+
+impl<const N: usize> Transition<f64, Const<N>> for SparseStep<'_, N> {
+    fn phi(&self) -> SMatrix<f64, N, N> {
+        SMatrix::<f64, N, N>::identity() + self.step
+    }
+
+    fn noise(&self) -> &SMatrix<f64, N, N> {
+        self.qd
+    }
+
+    fn state(&self, x: &SVector<f64, N>) -> SVector<f64, N> {
+        x + self.step * x
+    }
+
+    fn covariance(&self, p: &SMatrix<f64, N, N>) -> SMatrix<f64, N, N> {
+        let mut p = *p;
+        self.pattern.propagate(&mut p, self.step, self.qd, 1.0);
+        p
     }
 }
 

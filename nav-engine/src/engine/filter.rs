@@ -5,7 +5,7 @@
 
 use estimation_core::filter::{AnyFilter, Filter, FilterKind, Gate, UpdateReport};
 use estimation_core::{EstimationError, Result};
-use ins_models::error_model::FSparsity;
+use ins_models::error_model::{FSparsity, SparseStep};
 use nalgebra::{Const, SMatrix, SVector};
 
 /// `[filter] kind = "…"` in a configuration: a [`FilterKind`] by its name, with the list of
@@ -65,51 +65,17 @@ impl<const N: usize> ErrorFilter<N> {
         }
     }
 
-    /// Time update of the error state: `δx = Φ δx`, `P = Φ P Φᵀ + Q_d`.
-    pub fn propagate(&mut self, phi: &SMatrix<f64, N, N>, qd: &SMatrix<f64, N, N>) -> Result<()> {
-        let x = phi * self.state();
-        self.0.propagate(x, phi, qd)
-    }
-
-    /// Time update with `Φ = I + step`, `step` zero outside `pattern`: the sparse
-    /// `P = Φ P Φᵀ + Q_d` of [`FSparsity::propagate`] for the covariance forms (equal to
-    /// [`propagate`](Self::propagate) to round-off), the dense Thornton step for UD. On an
-    /// error nothing changes.
+    /// Time update with `Φ = I + step`, `step` zero outside `pattern`: the filter's own
+    /// propagation by the sparse product of [`FSparsity::propagate`] (the covariance forms;
+    /// equal to the dense `Φ P Φᵀ + Q_d` to round-off), the dense Thornton step for UD. On
+    /// an error nothing changes.
     pub fn propagate_sparse(
         &mut self,
         pattern: &FSparsity<N>,
         step: &SMatrix<f64, N, N>,
         qd: &SMatrix<f64, N, N>,
     ) -> Result<()> {
-        let x = self.state() + step * self.state();
-        let sparse = |mut p: SMatrix<f64, N, N>| {
-            pattern.propagate(&mut p, step, qd, 1.0);
-            p
-        };
-        let finite = || match x.iter().position(|v| !v.is_finite()) {
-            Some(index) => Err(EstimationError::NotFinite {
-                what: "propagated state",
-                index,
-                value: x[index],
-            }),
-            None => Ok(()),
-        };
-        match &mut self.0 {
-            AnyFilter::Kalman(f) => {
-                finite()?;
-                f.set_covariance(sparse(*f.covariance_ref()))?;
-                f.set_state(x)
-            }
-            AnyFilter::Sequential(f) => {
-                finite()?;
-                f.set_covariance(sparse(*f.covariance_ref()))?;
-                f.set_state(x)
-            }
-            AnyFilter::Ud(f) => {
-                let phi = SMatrix::<f64, N, N>::identity() + step;
-                f.propagate(x, &phi, qd)
-            }
-        }
+        self.0.propagate_by(&SparseStep { pattern, step, qd })
     }
 
     /// Measurement update with innovation `ν`, sensitivity `H`, noise `R` and a gate.

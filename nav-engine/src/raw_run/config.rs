@@ -9,7 +9,7 @@ use crate::io::raw_convert::{RawImuConversion, mounting_rotation};
 use crate::run::aid_table::AidTable;
 use crate::run::config::{
     ConfigError, EvaluationConfigFile, FilterConfig, ImuNoise, Initial, InitialStd, Inputs,
-    OutageConfig, Output, RunConfig,
+    OutageConfig, Output, RunConfig, aid_error,
 };
 use crate::run::{RunError, RunObserver, RunResult, run_streams};
 use ins_models::alignment::course::StationaryConfig;
@@ -124,8 +124,12 @@ impl RawRunConfig {
                 message: e.message().to_owned(),
             }
         })?;
+        let registry = crate::sensors::registry();
         for a in &mut c.aid {
             a.locate(&text);
+            registry
+                .check(&a.kind, a.table.clone())
+                .map_err(|e| aid_error(path, a, &e))?;
         }
         let base = path.parent().unwrap_or(Path::new(""));
         c.path = path.to_path_buf();
@@ -228,7 +232,14 @@ pub fn run_file(path: &Path, observer: &mut dyn RunObserver) -> Result<RunResult
     let run = c.inputs().open()?;
     let alignment = run.align(&c.alignment_options())?;
     let config = c.run_config(&initial_from_alignment(&alignment), alignment.time);
-    run_streams(&config, run.increments()?, run.fixes()?, observer)
+    let registry = crate::sensors::registry();
+    run_streams(
+        &config,
+        &registry,
+        run.increments()?,
+        run.fixes()?,
+        observer,
+    )
 }
 
 /// At rest at the origin, level, north: a placeholder before the alignment.

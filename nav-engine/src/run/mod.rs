@@ -158,7 +158,7 @@ pub fn run_config_with(
         } else {
             Box::new(KfGinsGnssReader::open(&c.inputs.gnss)?)
         };
-    run_streams_with(c, registry, imu, gnss, observer)
+    run_streams(c, registry, imu, gnss, observer)
 }
 
 /// The GNSS position fix of a GNSS record.
@@ -175,23 +175,9 @@ pub fn position_fix(g: &crate::io::kfgins_gnss::GnssFix) -> PositionFix {
 }
 
 /// Runs a configuration on given IMU and GNSS streams (the configuration's input files are
-/// not opened): integrates, writes, evaluates, with `observer` fed every epoch.
+/// not opened) with the aids of `registry`: integrates, writes, evaluates, with `observer`
+/// fed every epoch.
 pub fn run_streams<'s, I, G>(
-    c: &RunConfig,
-    imu: I,
-    gnss: G,
-    observer: &mut dyn RunObserver,
-) -> Result<RunResult, RunError>
-where
-    I: IntoIterator<Item = Result<crate::io::kfgins_imu::ImuIncrement, IoError>>,
-    G: IntoIterator<Item = Result<crate::io::kfgins_gnss::GnssFix, IoError>>,
-    G::IntoIter: 's,
-{
-    run_streams_with(c, &crate::sensors::registry(), imu, gnss, observer)
-}
-
-/// [`run_streams`] with the aids of `registry`.
-pub fn run_streams_with<'s, I, G>(
     c: &RunConfig,
     registry: &Registry,
     imu: I,
