@@ -100,10 +100,10 @@ pub enum CliError {
     },
     /// `nav run` failed.
     #[error(transparent)]
-    Run(#[from] nav_engine::run::RunError),
+    Run(#[from] nav_run::run::RunError),
     /// The demo's simulated flight failed.
     #[error(transparent)]
-    Flight(#[from] nav_engine::flight::FlightError),
+    Flight(#[from] nav_run::flight::FlightError),
 }
 
 fn step_suffix(step: Option<usize>) -> String {

@@ -4,9 +4,9 @@
 
 use crate::plot::run_sink::RunFigures;
 use nav_engine::engine::Discard;
-use nav_engine::raw_run;
-use nav_engine::run::config::RunConfig;
-use nav_engine::run::{RunError, RunObserver, run_config_observed};
+use nav_run::raw_run;
+use nav_run::run::config::RunConfig;
+use nav_run::run::{RunError, RunObserver, run_config_observed};
 use std::path::PathBuf;
 
 /// Run the closed-loop GNSS/INS integration that a configuration describes

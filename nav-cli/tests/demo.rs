@@ -97,7 +97,7 @@ fn demo_prints_a_row_for_every_available_filter_problem_and_precision() {
 #[test]
 fn simulated_flight_errors_are_within_the_bounds_of_the_sensor_sigmas() {
     use estimation_core::filter::FilterKind;
-    use nav_engine::flight::{FlightSpec, fly};
+    use nav_run::flight::{FlightSpec, fly};
     let spec = FlightSpec {
         time_scale: 0.3,
         ..FlightSpec::default()

@@ -2,7 +2,7 @@
 //! `kf-gins-format/info.json` (roll, pitch, yaw from course, stationary gyro mean) and its
 //! KF-GINS start attitude (`cfg_outage.yaml`: yaw 354.9234 deg at 243262.0 s).
 
-use nav_engine::raw_run::{AlignmentOptions, RawInputs};
+use nav_run::raw_run::{AlignmentOptions, RawInputs};
 
 const DATA: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../data/drive_0708");
 

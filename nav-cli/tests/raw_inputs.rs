@@ -10,9 +10,9 @@
 use std::path::{Path, PathBuf};
 
 use nav_engine::io::kfgins_gnss::KfGinsGnssReader;
-use nav_engine::raw_run::{RawInputs, RawRunConfig, initial_from_alignment};
-use nav_engine::run::config::RunConfig;
-use nav_engine::run::run_streams;
+use nav_run::raw_run::{RawInputs, RawRunConfig, initial_from_alignment};
+use nav_run::run::config::RunConfig;
+use nav_run::run::run_streams;
 
 const ROOT: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/..");
 const DATA: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../data/drive_0708");
@@ -77,7 +77,7 @@ fn raw_config_has_the_filter_and_noise_of_the_kfgins_config() {
     assert_eq!(raw.filter, kf.filter, "[filter]");
     assert_eq!(raw.imu_noise, kf.imu_noise, "[imu_noise]");
     assert_eq!(raw.initial_std, kf.initial_std, "[initial_std]");
-    let aids = |a: &[nav_engine::run::aid_table::AidTable]| {
+    let aids = |a: &[nav_run::run::aid_table::AidTable]| {
         a.iter()
             .map(|t| (t.kind.clone(), t.table.clone()))
             .collect::<Vec<_>>()
@@ -110,7 +110,7 @@ fn raw_run_uses_every_fix_after_the_first_outage() {
     c.inputs.end_time = Some(243_343.0);
     let result = run_streams(
         &c,
-        &nav_engine::sensors::registry(),
+        &nav_run::sensors::registry(),
         run.increments().unwrap(),
         run.fixes().unwrap(),
         &mut nav_engine::engine::Discard,

@@ -4,8 +4,8 @@
 use std::path::{Path, PathBuf};
 
 use estimation_core::filter::FilterKind;
-use nav_engine::run::config::RunConfig;
-use nav_engine::run::{RunError, run_config};
+use nav_run::run::config::RunConfig;
+use nav_run::run::{RunError, run_config};
 
 const ROOT: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/..");
 

@@ -9,8 +9,8 @@ use ins_models::error_model::JacobianMethod;
 use nalgebra::Vector3;
 use nav_engine::evaluate::{EvaluationConfig, Outages, Reference, evaluate};
 use nav_engine::io::kfgins_nav::NavResultReader;
-use nav_engine::run::config::RunConfig;
-use nav_engine::run::run_config;
+use nav_run::run::config::RunConfig;
+use nav_run::run::run_config;
 
 const ROOT: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/..");
 

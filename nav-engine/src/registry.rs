@@ -4,7 +4,7 @@
 //! An aid a configuration can name is a settings type ([`AidConfig`]: its `serde` table,
 //! its `kind`, and how it becomes a [`Sensor`](crate::engine::Sensor)); a [`Registry`] maps
 //! `kind` to it. Registering one is one line, `registry.register::<MyAidConfig>()`; the
-//! built-in aids are registered by [`crate::sensors::registry`].
+//! built-in aids are registered by `nav_run::sensors::registry`.
 //!
 //! ```toml
 //! [[aid]]

@@ -21,7 +21,7 @@ use scenario_tests::sensor_run::{
 
 fn setup(name: &str) -> Option<Setup> {
     let full = ImuGrade::Tactical.model();
-    let no_mis = nav_engine::flight::imu_errors(ImuGrade::Tactical);
+    let no_mis = nav_run::flight::imu_errors(ImuGrade::Tactical);
     let biases_only = ImuErrorModel {
         gyro: ins_models::imu_errors::TriadErrors {
             scale_factor_sigma: 0.0,
@@ -91,14 +91,14 @@ fn main() {
         let mut nis: Vec<(String, f64, usize)> = Vec::new();
         for seed in 11..11 + seeds {
             let w = simulate_with(&dir, 150.0, seed, &injected, &s, "");
-            let config = match nav_engine::run::config::RunConfig::from_file(&w.config) {
+            let config = match nav_run::run::config::RunConfig::from_file(&w.config) {
                 Ok(c) => c,
                 Err(e) => {
                     eprintln!("{e}");
                     std::process::exit(1);
                 }
             };
-            let result = match nav_engine::run::run_config(&config) {
+            let result = match nav_run::run::run_config(&config) {
                 Ok(r) => r,
                 Err(e) => {
                     eprintln!("{e}");

@@ -107,7 +107,7 @@ impl Default for Setup {
     /// 300 ppm.
     fn default() -> Self {
         Self {
-            imu: nav_engine::flight::imu_errors(ImuGrade::Tactical),
+            imu: nav_run::flight::imu_errors(ImuGrade::Tactical),
             states: 21,
             sensor_noise: 1.0,
         }

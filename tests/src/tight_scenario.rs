@@ -3,10 +3,10 @@
 //! satellites are tracked.
 //!
 //! - **Tightly coupled** ([`nav_engine::engine::Engine`] with a
-//!   [`nav_engine::sensors::SatelliteSensor`]): every tracked satellite's pseudorange and
+//!   [`nav_run::sensors::SatelliteSensor`]): every tracked satellite's pseudorange and
 //!   rate update the INS + clock error state, inside the window too.
 //! - **Loosely coupled** (the same engine with a
-//!   [`nav_engine::sensors::GnssPositionSensor`]): a position fix (truth + noise of
+//!   [`nav_run::sensors::GnssPositionSensor`]): a position fix (truth + noise of
 //!   `sigma_fix`) at every epoch with at least four satellites; in the window there is none,
 //!   so the filter coasts free-inertially.
 
@@ -21,7 +21,7 @@ use ins_models::simulator::{
 };
 use nalgebra::{Vector2, Vector3};
 use nav_engine::engine::{Engine, EngineSettings, InitialState, InitialUncertainty, Readings};
-use nav_engine::sensors::{
+use nav_run::sensors::{
     ClockSettings, GnssPositionSensor, GnssPositionSettings, PositionFix, SatelliteEpoch,
     SatelliteSensor,
 };

@@ -263,8 +263,8 @@ fn nav_run_with_doppler_barometer_and_heading_converges_in_closed_loop() {
     let dir = std::env::temp_dir().join(format!("sextant-sensors-{}", std::process::id()));
     let injected = Injected::default();
     let w = simulate(&dir, 150.0, 11, &injected, "");
-    let config = nav_engine::run::config::RunConfig::from_file(&w.config).unwrap();
-    let result = nav_engine::run::run_config(&config).unwrap();
+    let config = nav_run::run::config::RunConfig::from_file(&w.config).unwrap();
+    let result = nav_run::run::run_config(&config).unwrap();
     let s = &result.summary;
     assert_eq!(s.aid("doppler").accepted + s.aid("doppler").rejected, 750);
     assert_eq!(
@@ -328,8 +328,8 @@ fn nav_run_with_a_magnetometer_estimates_its_hard_iron_bias() {
         f[0], f[1], f[2]
     );
     let w = simulate(&dir, 150.0, 11, &injected, &table);
-    let config = nav_engine::run::config::RunConfig::from_file(&w.config).unwrap();
-    let result = nav_engine::run::run_config(&config).unwrap();
+    let config = nav_run::run::config::RunConfig::from_file(&w.config).unwrap();
+    let result = nav_run::run::run_config(&config).unwrap();
     let m = result.summary.aid("magnetometer");
     assert_eq!(m.accepted + m.rejected, 750);
     let bias: Vec<_> = result
@@ -383,8 +383,8 @@ fn nav_run_with_noise_free_sensors_leaves_no_doppler_residual() {
         sensor_noise: 0.0,
     };
     let w = simulate_with(&dir, 150.0, 11, &Injected::default(), &setup, "");
-    let config = nav_engine::run::config::RunConfig::from_file(&w.config).unwrap();
-    nav_engine::run::run_config(&config).unwrap();
+    let config = nav_run::run::config::RunConfig::from_file(&w.config).unwrap();
+    nav_run::run::run_config(&config).unwrap();
     let summary = innovation_summary(&w.innovations);
     let _ = std::fs::remove_dir_all(&dir);
     let bound = |aid: &str| match aid {

@@ -98,8 +98,8 @@ fn nav_run_with_coupling_tight_beats_loose_in_the_three_satellite_window() {
     let s = TightScenario::default();
     let files = write(&s, &dir);
     let run = |path: &std::path::Path| {
-        let c = nav_engine::run::config::RunConfig::from_file(path).unwrap();
-        nav_engine::run::run_config(&c).unwrap()
+        let c = nav_run::run::config::RunConfig::from_file(path).unwrap();
+        nav_run::run::run_config(&c).unwrap()
     };
     let loose = run(&files.loose);
     let tight = run(&files.tight);

@@ -27,10 +27,10 @@ use nav_engine::engine::{
     AidOutcome, AnyEngine, AnySize, EngineError, EngineSettings, InitialState, Readings, RunPlan,
     Sink, Solution, integrate,
 };
-use nav_engine::flight::{imu_errors, model_spec};
 use nav_engine::io::kfgins_imu::ImuIncrement;
 use nav_engine::registry::{AidContext, Registry};
-use nav_engine::sensors::{
+use nav_run::flight::{imu_errors, model_spec};
+use nav_run::sensors::{
     GnssPositionSensor, GnssPositionSettings, NhcSensor, NhcSettings, PositionFix,
 };
 use std::fmt::Write as _;
@@ -197,7 +197,7 @@ fn run(data: &Data, odometer: Option<BoxedSensorFrom>) -> Result<Outcome, Engine
     let imu = imu_errors(ImuGrade::Tactical);
     let spec = model_spec(&imu);
     let first = &data.truth[0];
-    let sigma = nav_engine::flight::initial_uncertainty(&Default::default(), &imu);
+    let sigma = nav_run::flight::initial_uncertainty(&Default::default(), &imu);
     // the start: the truth with the position and heading off by about their σ
     let e = first.euler;
     let init = InitialState {
@@ -290,7 +290,7 @@ fn measure() -> Result<Report, Box<dyn std::error::Error>> {
     std::fs::write(dir.join("odometer.txt"), &data.odometer)?;
 
     // the built-in aids and the user's own, one line
-    let mut registry = nav_engine::sensors::registry();
+    let mut registry = nav_run::sensors::registry();
     registry.register::<WheelSpeedConfig>();
     let odometer = build(&registry, &AidContext::new(&dir));
     let with = odometer.and_then(|o| Ok(run(&data, Some(o))?));

@@ -5,8 +5,8 @@
 use crate::error::CliError;
 use estimation_core::filter::FilterKind;
 use nav_cli::plot::run_sink::RunFigures;
-use nav_engine::run::config::RunConfig;
-use nav_engine::run::{RunResult, run_config_observed};
+use nav_run::run::config::RunConfig;
+use nav_run::run::{RunResult, run_config_observed};
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -37,7 +37,7 @@ pub fn run_drive(
     let mut rows = Vec::new();
     for &filter in filters {
         let mut c =
-            RunConfig::from_file(&outage_config_path()).map_err(nav_engine::run::RunError::from)?;
+            RunConfig::from_file(&outage_config_path()).map_err(nav_run::run::RunError::from)?;
         let dir = out.join(filter.name());
         c.filter.kind = filter;
         c.inputs.end_time = seconds.map(|s| c.inputs.start_time + s);

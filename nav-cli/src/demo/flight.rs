@@ -1,9 +1,9 @@
-//! The demo's simulated section: a short flight with truth ([`nav_engine::flight`]) through
+//! The demo's simulated section: a short flight with truth ([`nav_run::flight`]) through
 //! the same engine with several filter forms side by side, errors against the truth.
 
 use crate::error::CliError;
 use estimation_core::filter::FilterKind;
-use nav_engine::flight::{FlightReport, FlightSpec, fly};
+use nav_run::flight::{FlightReport, FlightSpec, fly};
 use std::io::Write;
 use std::time::Instant;
 

@@ -5,7 +5,7 @@
 //!    (`configs/drive_0708_outage.toml`) with the Joseph and the UD filter side by side, the
 //!    protocol's figures in one table, outputs and SVG figures under `--out` (default
 //!    `target/demo`), one folder per filter.
-//! 2. **Simulated flight with truth** ([`nav_engine::flight`]): take-off, climb, turns and
+//! 2. **Simulated flight with truth** ([`nav_run::flight`]): take-off, climb, turns and
 //!    cruise with a seeded tactical-grade IMU and GNSS fixes, through the same engine with
 //!    the same two filters; errors against the truth (RMS and maximum, horizontal and
 //!    vertical) and the consistency of the standard deviations (NEES, NIS, share in 3σ).

@@ -10,8 +10,8 @@ use nalgebra::Vector3;
 use nav_engine::engine::{AidOutcome, EngineError, RunPlan, Sink, Solution, StateModel};
 use nav_engine::evaluate::Reference;
 use nav_engine::io::kfgins_nav::NavRecord;
-use nav_engine::run::config::RunConfig;
-use nav_engine::run::{RunError, RunObserver};
+use nav_run::run::config::RunConfig;
+use nav_run::run::{RunError, RunObserver};
 use std::collections::BTreeMap;
 use std::path::PathBuf;
 

@@ -17,7 +17,7 @@
 //!   sequential, UD).
 //! - [`Sensor`] and [`Fuse`]: what an aid is to the engine (its readings, its appended
 //!   states, its update through a [`Fusion`]); the built-in ones are in
-//!   [`crate::sensors`].
+//!   `nav_run::sensors`.
 //! - [`AnyEngine`]: the INS model (15 or 21 states) and the size chosen at run time.
 //! - [`integrate`]: the streaming loop over the IMU samples and the sensors' readings, with
 //!   outages by configuration; memory does not grow with the data length.

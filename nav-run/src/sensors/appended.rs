@@ -1,8 +1,8 @@
 //! The [`Appended`] block of an aid model's own states: names and dynamics from the
 //! model ([`Aid::appended_states`], [`Aid::appended_dynamics`]), zero initial estimates.
 
-use crate::engine::Appended;
 use aiding_models::Aid;
+use nav_engine::engine::Appended;
 
 /// The block of `aid`'s appended states with these initial standard deviations.
 pub(crate) fn block_of<const M: usize, T: Aid<M>>(aid: &T, sigma: Vec<f64>) -> Appended {

@@ -8,13 +8,13 @@
 //! along their lines of sight.
 
 use super::appended::gate;
-use crate::engine::{Appended, Due, EngineError, Fuse, Fusion, Readings, Sensor, Timed};
 use aiding_models::pseudorange_simulator::SatelliteObservation;
 use aiding_models::{
     AppendedDynamics, Constellation, Pseudorange, PseudorangeRate, Receiver, ReceiverClock,
 };
 use ins_models::mechanization::ImuIncrement;
 use nalgebra::{DMatrix, SVector, Vector2, Vector3};
+use nav_engine::engine::{Appended, Due, EngineError, Fuse, Fusion, Readings, Sensor, Timed};
 
 /// One epoch of pseudoranges and rates.
 #[derive(Debug, Clone, PartialEq)]

@@ -5,7 +5,6 @@
 //! IMU increment.
 
 use super::{AlignmentOptions, RawInputs};
-use crate::io::raw_convert::{RawImuConversion, mounting_rotation};
 use crate::run::aid_table::AidTable;
 use crate::run::config::{
     ConfigError, EvaluationConfigFile, FilterConfig, ImuNoise, Initial, InitialStd, Inputs,
@@ -14,6 +13,7 @@ use crate::run::config::{
 use crate::run::{RunError, RunObserver, RunResult, run_streams};
 use ins_models::alignment::course::StationaryConfig;
 use nalgebra::Vector3;
+use nav_engine::io::raw_convert::{RawImuConversion, mounting_rotation};
 use serde::Deserialize;
 use std::path::{Path, PathBuf};
 

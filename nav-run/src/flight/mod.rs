@@ -19,11 +19,6 @@
 
 pub mod errors;
 
-use crate::engine::{
-    AnyEngine, AnySize, EngineError, EngineSettings, InitialState, InitialUncertainty, ModelSpec,
-    Readings, RunPlan, StateModel, integrate,
-};
-use crate::io::kfgins_imu::ImuIncrement;
 use crate::sensors::{GnssPositionSensor, GnssPositionSettings, PositionFix};
 use aiding_models::simulate::GnssReceiver;
 use errors::{FlightErrors, FlightSink};
@@ -36,6 +31,11 @@ use ins_models::simulator::{
     ImuSimulator, InitialState as Start, Segment, Trajectory, TruthSample,
 };
 use nalgebra::Vector3;
+use nav_engine::engine::{
+    AnyEngine, AnySize, EngineError, EngineSettings, InitialState, InitialUncertainty, ModelSpec,
+    Readings, RunPlan, StateModel, integrate,
+};
+use nav_engine::io::kfgins_imu::ImuIncrement;
 
 /// What to fly and how to filter it.
 #[derive(Debug, Clone, PartialEq)]

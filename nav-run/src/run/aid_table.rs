@@ -1,5 +1,5 @@
 //! One `[[aid]]` table of a run configuration: its `kind`, its other keys (read later by
-//! the aid's own settings type, [`crate::registry::AidConfig`]), and where each key is in
+//! the aid's own settings type, [`nav_engine::registry::AidConfig`]), and where each key is in
 //! the file, so that an error found when the aid is built still names file, line and
 //! column.
 
@@ -39,7 +39,7 @@ impl Position {
 /// One `[[aid]]` table.
 #[derive(Debug, Clone, PartialEq)]
 pub struct AidTable {
-    /// `kind = "…"`: which aid (a registered [`AidConfig::KIND`](crate::registry::AidConfig::KIND)).
+    /// `kind = "…"`: which aid (a registered [`AidConfig::KIND`](nav_engine::registry::AidConfig::KIND)).
     pub kind: String,
     /// Every other key.
     pub table: toml::Table,

@@ -24,11 +24,6 @@
 //! The increments of the alignment are buffered (at most `max_alignment_time` seconds of
 //! them), so memory stays bounded whatever the length of the log.
 
-use crate::evaluate::antenna::antenna_position;
-use crate::io::IoError;
-use crate::io::kfgins_gnss::GnssFix;
-use crate::io::kfgins_imu::ImuIncrement;
-use crate::io::kfgins_nav::NavRecord;
 use ins_models::alignment::course::{
     CourseHeading, StationaryConfig, StationaryDetector, StationaryStart, heading_from_course,
 };
@@ -37,6 +32,11 @@ use ins_models::alignment::{
 };
 use ins_models::earth::{earth_rate_enu, normal_gravity};
 use nalgebra::{Matrix3, Rotation3, Vector3};
+use nav_engine::evaluate::antenna::antenna_position;
+use nav_engine::io::IoError;
+use nav_engine::io::kfgins_gnss::GnssFix;
+use nav_engine::io::kfgins_imu::ImuIncrement;
+use nav_engine::io::kfgins_nav::NavRecord;
 
 /// Settings of the alignment from data.
 #[derive(Debug, Clone, Copy, PartialEq)]

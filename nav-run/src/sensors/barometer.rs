@@ -2,13 +2,13 @@
 //! reading corrected by the bias estimate, `z' = z − b̂`).
 
 use super::appended::{block_of, gate};
-use crate::engine::{Appended, Due, EngineError, Fuse, Fusion, Readings, Sensor, Timed};
-use crate::registry::{
-    AidConfig, AidContext, BoxedSensor, ErrorStateConfig, default_gate, gate_probability,
-};
 use aiding_models::{Barometer, ErrorStateIndex};
 use ins_models::error_model::StochasticModel;
 use nalgebra::{Matrix3, Vector3};
+use nav_engine::engine::{Appended, Due, EngineError, Fuse, Fusion, Readings, Sensor, Timed};
+use nav_engine::registry::{
+    AidConfig, AidContext, BoxedSensor, ErrorStateConfig, default_gate, gate_probability,
+};
 use serde::Deserialize;
 use std::path::PathBuf;
 
@@ -16,7 +16,7 @@ use std::path::PathBuf;
 #[derive(Debug, Clone, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct BarometerConfig {
-    /// Readings file `sow height` (see [`crate::io::aid_text`]).
+    /// Readings file `sow height` (see [`nav_engine::io::aid_text`]).
     pub file: PathBuf,
     /// Standard deviation of a reading \[m\].
     pub sigma: f64,

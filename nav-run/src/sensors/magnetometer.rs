@@ -2,12 +2,12 @@
 //! closed loop (the reading corrected by the bias estimate, `z' = z − b̂`).
 
 use super::appended::{block_of, gate};
-use crate::engine::{Appended, Due, EngineError, Fuse, Fusion, Readings, Sensor, Timed};
-use crate::registry::{
-    AidConfig, AidContext, BoxedSensor, ErrorStateConfig, default_gate, gate_probability,
-};
 use aiding_models::{ErrorStateIndex, Magnetometer};
 use nalgebra::{Matrix3, Vector3};
+use nav_engine::engine::{Appended, Due, EngineError, Fuse, Fusion, Readings, Sensor, Timed};
+use nav_engine::registry::{
+    AidConfig, AidContext, BoxedSensor, ErrorStateConfig, default_gate, gate_probability,
+};
 use serde::Deserialize;
 use std::path::PathBuf;
 
@@ -30,7 +30,7 @@ impl Timed for FieldReading {
 #[derive(Debug, Clone, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct MagnetometerConfig {
-    /// Readings file `sow m_x m_y m_z`, body axes (see [`crate::io::aid_text`]).
+    /// Readings file `sow m_x m_y m_z`, body axes (see [`nav_engine::io::aid_text`]).
     pub file: PathBuf,
     /// The local field east, north, up, in the readings' units (a geomagnetic model's
     /// value for the place and date, e.g. the WMM's).

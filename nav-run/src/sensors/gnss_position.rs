@@ -1,10 +1,10 @@
 //! GNSS position fixes of the antenna (loosely coupled), gated by χ² with a re-opening
 //! rule: the [`GnssPosition`] aid.
 
-use crate::engine::{Due, EngineError, Fuse, Fusion, Readings, Sensor, Timed};
 use aiding_models::GnssPosition;
 use estimation_core::filter::Gate;
 use nalgebra::Vector3;
+use nav_engine::engine::{Due, EngineError, Fuse, Fusion, Readings, Sensor, Timed};
 
 /// A GNSS position fix of the antenna.
 #[derive(Debug, Clone, Copy, PartialEq)]

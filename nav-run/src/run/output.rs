@@ -6,11 +6,11 @@
 //! batches, in order, to [`RunWriters`] running there, so the engine's thread only
 //! integrates. Memory stays bounded (a few batches in flight).
 
-use crate::engine::{AidOutcome, EngineError, Sink, Solution};
-use crate::evaluate::EvaluationTap;
-use crate::io::IoError;
-use crate::io::kfgins_nav::{NavRecord, NavResultWriter};
-use crate::io::solution_csv::{FloatCsvWriter, SolutionCsvWriter};
+use nav_engine::engine::{AidOutcome, EngineError, Sink, Solution};
+use nav_engine::evaluate::EvaluationTap;
+use nav_engine::io::IoError;
+use nav_engine::io::kfgins_nav::{NavRecord, NavResultWriter};
+use nav_engine::io::solution_csv::{FloatCsvWriter, SolutionCsvWriter};
 use std::path::{Path, PathBuf};
 use std::sync::mpsc::{SyncSender, sync_channel};
 use std::thread::JoinHandle;

@@ -1,10 +1,10 @@
-//! The aids of a run as engine sensors ([`Sensor`](crate::engine::Sensor) and
-//! [`Fuse`](crate::engine::Fuse)), one file each: each takes its readings, its settings
+//! The aids of a run as engine sensors ([`Sensor`](nav_engine::engine::Sensor) and
+//! [`Fuse`](nav_engine::engine::Fuse)), one file each: each takes its readings, its settings
 //! and its states, and updates through the aid model of `aiding-models`; those a
 //! configuration names in `[[aid]]` tables also bring their settings type
-//! ([`AidConfig`](crate::registry::AidConfig)) and are registered here.
+//! ([`AidConfig`](nav_engine::registry::AidConfig)) and are registered here.
 
-use crate::registry::Registry;
+use nav_engine::registry::Registry;
 
 mod appended;
 mod barometer;

@@ -6,12 +6,12 @@
 //! ## Time handling
 //!
 //! Everything is GPS time, seconds of week of one week (the drive does not cross a week
-//! boundary; the IMU clock carries the week in [`CounterClock`](crate::io::raw_convert::CounterClock)).
+//! boundary; the IMU clock carries the week in [`CounterClock`](nav_engine::io::raw_convert::CounterClock)).
 //!
 //! - **IMU.** The tag header gives the GPST of the log's opening and its last entry the
 //!   elapsed logging time; the sensor's millisecond counter is mapped linearly onto that
 //!   span (absorbing the sensor clock's 292 ppm drift) and the **logging delay** `δ` is added,
-//!   `t(c) = t_open + (c − c₁) T/(c_L − c₁) + δ` ([`crate::io::raw_convert`]). δ is the time
+//!   `t(c) = t_open + (c − c₁) T/(c_L − c₁) + δ` ([`nav_engine::io::raw_convert`]). δ is the time
 //!   by which the logger stamps a sample after it was measured (serial buffering): −0.125 s
 //!   for drive_0708, `RawImuConversion::logging_delay`. An increment covers
 //!   `(t_{j−1}, t_j]` and is stamped `t_j`, the KF-GINS convention.
@@ -32,8 +32,8 @@ pub use alignment::{AlignFromDataError, AlignmentOptions, InitialAlignment, alig
 pub use config::{RawRunConfig, initial_from_alignment, is_raw_config, run_file};
 pub use gnss::{PosFixes, fix_from_pos, horizontal_speed};
 
-use crate::io::IoError;
-use crate::io::raw_convert::{IncrementIter, RawImuConversion, RawImuLog};
+use nav_engine::io::IoError;
+use nav_engine::io::raw_convert::{IncrementIter, RawImuConversion, RawImuLog};
 use std::path::{Path, PathBuf};
 
 /// The three raw files and how to read them.

@@ -1,11 +1,11 @@
 //! Zero-velocity updates while a rest detector fires ([`ZeroVelocity`]).
 
-use crate::engine::{Due, EngineError, Fuse, Fusion, Sensor};
-use crate::registry::{AidConfig, AidContext, BoxedSensor};
 use aiding_models::ZeroVelocity;
 use estimation_core::filter::Gate;
 use ins_models::alignment::{RestConfig, RestDetector};
 use ins_models::mechanization::ImuIncrement;
+use nav_engine::engine::{Due, EngineError, Fuse, Fusion, Sensor};
+use nav_engine::registry::{AidConfig, AidContext, BoxedSensor};
 use serde::Deserialize;
 
 fn one() -> usize {

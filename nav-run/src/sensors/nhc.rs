@@ -1,11 +1,11 @@
 //! The non-holonomic constraint of a land vehicle: no lateral or vertical body velocity
 //! ([`NonHolonomic`]), applied at intervals while the vehicle moves.
 
-use crate::engine::{Due, EngineError, Fuse, Fusion, Sensor};
-use crate::registry::{AidConfig, AidContext, BoxedSensor};
 use aiding_models::NonHolonomic;
 use estimation_core::filter::Gate;
 use nalgebra::Vector2;
+use nav_engine::engine::{Due, EngineError, Fuse, Fusion, Sensor};
+use nav_engine::registry::{AidConfig, AidContext, BoxedSensor};
 use serde::Deserialize;
 
 /// `[[aid]] kind = "nhc"`: the non-holonomic constraint.

@@ -9,13 +9,13 @@
 //! vanish and the estimates are the totals.
 
 use super::appended::{block_of, gate};
-use crate::engine::{Appended, Due, EngineError, Fuse, Fusion, Readings, Sensor, Timed};
-use crate::registry::{
-    AidConfig, AidContext, BoxedSensor, ErrorStateConfig, default_gate, gate_probability,
-};
 use aiding_models::{DopplerErrors, DopplerVelocity, ErrorStateIndex};
 use ins_models::attitude::rotation_matrix;
 use nalgebra::{Matrix3, Vector3};
+use nav_engine::engine::{Appended, Due, EngineError, Fuse, Fusion, Readings, Sensor, Timed};
+use nav_engine::registry::{
+    AidConfig, AidContext, BoxedSensor, ErrorStateConfig, default_gate, gate_probability,
+};
 use serde::Deserialize;
 use std::path::PathBuf;
 
@@ -28,7 +28,7 @@ fn one() -> usize {
 #[derive(Debug, Clone, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct DopplerConfig {
-    /// Readings file `sow v_x v_y v_z` (see [`crate::io::aid_text`]).
+    /// Readings file `sow v_x v_y v_z` (see [`nav_engine::io::aid_text`]).
     pub file: PathBuf,
     /// Standard deviations of the three axes \[m/s\].
     pub sigma: [f64; 3],

@@ -12,9 +12,9 @@
 //! - the GNSS updates' mean NIS per degree of freedom (about 1 when the innovation
 //!   covariance is right; Bar-Shalom et al. 2001, §5.4).
 
-use crate::engine::{AidOutcome, EngineError, Sink, Solution};
 use ins_models::earth::{meridian_radius, prime_vertical_radius};
 use ins_models::simulator::TruthSample;
+use nav_engine::engine::{AidOutcome, EngineError, Sink, Solution};
 use serde::Serialize;
 
 /// Error statistics of one flight.

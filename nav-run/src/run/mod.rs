@@ -11,20 +11,20 @@ pub mod output;
 
 use std::path::PathBuf;
 
-use crate::engine::{
-    AidOutcome, AnyEngine, AppendedEstimate, Discard, EngineError, Readings, RunPlan, RunSummary,
-    Sink, Solution, integrate,
-};
-use crate::evaluate::{
-    Evaluation, EvaluationConfig, EvaluationError, Outages, Reference, evaluate,
-};
-use crate::io::IoError;
-use crate::io::kfgins_gnss::KfGinsGnssReader;
-use crate::io::kfgins_imu::KfGinsImuReader;
-use crate::registry::Registry;
 use crate::sensors::PositionFix;
 use config::{ConfigError, RunConfig};
 use nalgebra::Vector3;
+use nav_engine::engine::{
+    AidOutcome, AnyEngine, AppendedEstimate, Discard, EngineError, Readings, RunPlan, RunSummary,
+    Sink, Solution, integrate,
+};
+use nav_engine::evaluate::{
+    Evaluation, EvaluationConfig, EvaluationError, Outages, Reference, evaluate,
+};
+use nav_engine::io::IoError;
+use nav_engine::io::kfgins_gnss::KfGinsGnssReader;
+use nav_engine::io::kfgins_imu::KfGinsImuReader;
+use nav_engine::registry::Registry;
 use output::RunOutput;
 
 /// Why a run failed.
@@ -144,15 +144,15 @@ pub fn run_config_observed(
 }
 
 /// [`run_config_observed`] with the aids of `registry` (the built-in ones and a program's
-/// own: [`crate::registry`]).
+/// own: [`nav_engine::registry`]).
 pub fn run_config_with(
     c: &RunConfig,
     registry: &Registry,
     observer: &mut dyn RunObserver,
 ) -> Result<RunResult, RunError> {
-    let imu = crate::io::read_ahead::ReadAhead::new(KfGinsImuReader::open(&c.inputs.imu)?);
+    let imu = nav_engine::io::read_ahead::ReadAhead::new(KfGinsImuReader::open(&c.inputs.imu)?);
     // tightly coupled: the pseudoranges of `[tight]` replace the position fixes
-    let gnss: Box<dyn Iterator<Item = Result<crate::io::kfgins_gnss::GnssFix, IoError>>> =
+    let gnss: Box<dyn Iterator<Item = Result<nav_engine::io::kfgins_gnss::GnssFix, IoError>>> =
         if aids::is_tight(c) {
             Box::new(std::iter::empty())
         } else {
@@ -162,7 +162,7 @@ pub fn run_config_with(
 }
 
 /// The GNSS position fix of a GNSS record.
-pub fn position_fix(g: &crate::io::kfgins_gnss::GnssFix) -> PositionFix {
+pub fn position_fix(g: &nav_engine::io::kfgins_gnss::GnssFix) -> PositionFix {
     PositionFix {
         time: g.time,
         geodetic: Vector3::new(
@@ -185,8 +185,8 @@ pub fn run_streams<'s, I, G>(
     observer: &mut dyn RunObserver,
 ) -> Result<RunResult, RunError>
 where
-    I: IntoIterator<Item = Result<crate::io::kfgins_imu::ImuIncrement, IoError>>,
-    G: IntoIterator<Item = Result<crate::io::kfgins_gnss::GnssFix, IoError>>,
+    I: IntoIterator<Item = Result<nav_engine::io::kfgins_imu::ImuIncrement, IoError>>,
+    G: IntoIterator<Item = Result<nav_engine::io::kfgins_gnss::GnssFix, IoError>>,
     G::IntoIter: 's,
 {
     let plan = RunPlan {

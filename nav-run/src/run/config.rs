@@ -9,10 +9,10 @@ use serde::Deserialize;
 use std::path::{Path, PathBuf};
 
 use super::aid_table::AidTable;
-use crate::engine::EngineError;
-use crate::engine::{StateModel, kind_by_name};
-use crate::registry::{AidError, Registry, default_gate};
 use estimation_core::filter::FilterKind;
+use nav_engine::engine::EngineError;
+use nav_engine::engine::{StateModel, kind_by_name};
+use nav_engine::registry::{AidError, Registry, default_gate};
 
 /// The whole configuration.
 #[derive(Debug, Clone, PartialEq, Deserialize)]
@@ -229,7 +229,7 @@ pub enum ClockPreset {
 #[serde(deny_unknown_fields)]
 pub struct TightConfig {
     /// Pseudorange file `sow satellite pseudorange pseudorange_rate`, one satellite a line
-    /// (see `crate::io::aid_text`).
+    /// (see `nav_engine::io::aid_text`).
     pub pseudoranges: PathBuf,
     /// The receiver oscillator (its Allan-variance parameters h₀, h₋₂).
     pub clock: ClockPreset,

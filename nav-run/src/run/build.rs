@@ -1,9 +1,11 @@
 //! From the configuration file to the engine's settings (unit conversions in one place).
 
 use super::config::{ImuNoise, RunConfig};
-use crate::engine::{EngineSettings, ImuCorrection, InitialState, InitialUncertainty, ModelSpec};
 use ins_models::error_model::{StochasticModel, WhiteNoise};
 use nalgebra::Vector3;
+use nav_engine::engine::{
+    EngineSettings, ImuCorrection, InitialState, InitialUncertainty, ModelSpec,
+};
 
 /// rad/s per deg/h.
 const DEG_PER_HOUR: f64 = std::f64::consts::PI / 180.0 / 3600.0;

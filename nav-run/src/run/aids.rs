@@ -3,10 +3,6 @@
 
 use super::RunError;
 use super::config::{ClockPreset, Coupling, RunConfig, aid_error};
-use crate::engine::{AnySize, EngineError, Readings};
-use crate::io::IoError;
-use crate::io::aid_text::ColumnReader;
-use crate::registry::{AidContext, Registry, gate_probability};
 use crate::sensors::{
     ClockSettings, GnssPositionSensor, GnssPositionSettings, PositionFix, SatelliteEpoch,
     SatelliteSensor,
@@ -14,6 +10,10 @@ use crate::sensors::{
 use aiding_models::pseudorange_simulator::SatelliteObservation;
 use aiding_models::{Constellation, ConstellationDesign, ReceiverClock};
 use nalgebra::{Vector2, Vector3};
+use nav_engine::engine::{AnySize, EngineError, Readings};
+use nav_engine::io::IoError;
+use nav_engine::io::aid_text::ColumnReader;
+use nav_engine::registry::{AidContext, Registry, gate_probability};
 use std::iter::Peekable;
 
 /// Whether the run is tightly coupled.

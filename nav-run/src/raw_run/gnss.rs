@@ -1,10 +1,10 @@
 //! RTKLIB `.pos` epochs as the engine's GNSS fixes: north/east/down velocity, standard
 //! deviations north/east/down, a quality filter.
 
-use crate::io::IoError;
-use crate::io::kfgins_gnss::{GnssFix, GnssVelocity};
-use crate::io::rtklib_pos::{PosReader, PosRecord};
 use nalgebra::Vector3;
+use nav_engine::io::IoError;
+use nav_engine::io::kfgins_gnss::{GnssFix, GnssVelocity};
+use nav_engine::io::rtklib_pos::{PosReader, PosRecord};
 use std::path::Path;
 
 /// The fix of one `.pos` epoch. The file's north/east/**up** velocity becomes
