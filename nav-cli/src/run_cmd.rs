@@ -41,8 +41,8 @@ pub fn run(args: Args) -> Result<(), RunError> {
     };
     let s = &result.summary;
     println!(
-        "IMU samples {}, GNSS readings skipped in outages {}",
-        s.imu_samples, s.gnss_in_outage
+        "IMU rate {:.3} Hz (measured at the start), IMU samples {}, GNSS readings skipped in outages {}",
+        s.imu_rate_hz, s.imu_samples, s.gnss_in_outage
     );
     for (name, n) in &s.aids {
         println!(

@@ -99,7 +99,9 @@ fn scratch(name: &str) -> PathBuf {
 fn raw_run_uses_every_fix_after_the_first_outage() {
     let (raw, _) = configs();
     let run = raw.inputs().open().unwrap();
-    let alignment = run.align(&raw.alignment_options()).unwrap();
+    let alignment = run
+        .align(&raw.alignment_options(run.imu_rate().unwrap()))
+        .unwrap();
     let mut c = raw.run_config(&initial_from_alignment(&alignment), alignment.time);
     let dir = scratch("first-outage");
     c.output.navresult = Some(dir.join("out.nav"));

@@ -248,7 +248,7 @@ correlation_time = 10.0
 
 [filter]
 states = "{states}"
-covariance_interval = 5
+covariance_interval_s = 0.1
 
 [[aid]]
 kind = "doppler"

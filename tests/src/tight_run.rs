@@ -123,7 +123,7 @@ correlation_time = {tau_h}
 
 [filter]
 states = "15"
-covariance_interval = {interval}
+covariance_interval_s = {interval}
 coupling = "{coupling}"
 
 [tight]
@@ -141,7 +141,7 @@ sigma_pseudorange_rate = {srr}
         ab = mgal(bias(&imu.accel)),
         arw = imu.gyro.noise_density.to_degrees() * 60.0,
         vrw = imu.accel.noise_density * 60.0,
-        interval = s.covariance_interval,
+        interval = s.covariance_interval as f64 / s.imu_rate_hz,
         sr = s.sigma.0,
         srr = s.sigma.1,
     )

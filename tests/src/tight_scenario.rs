@@ -20,7 +20,9 @@ use ins_models::simulator::{
     ImuSimulator, InitialState as Start, Segment, Trajectory, TruthSample,
 };
 use nalgebra::{Vector2, Vector3};
-use nav_engine::engine::{Engine, EngineSettings, InitialState, InitialUncertainty, Readings};
+use nav_engine::engine::{
+    Engine, EngineSettings, InitialState, InitialUncertainty, Readings, RunStart,
+};
 use nav_run::sensors::{
     ClockSettings, GnssPositionSensor, GnssPositionSettings, PositionFix, SatelliteEpoch,
     SatelliteSensor,
@@ -247,15 +249,19 @@ pub fn run_with<const N: usize, const A: usize>(
         accel_scale_factor: Vector3::repeat(imu_model.accel.scale_factor_sigma),
     };
     let engine = EngineSettings {
-        covariance_interval: s.covariance_interval,
+        covariance_interval_s: s.covariance_interval as f64 / s.imu_rate_hz,
         ..EngineSettings::default()
     };
     let gnss_settings = GnssPositionSettings::default();
     let (fixes, fix_feed) = Readings::feed();
     let loose_gnss = GnssPositionSensor::new(fixes, gnss_settings);
+    let start = RunStart {
+        time: 0.0,
+        imu_rate_hz: s.imu_rate_hz,
+    };
     let mut loose = Engine::<N, N>::new(
         model.clone(),
-        0.0,
+        start,
         &init,
         &sigma,
         engine,
@@ -275,7 +281,7 @@ pub fn run_with<const N: usize, const A: usize>(
     let satellites = SatelliteSensor::new(epochs, clock, constellation);
     let mut tight = Engine::<N, A>::new(
         model,
-        0.0,
+        start,
         &init,
         &sigma,
         engine,

@@ -212,7 +212,7 @@ fn run(data: &Data, odometer: Option<BoxedSensorFrom>) -> Result<Outcome, Engine
     };
     let settings = EngineSettings {
         filter: FilterKind::Joseph,
-        covariance_interval: 10,
+        covariance_interval_s: 0.1,
         ..EngineSettings::default()
     };
     let gnss = GnssPositionSensor::new(
@@ -240,7 +240,7 @@ fn run(data: &Data, odometer: Option<BoxedSensorFrom>) -> Result<Outcome, Engine
         outage_max: 0.0,
         nis: Vec::new(),
     };
-    let make = |t0| AnyEngine::new(&spec, t0, &init, &sigma, settings, sensors);
+    let make = |start| AnyEngine::new(&spec, start, &init, &sigma, settings, sensors);
     let (engine, _) = integrate(make, data.imu.iter().copied().map(Ok), &plan, &mut sink)?;
     let scale_factor = engine
         .appended_estimates()

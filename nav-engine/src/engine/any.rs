@@ -5,7 +5,7 @@
 use super::core::{AppendedEstimate, Engine};
 use super::error::EngineError;
 use super::sensor::{Due, Fuse};
-use super::settings::{EngineSettings, InitialState, InitialUncertainty};
+use super::settings::{EngineSettings, InitialState, InitialUncertainty, RunStart};
 use super::solution::{AidOutcome, Solution};
 use ins_models::error_model::{
     Augmentation, ErrorModel, ErrorModelError, FIFTEEN_STATES, StochasticModel, TWENTY_ONE_STATES,
@@ -116,12 +116,12 @@ macro_rules! upcast {
 }
 
 impl<'s> AnyEngine<'s> {
-    /// An engine of the model `spec` at `time` with `sensors` (in the order they update at
+    /// An engine of the model `spec` at the start with `sensors` (in the order they update at
     /// equal times): INS states only if no sensor appends states, else with
     /// [`APPENDED_CAPACITY`] appended states.
     pub fn new(
         spec: &ModelSpec,
-        time: f64,
+        start: RunStart,
         init: &InitialState,
         sigma: &InitialUncertainty,
         settings: EngineSettings,
@@ -136,7 +136,7 @@ impl<'s> AnyEngine<'s> {
                 ),
             });
         }
-        let (t, i, s) = (time, init, sigma);
+        let (t, i, s) = (start, init, sigma);
         Ok(match (spec.states, appended > 0) {
             (StateModel::Fifteen, false) => Self::Fifteen(Box::new(Engine::new(
                 spec.model()?,

@@ -12,7 +12,7 @@ use super::error::EngineError;
 use super::filter::ErrorFilter;
 use super::propagation::{CovariancePropagator, Flush};
 use super::sensor::{Due, Fuse, Fusion};
-use super::settings::{EngineSettings, InitialState, InitialUncertainty};
+use super::settings::{EngineSettings, InitialState, InitialUncertainty, RunStart};
 use super::solution::{AidOutcome, Solution};
 use super::start::{self, Inertial};
 use aiding_models::ErrorStateIndex;
@@ -66,12 +66,12 @@ impl<const N: usize, const A: usize> std::fmt::Debug for Engine<'_, N, A> {
 }
 
 impl<'s, const N: usize, const A: usize> Engine<'s, N, A> {
-    /// A filter at `time` with the initial state and uncertainty and the sensors, in the
+    /// A filter at the start with the initial state and uncertainty and the sensors, in the
     /// order they update at equal times. `A` must hold the `N` INS states and every sensor's
     /// appended block (states past the last block are held at zero with zero variance).
     pub fn new(
         model: ErrorModel<N>,
-        time: f64,
+        start: RunStart,
         init: &InitialState,
         sigma: &InitialUncertainty,
         settings: EngineSettings,
@@ -96,6 +96,7 @@ impl<'s, const N: usize, const A: usize> Engine<'s, N, A> {
                 ),
             });
         }
+        let time = start.time;
         let (index, instruments) = start::offsets(model.layout(), time)?;
         let mut sd = start::ins_sigma::<A>(&index, &instruments, sigma);
         let mut estimates = SVector::<f64, A>::zeros();
@@ -109,7 +110,7 @@ impl<'s, const N: usize, const A: usize> Engine<'s, N, A> {
         }
         let filter = start::initial_filter(settings.filter, &sd, time)?;
         for s in &mut sensors {
-            s.start(time);
+            s.start(&start);
         }
         Ok(Self {
             inertial: Inertial::new(init, time),
@@ -117,7 +118,7 @@ impl<'s, const N: usize, const A: usize> Engine<'s, N, A> {
             propagator: CovariancePropagator::new(
                 model,
                 stacked_dynamics(&appended),
-                settings.covariance_interval,
+                start.samples(settings.covariance_interval_s),
                 settings.jacobian,
             ),
             index,

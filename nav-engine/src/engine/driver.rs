@@ -10,6 +10,7 @@
 use super::any::AnyEngine;
 use super::error::EngineError;
 use super::sensor::Due;
+use super::settings::RunStart;
 use super::solution::{AidOutcome, Solution};
 use crate::evaluate::TIME_TOLERANCE;
 use crate::io::IoError;
@@ -57,9 +58,14 @@ impl RunPlan {
     }
 }
 
+/// IMU sample intervals after the start over which the IMU rate is measured.
+pub const RATE_SAMPLES: usize = 100;
+
 /// Counts of what happened.
-#[derive(Debug, Clone, PartialEq, Eq, Default)]
+#[derive(Debug, Clone, PartialEq, Default)]
 pub struct RunSummary {
+    /// The IMU rate measured at the start \[Hz\].
+    pub imu_rate_hz: f64,
     /// IMU samples mechanized.
     pub imu_samples: u64,
     /// GNSS readings skipped for a configured outage.
@@ -159,12 +165,13 @@ fn next_reading(
 }
 
 /// Runs the loop. `make` builds the engine (with its sensors) at the time of the first IMU
-/// sample at or after the start; the solution is reported at that time and after every
-/// later sample. The sensors' readings after the start update at their own times (each
+/// sample at or after the start, told the IMU rate measured over the next
+/// [`RATE_SAMPLES`] intervals; the solution is reported at that time and after every later
+/// sample. The sensors' readings after the start update at their own times (each
 /// sensor's times must increase; readings before the last update are dropped); GNSS
 /// readings in an outage window are skipped.
 pub fn integrate<'s, I, S>(
-    make: impl FnOnce(f64) -> Result<AnyEngine<'s>, EngineError>,
+    make: impl FnOnce(RunStart) -> Result<AnyEngine<'s>, EngineError>,
     imu: I,
     plan: &RunPlan,
     sink: &mut S,
@@ -189,8 +196,21 @@ where
             }
         }
     };
-    let mut engine = make(t0)?;
+    // the IMU rate from the sample intervals after the start (read ahead, then replayed)
+    let mut ahead = Vec::with_capacity(RATE_SAMPLES);
+    for sample in imu.by_ref().take(RATE_SAMPLES) {
+        ahead.push(sample?);
+    }
+    let times: Vec<f64> = std::iter::once(t0)
+        .chain(ahead.iter().map(|s| s.time))
+        .collect();
+    let start = RunStart {
+        time: t0,
+        imu_rate_hz: RunStart::measured_rate(&times),
+    };
+    let mut engine = make(start)?;
     let mut summary = RunSummary::new(engine.outcome_names());
+    summary.imu_rate_hz = start.imu_rate_hz;
     sink.epoch(&engine.solution())?;
     let mut floor = Floor {
         time: t0,
@@ -204,7 +224,7 @@ where
         }
         Ok::<(), EngineError>(())
     };
-    for sample in imu {
+    for sample in ahead.into_iter().map(Ok).chain(imu) {
         let s = sample?;
         if plan.end_time.is_some_and(|end| s.time > end) {
             break;

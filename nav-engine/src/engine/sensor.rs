@@ -17,7 +17,7 @@ use super::correction::InstrumentOffsets;
 use super::error::EngineError;
 use super::filter::ErrorFilter;
 use super::propagation::Flush;
-use super::settings::EngineSettings;
+use super::settings::{EngineSettings, RunStart};
 use super::solution::AidOutcome;
 use super::start::{self, Inertial};
 use crate::io::IoError;
@@ -107,8 +107,9 @@ pub trait Sensor {
         false
     }
 
-    /// Told the start time once, before anything else.
-    fn start(&mut self, _time: f64) {}
+    /// Told the start (time, IMU rate) once, before anything else; durations in seconds
+    /// become samples with [`RunStart::samples`].
+    fn start(&mut self, _start: &RunStart) {}
 
     /// When its next reading is due (`None`: no more). Reads ahead; asking again without an
     /// update or [`skip`](Self::skip) gives the same answer.

@@ -56,8 +56,8 @@ pub struct FlightSpec {
     pub lever_arm_b: Vector3<f64>,
     /// The measurement-update form.
     pub filter: FilterKind,
-    /// IMU samples per covariance step.
-    pub covariance_interval: usize,
+    /// Seconds between covariance steps.
+    pub covariance_interval_s: f64,
 }
 
 impl Default for FlightSpec {
@@ -71,7 +71,7 @@ impl Default for FlightSpec {
             sigma_fix_ned: Vector3::new(0.5, 0.5, 1.0),
             lever_arm_b: Vector3::new(1.0, 0.0, -0.8),
             filter: FilterKind::Joseph,
-            covariance_interval: 10,
+            covariance_interval_s: 0.1,
         }
     }
 }
@@ -283,7 +283,7 @@ pub fn fly(spec: &FlightSpec) -> Result<FlightReport, FlightError> {
     let init = initial_state(&data.truth[0], &sigma, spec.seed + 2);
     let settings = EngineSettings {
         filter: spec.filter,
-        covariance_interval: spec.covariance_interval,
+        covariance_interval_s: spec.covariance_interval_s,
         ..EngineSettings::default()
     };
     let gnss = GnssPositionSensor::new(
@@ -299,7 +299,7 @@ pub fn fly(spec: &FlightSpec) -> Result<FlightReport, FlightError> {
         ..RunPlan::default()
     };
     let mut sink = FlightSink::new(&data.truth);
-    let make = |t0| AnyEngine::new(&model, t0, &init, &sigma, settings, sensors);
+    let make = |start| AnyEngine::new(&model, start, &init, &sigma, settings, sensors);
     let (_, summary) = integrate(make, data.imu.iter().copied().map(Ok), &plan, &mut sink)?;
     let fixes = summary.aid("gnss_position");
     Ok(FlightReport {

@@ -49,17 +49,18 @@ pub struct AlignmentSection {
     /// The course must be found within this time of the start \[s\].
     #[serde(default = "default_alignment_time")]
     pub max_alignment_time: f64,
-    /// Samples per stationary-detector window.
+    /// Length of the stationary detector's window \[s\], in IMU samples at the measured
+    /// rate.
     #[serde(default = "default_window")]
-    pub window: usize,
+    pub window_s: f64,
 }
 
 fn default_alignment_time() -> f64 {
     300.0
 }
 
-fn default_window() -> usize {
-    100
+fn default_window() -> f64 {
+    1.0
 }
 
 /// The whole raw-run configuration.
@@ -168,13 +169,17 @@ impl RawRunConfig {
         }
     }
 
-    /// The alignment options.
-    pub fn alignment_options(&self) -> AlignmentOptions {
+    /// The alignment options for an IMU of `imu_rate_hz`.
+    pub fn alignment_options(&self, imu_rate_hz: f64) -> AlignmentOptions {
         let a = &self.alignment;
         let l = self.filter.lever_arm;
+        let start = nav_engine::engine::RunStart {
+            time: 0.0,
+            imu_rate_hz,
+        };
         AlignmentOptions {
             stationary: StationaryConfig {
-                window: a.window,
+                window: start.samples(a.window_s),
                 ..StationaryConfig::default()
             },
             min_course_speed: a.min_course_speed,
@@ -230,7 +235,7 @@ pub fn initial_from_alignment(a: &super::InitialAlignment) -> Initial {
 pub fn run_file(path: &Path, observer: &mut dyn RunObserver) -> Result<RunResult, RunError> {
     let c = RawRunConfig::from_file(path)?;
     let run = c.inputs().open()?;
-    let alignment = run.align(&c.alignment_options())?;
+    let alignment = run.align(&c.alignment_options(run.imu_rate()?))?;
     let config = c.run_config(&initial_from_alignment(&alignment), alignment.time);
     let registry = crate::sensors::registry();
     run_streams(

@@ -94,6 +94,19 @@ impl RawRun {
         PosFixes::open(&self.pos, self.max_quality)
     }
 
+    /// The IMU rate \[Hz\]: the inverse of the median interval of the first
+    /// [`RATE_SAMPLES`](nav_engine::engine::RATE_SAMPLES) increments.
+    pub fn imu_rate(&self) -> Result<f64, IoError> {
+        let mut times = Vec::new();
+        for i in self
+            .increments()?
+            .take(nav_engine::engine::RATE_SAMPLES + 1)
+        {
+            times.push(i?.time);
+        }
+        Ok(nav_engine::engine::RunStart::measured_rate(&times))
+    }
+
     /// The IMU log (its clock, for the record).
     pub fn imu_log(&self) -> &RawImuLog {
         &self.log

@@ -87,7 +87,7 @@ pub fn settings(c: &RunConfig) -> EngineSettings {
     let f = &c.filter;
     EngineSettings {
         filter: f.kind,
-        covariance_interval: f.covariance_interval,
+        covariance_interval_s: f.covariance_interval_s,
         jacobian: f.jacobian,
     }
 }

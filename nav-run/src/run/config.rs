@@ -145,10 +145,6 @@ pub struct ImuNoise {
     pub correlation_time: f64,
 }
 
-fn default_interval() -> usize {
-    1
-}
-
 fn default_reopen() -> usize {
     8
 }
@@ -172,9 +168,10 @@ pub struct FilterConfig {
     /// `"15"` or `"21"`.
     #[serde(default)]
     pub states: StateModel,
-    /// IMU samples per covariance propagation.
-    #[serde(default = "default_interval")]
-    pub covariance_interval: usize,
+    /// Seconds between covariance propagation steps, in IMU samples at the measured rate
+    /// (0, the default: every sample).
+    #[serde(default)]
+    pub covariance_interval_s: f64,
     /// How `F` is computed: `generated` (default), `written-out` or `num-dual`.
     #[serde(default)]
     pub jacobian: ins_models::error_model::JacobianMethod,
@@ -249,7 +246,7 @@ impl Default for FilterConfig {
         Self {
             kind: default_kind(),
             states: StateModel::default(),
-            covariance_interval: default_interval(),
+            covariance_interval_s: 0.0,
             jacobian: Default::default(),
             gate_probability: default_gate(),
             gate_nis: None,

@@ -232,7 +232,7 @@ where
     if let Some(r) = &reference {
         out = out.with_evaluation_tap(r.epochs.iter().map(|e| e.time).collect());
     }
-    let make = |t0| AnyEngine::new(&spec, t0, &init, &sigma, settings, sensors);
+    let make = |start| AnyEngine::new(&spec, start, &init, &sigma, settings, sensors);
     observer.start(c, &plan)?;
     let mut tee = Tee { out, observer };
     let (engine, summary) = integrate(make, imu, &plan, &mut tee)?;

@@ -4,7 +4,7 @@
 use aiding_models::NonHolonomic;
 use estimation_core::filter::Gate;
 use nalgebra::Vector2;
-use nav_engine::engine::{Due, EngineError, Fuse, Fusion, Sensor};
+use nav_engine::engine::{Due, EngineError, Fuse, Fusion, RunStart, Sensor};
 use nav_engine::registry::{AidConfig, AidContext, BoxedSensor};
 use serde::Deserialize;
 
@@ -67,8 +67,8 @@ impl Sensor for NhcSensor {
         "nhc"
     }
 
-    fn start(&mut self, time: f64) {
-        self.due = time + self.settings.interval;
+    fn start(&mut self, start: &RunStart) {
+        self.due = start.time + self.settings.interval;
     }
 
     fn next(&mut self) -> Result<Option<Due>, EngineError> {

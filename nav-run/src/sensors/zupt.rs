@@ -4,13 +4,9 @@ use aiding_models::ZeroVelocity;
 use estimation_core::filter::Gate;
 use ins_models::alignment::{RestConfig, RestDetector};
 use ins_models::mechanization::ImuIncrement;
-use nav_engine::engine::{Due, EngineError, Fuse, Fusion, Sensor};
+use nav_engine::engine::{Due, EngineError, Fuse, Fusion, RunStart, Sensor};
 use nav_engine::registry::{AidConfig, AidContext, BoxedSensor};
 use serde::Deserialize;
-
-fn one() -> usize {
-    1
-}
 
 /// `[[aid]] kind = "zupt"`: zero-velocity updates with a static detector.
 #[derive(Debug, Clone, PartialEq, Deserialize)]
@@ -24,9 +20,10 @@ pub struct ZuptConfig {
     pub gyro_tolerance_dps: f64,
     /// Specific-force threshold about gravity \[m/s²\].
     pub accel_tolerance: f64,
-    /// IMU samples in the rest detector's sliding window (1: the last sample alone).
-    #[serde(default = "one")]
-    pub window: usize,
+    /// Length of the rest detector's sliding window \[s\], in IMU samples at the measured
+    /// rate (0, the default: the last sample alone).
+    #[serde(default)]
+    pub window_s: f64,
     /// Largest standard deviation of the specific-force magnitude over the window
     /// \[m/s²\] (absent: no test).
     pub accel_std: Option<f64>,
@@ -42,16 +39,16 @@ impl AidConfig for ZuptConfig {
             interval: self.interval,
             gyro_tolerance: self.gyro_tolerance_dps.to_radians(),
             accel_tolerance: self.accel_tolerance,
-            window: self.window.max(1),
+            window_s: self.window_s,
             accel_std: self.accel_std.unwrap_or(f64::INFINITY),
         })))
     }
 }
 
-/// Zero-velocity updates while the rest detector fires over the last `window` IMU samples
-/// ([`RestDetector`]): mean angular-rate magnitude below `gyro_tolerance`, mean specific
-/// force within `accel_tolerance` of gravity, spread of the specific-force magnitude below
-/// `accel_std` (`window` 1: the last sample alone).
+/// Zero-velocity updates while the rest detector fires over the last `window_s` seconds of
+/// IMU samples ([`RestDetector`]): mean angular-rate magnitude below `gyro_tolerance`, mean
+/// specific force within `accel_tolerance` of gravity, spread of the specific-force
+/// magnitude below `accel_std` (a window shorter than two samples: the last sample alone).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ZuptSettings {
     /// Standard deviation of each velocity component at rest \[m/s\].
@@ -62,8 +59,8 @@ pub struct ZuptSettings {
     pub gyro_tolerance: f64,
     /// Specific-force threshold about gravity \[m/s²\].
     pub accel_tolerance: f64,
-    /// IMU samples in the detector's window (at least 1).
-    pub window: usize,
+    /// The detector's window \[s\] (converted to samples, at least 1, at the run's start).
+    pub window_s: f64,
     /// Largest standard deviation of the specific-force magnitude over the window
     /// \[m/s²\] (`∞`: no test).
     pub accel_std: f64,
@@ -79,19 +76,22 @@ pub struct ZuptSensor {
 }
 
 impl ZuptSensor {
-    /// The update with these settings.
+    /// The update with these settings (its detector's window set at the start).
     pub fn new(settings: ZuptSettings) -> Self {
-        let detector = RestDetector::new(RestConfig {
-            window: settings.window,
-            gyro_tolerance: settings.gyro_tolerance,
-            accel_tolerance: settings.accel_tolerance,
-            accel_std: settings.accel_std,
-        });
         Self {
             settings,
-            detector,
+            detector: Self::detector(&settings, 1),
             due: f64::INFINITY,
         }
+    }
+
+    fn detector(s: &ZuptSettings, window: usize) -> RestDetector {
+        RestDetector::new(RestConfig {
+            window,
+            gyro_tolerance: s.gyro_tolerance,
+            accel_tolerance: s.accel_tolerance,
+            accel_std: s.accel_std,
+        })
     }
 }
 
@@ -100,8 +100,9 @@ impl Sensor for ZuptSensor {
         "zupt"
     }
 
-    fn start(&mut self, time: f64) {
-        self.due = time + self.settings.interval;
+    fn start(&mut self, start: &RunStart) {
+        self.due = start.time + self.settings.interval;
+        self.detector = Self::detector(&self.settings, start.samples(self.settings.window_s));
     }
 
     fn next(&mut self) -> Result<Option<Due>, EngineError> {
