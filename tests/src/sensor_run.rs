@@ -209,6 +209,7 @@ pub fn simulate_with(
                 height: p[2],
                 std_ned: Vector3::new(0.5, 0.5, 1.0),
                 velocity: None,
+                quality: None,
             }));
         }
         last = truth;

@@ -71,6 +71,7 @@ pub fn write(s: &TightScenario, dir: &Path) -> TightFiles {
                 height: truth.h + d[2],
                 std_ned: Vector3::repeat(s.sigma_fix),
                 velocity: None,
+                quality: None,
             }));
         }
         truth_epochs.push(truth);

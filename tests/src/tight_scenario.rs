@@ -342,6 +342,8 @@ pub fn run_with<const N: usize, const A: usize>(
                     time: t,
                     geodetic: Vector3::new(truth.lat + dn / m, truth.lon + de / p, truth.h + du),
                     sigma_ned: Vector3::repeat(s.sigma_fix),
+                    velocity: None,
+                    quality: None,
                 };
                 fix_feed.push(fix);
                 loose.update_due(&mut Vec::new()).expect("loose update");

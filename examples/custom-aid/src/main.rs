@@ -140,6 +140,8 @@ fn simulate() -> Result<Data, ins_models::InsError> {
                 time: truth.t,
                 geodetic: gnss.position(&truth),
                 sigma_ned: Vector3::new(0.5, 0.5, 1.0),
+                velocity: None,
+                quality: None,
             });
         }
         if k % 10 == 0 {

@@ -37,6 +37,9 @@ pub struct GnssFix {
     pub std_ned: Vector3<f64>,
     /// Velocity, in the 13-column variant.
     pub velocity: Option<GnssVelocity>,
+    /// The solution's quality flag where the format has one (RTKLIB `Q`: 1 fixed,
+    /// 2 float, 3 SBAS, 4 DGPS, 5 single, 6 PPP; `None` in the KF-GINS format).
+    pub quality: Option<u8>,
 }
 
 const NAMES: [&str; 13] = [
@@ -105,6 +108,7 @@ impl RecordFormat for KfGinsGnss {
             longitude_deg: v[2],
             height: v[3],
             std_ned: Vector3::new(v[4], v[5], v[6]),
+            quality: None,
             velocity: (n == 13).then(|| GnssVelocity {
                 velocity_ned: Vector3::new(v[7], v[8], v[9]),
                 std_ned: Vector3::new(v[10], v[11], v[12]),

@@ -252,6 +252,8 @@ fn simulate(spec: &FlightSpec, imu_model: &ImuErrorModel) -> Result<FlightData, 
                 time: truth.t,
                 geodetic: receiver.position(&truth),
                 sigma_ned: spec.sigma_fix_ned,
+                velocity: None,
+                quality: None,
             });
         }
         data.truth.push(truth);

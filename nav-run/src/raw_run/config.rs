@@ -7,8 +7,8 @@
 use super::{AlignmentOptions, RawInputs};
 use crate::run::aid_table::AidTable;
 use crate::run::config::{
-    ConfigError, EvaluationConfigFile, FilterConfig, ImuNoise, Initial, InitialStd, Inputs,
-    OutageConfig, Output, RunConfig, aid_error,
+    ConfigError, EvaluationConfigFile, FilterConfig, GnssConfig, ImuNoise, Initial, InitialStd,
+    Inputs, OutageConfig, Output, RunConfig, aid_error,
 };
 use crate::run::{RunError, RunObserver, RunResult, run_streams};
 use ins_models::alignment::course::StationaryConfig;
@@ -84,6 +84,8 @@ pub struct RawRunConfig {
     pub outages: Option<OutageConfig>,
     /// Evaluation.
     pub evaluation: Option<EvaluationConfigFile>,
+    /// The GNSS velocity and σ policy (as in [`RunConfig::gnss`]).
+    pub gnss: Option<GnssConfig>,
     /// The aids beside GNSS (as in [`RunConfig::aid`]).
     #[serde(default)]
     pub aid: Vec<AidTable>,
@@ -205,6 +207,7 @@ impl RawRunConfig {
             outages: self.outages.clone(),
             evaluation: self.evaluation.clone(),
             tight: None,
+            gnss: self.gnss.clone(),
             aid: self.aid.clone(),
             path: self.path.clone(),
             base: self.base.clone(),

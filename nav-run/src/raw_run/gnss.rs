@@ -17,6 +17,7 @@ pub fn fix_from_pos(record: &PosRecord) -> GnssFix {
         longitude_deg: record.longitude_deg,
         height: record.height,
         std_ned: record.std_neu,
+        quality: Some(record.quality),
         velocity: record.velocity.map(|v| GnssVelocity {
             velocity_ned: v.velocity_ned(),
             std_ned: v.std_neu,

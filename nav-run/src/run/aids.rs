@@ -5,7 +5,7 @@ use super::RunError;
 use super::config::{ClockPreset, Coupling, RunConfig, aid_error};
 use crate::sensors::{
     ClockSettings, GnssPositionSensor, GnssPositionSettings, PositionFix, SatelliteEpoch,
-    SatelliteSensor,
+    SatelliteSensor, SigmaRule,
 };
 use aiding_models::pseudorange_simulator::SatelliteObservation;
 use aiding_models::{Constellation, ConstellationDesign, ReceiverClock};
@@ -109,16 +109,31 @@ fn v3(a: [f64; 3]) -> Vector3<f64> {
     Vector3::new(a[0], a[1], a[2])
 }
 
-/// The GNSS position settings of the `[filter]` table.
+/// The GNSS settings of the `[filter]` and `[gnss]` tables.
 pub fn gnss_position_settings(c: &RunConfig) -> GnssPositionSettings {
     let f = &c.filter;
+    let g = c.gnss.clone().unwrap_or_default();
+    let q = g.quality;
     GnssPositionSettings {
         lever_arm_b: v3(f.lever_arm),
         gate_probability: gate_probability(f.gate_probability),
         gate_nis: f.gate_nis,
         gate_reopen_after: f.gate_reopen_after,
-        sigma_scale: f.gnss_sigma_scale,
-        sigma_floor: f.gnss_sigma_floor,
+        sigma: SigmaRule {
+            position_scale: f.gnss_sigma_scale,
+            position_floor: f.gnss_sigma_floor,
+            velocity_scale: g.velocity_sigma_scale,
+            velocity_floor: g.velocity_sigma_floor,
+        },
+        quality: [None, q.fixed, q.float, q.sbas, q.dgps, q.single, q.ppp].map(|r| {
+            r.map(|r| SigmaRule {
+                position_scale: r.sigma_scale,
+                position_floor: r.sigma_floor,
+                velocity_scale: r.velocity_sigma_scale,
+                velocity_floor: r.velocity_sigma_floor,
+            })
+        }),
+        velocity: g.velocity,
     }
 }
 
@@ -242,6 +257,25 @@ mod tests {
         let (line, column, message) = error(baro);
         assert_eq!((line, column), (3, 8), "{message}");
         assert!(message.contains("no-such-readings.txt"), "{message}");
+    }
+
+    #[test]
+    fn the_gnss_table_sets_velocity_and_the_sigma_rules_by_quality() {
+        let text = format!(
+            "{HEAD}\n[gnss]\nvelocity = true\nvelocity_sigma_floor = 0.05\n\
+             quality.float = {{ sigma_floor = 0.3 }}\nquality.single = {{ sigma_scale = 2.0 }}\n"
+        );
+        let c = RunConfig::parse(&text, Path::new("run.toml")).expect("parses");
+        let s = gnss_position_settings(&c);
+        assert!(s.velocity);
+        assert_eq!(s.sigma.velocity_floor, 0.05);
+        assert_eq!(s.quality[1], None);
+        let float = s.quality[2].expect("float rule");
+        assert_eq!((float.position_scale, float.position_floor), (1.0, 0.3));
+        assert_eq!(s.quality[5].map(|r| r.position_scale), Some(2.0));
+        let bad = format!("{HEAD}\n[gnss]\nquality.rtk = {{ sigma_floor = 0.3 }}\n");
+        let e = RunConfig::parse(&bad, Path::new("run.toml")).unwrap_err();
+        assert!(e.to_string().contains("unknown field `rtk`"), "{e}");
     }
 
     #[test]

@@ -38,6 +38,9 @@ pub struct RunConfig {
     /// Tightly coupled GNSS: pseudoranges, receiver clock (needed by
     /// `[filter] coupling = "tight"`).
     pub tight: Option<TightConfig>,
+    /// How the GNSS fixes are used beyond `[filter]`: their velocity, and σ by solution
+    /// quality (absent: position only, the file's σ as `[filter]` scales them).
+    pub gnss: Option<GnssConfig>,
     /// The aids beside GNSS, one `[[aid]]` table each (`kind = "nhc"`, `"zupt"`,
     /// `"doppler"`, `"barometer"`, `"heading"`, or a kind a program registers), in the
     /// order they update at equal times.
@@ -257,6 +260,66 @@ impl Default for FilterConfig {
             coupling: Coupling::Loose,
         }
     }
+}
+
+fn one() -> f64 {
+    1.0
+}
+
+/// `[gnss]`: the fixes' velocity and the σ policy by solution quality.
+#[derive(Debug, Clone, PartialEq, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct GnssConfig {
+    /// Whether each fix's velocity (RTKLIB `.pos` velocity columns, the 13-column KF-GINS
+    /// file) updates with its position.
+    #[serde(default)]
+    pub velocity: bool,
+    /// Scale on the velocity standard deviations of the file.
+    #[serde(default = "one")]
+    pub velocity_sigma_scale: f64,
+    /// Lower bound on the velocity standard deviations \[m/s\].
+    #[serde(default)]
+    pub velocity_sigma_floor: f64,
+    /// σ rules by the solution quality `Q` of RTKLIB (a quality without a rule: the
+    /// `[filter]` scale and floor and the velocity ones above).
+    #[serde(default)]
+    pub quality: QualityConfig,
+}
+
+/// The σ rule of each RTKLIB solution quality.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct QualityConfig {
+    /// `Q = 1`, ambiguities fixed.
+    pub fixed: Option<SigmaRuleConfig>,
+    /// `Q = 2`, float ambiguities.
+    pub float: Option<SigmaRuleConfig>,
+    /// `Q = 3`, SBAS.
+    pub sbas: Option<SigmaRuleConfig>,
+    /// `Q = 4`, differential code.
+    pub dgps: Option<SigmaRuleConfig>,
+    /// `Q = 5`, single point.
+    pub single: Option<SigmaRuleConfig>,
+    /// `Q = 6`, precise point positioning.
+    pub ppp: Option<SigmaRuleConfig>,
+}
+
+/// A fix's σ used as the file's σ times a scale, at least a floor.
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SigmaRuleConfig {
+    /// Scale on the position σ.
+    #[serde(default = "one")]
+    pub sigma_scale: f64,
+    /// Lower bound on the position σ \[m\].
+    #[serde(default)]
+    pub sigma_floor: f64,
+    /// Scale on the velocity σ.
+    #[serde(default = "one")]
+    pub velocity_sigma_scale: f64,
+    /// Lower bound on the velocity σ \[m/s\].
+    #[serde(default)]
+    pub velocity_sigma_floor: f64,
 }
 
 /// GNSS outages: windows given here, or the `outages` array of a JSON file (`info.json`).

@@ -11,7 +11,7 @@ pub mod output;
 
 use std::path::PathBuf;
 
-use crate::sensors::PositionFix;
+use crate::sensors::{FixVelocity, PositionFix};
 use config::{ConfigError, RunConfig};
 use nalgebra::Vector3;
 use nav_engine::engine::{
@@ -171,6 +171,11 @@ pub fn position_fix(g: &nav_engine::io::kfgins_gnss::GnssFix) -> PositionFix {
             g.height,
         ),
         sigma_ned: g.std_ned,
+        velocity: g.velocity.map(|v| FixVelocity {
+            velocity_ned: v.velocity_ned,
+            sigma_ned: v.std_ned,
+        }),
+        quality: g.quality,
     }
 }
 

@@ -1,12 +1,23 @@
-//! GNSS position fixes of the antenna (loosely coupled), gated by χ² with a re-opening
-//! rule: the [`GnssPosition`] aid.
+//! GNSS fixes of the antenna (loosely coupled): the position ([`GnssPosition`]) and, where
+//! the fix has one and it is enabled, the velocity ([`GnssVelocity`]) in one update, gated
+//! by χ² with a re-opening rule; each fix's standard deviations set by a policy of its
+//! solution quality (fixed, float, single, …).
 
-use aiding_models::GnssPosition;
+use aiding_models::{GnssPosition, GnssVelocity, Linearized, linearize_by};
 use estimation_core::filter::Gate;
-use nalgebra::Vector3;
+use nalgebra::{SMatrix, SVector, Vector3};
 use nav_engine::engine::{Due, EngineError, Fuse, Fusion, Readings, Sensor, Timed};
 
-/// A GNSS position fix of the antenna.
+/// A GNSS velocity of the antenna.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FixVelocity {
+    /// Velocity north, east, down \[m/s\].
+    pub velocity_ned: Vector3<f64>,
+    /// Standard deviations north, east, down \[m/s\].
+    pub sigma_ned: Vector3<f64>,
+}
+
+/// A GNSS fix of the antenna.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PositionFix {
     /// GPS seconds of week.
@@ -15,6 +26,47 @@ pub struct PositionFix {
     pub geodetic: Vector3<f64>,
     /// Standard deviations north, east, down \[m\].
     pub sigma_ned: Vector3<f64>,
+    /// The velocity, where the fix has one.
+    pub velocity: Option<FixVelocity>,
+    /// The solution quality (RTKLIB `Q`: 1 fixed, 2 float, 3 SBAS, 4 DGPS, 5 single,
+    /// 6 PPP), where the source has one.
+    pub quality: Option<u8>,
+}
+
+/// How the standard deviations of a fix are used: the file's σ times `scale`, at least
+/// `floor`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SigmaRule {
+    /// Scale on the position σ.
+    pub position_scale: f64,
+    /// Lower bound on the position σ \[m\].
+    pub position_floor: f64,
+    /// Scale on the velocity σ.
+    pub velocity_scale: f64,
+    /// Lower bound on the velocity σ \[m/s\].
+    pub velocity_floor: f64,
+}
+
+impl Default for SigmaRule {
+    /// The file's σ as they are.
+    fn default() -> Self {
+        Self {
+            position_scale: 1.0,
+            position_floor: 0.0,
+            velocity_scale: 1.0,
+            velocity_floor: 0.0,
+        }
+    }
+}
+
+impl SigmaRule {
+    fn position(&self, sigma: &Vector3<f64>) -> Vector3<f64> {
+        sigma.map(|x| (x * self.position_scale).max(self.position_floor))
+    }
+
+    fn velocity(&self, sigma: &Vector3<f64>) -> Vector3<f64> {
+        sigma.map(|x| (x * self.velocity_scale).max(self.velocity_floor))
+    }
 }
 
 impl Timed for PositionFix {
@@ -36,10 +88,12 @@ pub struct GnssPositionSettings {
     /// After this many consecutive rejected fixes the next one is used ungated, so a filter
     /// that has drifted cannot lock itself out.
     pub gate_reopen_after: usize,
-    /// Scale on the standard deviations of the fixes.
-    pub sigma_scale: f64,
-    /// Lower bound on the standard deviations \[m\].
-    pub sigma_floor: f64,
+    /// The σ rule of fixes without a quality flag, or of a quality without its own rule.
+    pub sigma: SigmaRule,
+    /// The σ rule of each quality `Q` (index 1–6), where one is given.
+    pub quality: [Option<SigmaRule>; 7],
+    /// Whether a fix's velocity updates with its position.
+    pub velocity: bool,
 }
 
 impl Default for GnssPositionSettings {
@@ -49,8 +103,9 @@ impl Default for GnssPositionSettings {
             gate_probability: Some(0.9999),
             gate_nis: None,
             gate_reopen_after: 8,
-            sigma_scale: 1.0,
-            sigma_floor: 0.0,
+            sigma: SigmaRule::default(),
+            quality: [None; 7],
+            velocity: false,
         }
     }
 }
@@ -73,6 +128,14 @@ impl<'s> GnssPositionSensor<'s> {
         }
     }
 
+    /// The σ rule of a fix.
+    fn rule(&self, fix: &PositionFix) -> SigmaRule {
+        let s = &self.settings;
+        fix.quality
+            .and_then(|q| s.quality.get(usize::from(q)).copied().flatten())
+            .unwrap_or(s.sigma)
+    }
+
     /// The gate of the next update: open after `gate_reopen_after` rejections in a row.
     fn gate(&self) -> Gate<f64> {
         let s = &self.settings;
@@ -92,6 +155,14 @@ impl Sensor for GnssPositionSensor<'_> {
         "gnss_position"
     }
 
+    fn outcome_names(&self) -> Vec<&'static str> {
+        if self.settings.velocity {
+            vec![GNSS_POSITION, GNSS_POSITION_VELOCITY]
+        } else {
+            vec![GNSS_POSITION]
+        }
+    }
+
     fn is_gnss(&self) -> bool {
         true
     }
@@ -105,19 +176,37 @@ impl Sensor for GnssPositionSensor<'_> {
     }
 }
 
+/// The outcome of a position update.
+const GNSS_POSITION: &str = "gnss_position";
+/// The outcome of a position and velocity update.
+const GNSS_POSITION_VELOCITY: &str = "gnss_position_velocity";
+
+/// Two linearized measurements as one: `[ν₁; ν₂]`, `[H₁; H₂]`, `diag(R₁, R₂)`.
+fn stacked<const A: usize>(a: &Linearized<A, 3>, b: &Linearized<A, 3>) -> Linearized<A, 6> {
+    let mut h = SMatrix::<f64, 6, A>::zeros();
+    h.fixed_rows_mut::<3>(0).copy_from(&a.h);
+    h.fixed_rows_mut::<3>(3).copy_from(&b.h);
+    let mut r = SMatrix::<f64, 6, 6>::zeros();
+    r.fixed_view_mut::<3, 3>(0, 0).copy_from(&a.r);
+    r.fixed_view_mut::<3, 3>(3, 3).copy_from(&b.r);
+    let mut innovation = SVector::<f64, 6>::zeros();
+    innovation.fixed_rows_mut::<3>(0).copy_from(&a.innovation);
+    innovation.fixed_rows_mut::<3>(3).copy_from(&b.innovation);
+    Linearized { innovation, h, r }
+}
+
 impl<const A: usize> Fuse<A> for GnssPositionSensor<'_> {
     fn update(&mut self, fusion: &mut Fusion<'_, A>) -> Result<(), EngineError> {
         let Some(fix) = self.readings.take()? else {
             return Ok(());
         };
         let s = &self.settings;
+        let rule = self.rule(&fix);
         let nav = fusion.navigation();
         let (lat, lon, _) = nav.lat_lon_wander();
-        // the fix's standard deviations scaled and floored as configured
-        let sigma = fix
-            .sigma_ned
-            .map(|x| (x * s.sigma_scale).max(s.sigma_floor));
-        let aid = GnssPosition {
+        let ned_to_enu = |v: Vector3<f64>| Vector3::new(v[1], v[0], -v[2]);
+        let sigma = rule.position(&fix.sigma_ned);
+        let position = GnssPosition {
             ins_geodetic: Vector3::new(lat, lon, nav.h),
             c_b_l: nav.c_b_l,
             lever_arm_b: s.lever_arm_b,
@@ -125,12 +214,122 @@ impl<const A: usize> Fuse<A> for GnssPositionSensor<'_> {
             sigma_enu: Vector3::new(sigma[1], sigma[0], sigma[2]),
             index: fusion.index(),
         };
-        let outcome = fusion.fuse::<_, 3>(&aid, self.gate())?;
+        let outcome = match fix.velocity.filter(|_| s.velocity) {
+            None => fusion.fuse::<_, 3>(&position, self.gate())?,
+            Some(v) => {
+                let sigma = rule.velocity(&v.sigma_ned);
+                let velocity = GnssVelocity {
+                    ins_latitude: lat,
+                    ins_velocity_enu: nav.v_l,
+                    c_b_l: nav.c_b_l,
+                    omega_ib_b: fusion.angular_rate(),
+                    lever_arm_b: s.lever_arm_b,
+                    velocity_enu: ned_to_enu(v.velocity_ned),
+                    sigma_enu: Vector3::new(sigma[1], sigma[0], sigma[2]),
+                    index: fusion.index(),
+                };
+                let method = fusion.jacobian();
+                let joint = stacked(
+                    &linearize_by::<_, A, 3>(&position, method),
+                    &linearize_by::<_, A, 3>(&velocity, method),
+                );
+                fusion.fuse_linearized(GNSS_POSITION_VELOCITY, &joint, self.gate())?
+            }
+        };
         self.rejected_in_a_row = if outcome.accepted {
             0
         } else {
             self.rejected_in_a_row + 1
         };
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use aiding_models::ErrorStateIndex;
+    use ins_models::error_model::JacobianMethod;
+    use nalgebra::Matrix3;
+
+    fn fix(quality: Option<u8>) -> PositionFix {
+        PositionFix {
+            time: 1.0,
+            geodetic: Vector3::new(0.7, 0.2, 100.0),
+            sigma_ned: Vector3::new(0.01, 0.02, 0.03),
+            velocity: Some(FixVelocity {
+                velocity_ned: Vector3::new(10.0, -2.0, 0.5),
+                sigma_ned: Vector3::repeat(0.01),
+            }),
+            quality,
+        }
+    }
+
+    /// A quality with its own rule takes it; one without, and a fix without a flag, take the
+    /// default; the floors and scales apply per axis.
+    #[test]
+    fn each_quality_takes_its_own_sigma_rule() {
+        let float = SigmaRule {
+            position_scale: 2.0,
+            position_floor: 0.3,
+            velocity_scale: 1.0,
+            velocity_floor: 0.05,
+        };
+        let mut settings = GnssPositionSettings {
+            sigma: SigmaRule {
+                position_floor: 0.015,
+                ..SigmaRule::default()
+            },
+            ..GnssPositionSettings::default()
+        };
+        settings.quality[2] = Some(float);
+        let sensor = GnssPositionSensor::new(Readings::new(std::iter::empty()), settings);
+        assert_eq!(sensor.rule(&fix(Some(2))), float);
+        assert_eq!(sensor.rule(&fix(Some(1))), settings.sigma);
+        assert_eq!(sensor.rule(&fix(None)), settings.sigma);
+        let f = fix(Some(2));
+        assert_eq!(float.position(&f.sigma_ned), Vector3::new(0.3, 0.3, 0.3));
+        assert_eq!(
+            settings.sigma.position(&f.sigma_ned),
+            Vector3::new(0.015, 0.02, 0.03)
+        );
+        assert_eq!(
+            float.velocity(&Vector3::repeat(0.01)),
+            Vector3::repeat(0.05)
+        );
+    }
+
+    /// The joint update's rows are the position's and the velocity's, `R` block-diagonal.
+    #[test]
+    fn the_joint_measurement_stacks_position_and_velocity() {
+        let index = ErrorStateIndex::NINE;
+        let c_b_l = Matrix3::identity();
+        let p = GnssPosition {
+            ins_geodetic: Vector3::new(0.7, 0.2, 100.0),
+            c_b_l,
+            lever_arm_b: Vector3::new(1.0, 0.2, -0.5),
+            fix_geodetic: Vector3::new(0.7 + 1e-7, 0.2, 100.5),
+            sigma_enu: Vector3::new(0.02, 0.01, 0.03),
+            index,
+        };
+        let v = GnssVelocity {
+            ins_latitude: 0.7,
+            ins_velocity_enu: Vector3::new(1.0, 2.0, 0.0),
+            c_b_l,
+            omega_ib_b: Vector3::new(0.0, 0.0, 0.1),
+            lever_arm_b: Vector3::new(1.0, 0.2, -0.5),
+            velocity_enu: Vector3::new(1.1, 2.0, 0.1),
+            sigma_enu: Vector3::repeat(0.05),
+            index,
+        };
+        let a = linearize_by::<_, 15, 3>(&p, JacobianMethod::Generated);
+        let b = linearize_by::<_, 15, 3>(&v, JacobianMethod::Generated);
+        let j = stacked(&a, &b);
+        assert_eq!(j.h.fixed_rows::<3>(0), a.h);
+        assert_eq!(j.h.fixed_rows::<3>(3), b.h);
+        assert_eq!(j.r.fixed_view::<3, 3>(0, 0), a.r);
+        assert_eq!(j.r.fixed_view::<3, 3>(3, 3), b.r);
+        assert_eq!(j.r.fixed_view::<3, 3>(0, 3).abs().max(), 0.0);
+        assert_eq!(j.innovation.fixed_rows::<3>(3), b.innovation);
     }
 }

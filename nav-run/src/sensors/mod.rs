@@ -18,7 +18,9 @@ mod zupt;
 
 pub use barometer::{BarometerConfig, BarometerReading, BarometerSensor, BarometerSettings};
 pub use doppler::{DopplerConfig, DopplerReading, DopplerSensor, DopplerSettings};
-pub use gnss_position::{GnssPositionSensor, GnssPositionSettings, PositionFix};
+pub use gnss_position::{
+    FixVelocity, GnssPositionSensor, GnssPositionSettings, PositionFix, SigmaRule,
+};
 pub use heading::{HeadingConfig, HeadingReading, HeadingSensor, HeadingSettings};
 pub use magnetometer::{FieldReading, MagnetometerConfig, MagnetometerSensor};
 pub use nhc::{NhcConfig, NhcSensor, NhcSettings};
