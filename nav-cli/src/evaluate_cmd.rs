@@ -98,16 +98,25 @@ pub fn table(e: &Evaluation) -> String {
         a.rms_vel3
             .map(|v| format!("  rms vel3 {v:.4} m/s"))
             .unwrap_or_default()
+            + &a.inside_3sigma_h
+                .map(|f| format!("  inside 3σ H {:.1} %", 100.0 * f))
+                .unwrap_or_default()
     );
     if let Some(o) = &e.outages_all {
+        let sigma = o.inside_3sigma_h_in.is_some();
         let _ = writeln!(
             s,
-            "outage  start[s]  epochs  max H [m]  max V [m]  end H [m]"
+            "outage  start[s]  epochs  max H [m]  max V [m]  end H [m]{}",
+            if sigma { "  max H/3σ  in 3σ H" } else { "" }
         );
         for p in &e.per_outage {
+            let honest = match (p.max_h_over_3sigma, p.inside_3sigma_h) {
+                (Some(r), Some(f)) => format!("  {r:>8.2}  {:>6.1} %", 100.0 * f),
+                _ => String::new(),
+            };
             let _ = writeln!(
                 s,
-                "{:>6}  {:>8.1}  {:>6}  {:>9.3}  {:>9.3}  {:>9.3}",
+                "{:>6}  {:>8.1}  {:>6}  {:>9.3}  {:>9.3}  {:>9.3}{honest}",
                 p.k, p.start, p.n, p.max_h, p.max_v, p.end_h
             );
         }
@@ -116,6 +125,13 @@ pub fn table(e: &Evaluation) -> String {
             "outages ({}): rms of max H {:.4} m (worst {:.3}), rms of max V {:.4} m (worst {:.3}); in-outage rms H {:.4} m, rms V {:.4} m",
             o.n, o.rms_of_max_h, o.max_max_h, o.rms_of_max_v, o.max_max_v, o.rms_h_in, o.rms_v_in
         );
+        if let (Some(f), Some(r)) = (o.inside_3sigma_h_in, o.max_h_over_3sigma) {
+            let _ = writeln!(
+                s,
+                "in-outage epochs inside the horizontal 3σ: {:.1} % (largest error {r:.2} × its 3σ)",
+                100.0 * f
+            );
+        }
     }
     s
 }

@@ -192,3 +192,60 @@ fn outage_file_errors_are_reported() {
         "{e}"
     );
 }
+
+/// The 3σ figures of a solution with σ: with a constant σ `s` on both axes, each outage's
+/// largest ratio lies between its largest horizontal error over `3√2 s` and over `3 s`
+/// (`max(|δN|, |δE|)` between `H/√2` and `H`); a σ far above every error puts every epoch
+/// inside, one far below none.
+#[test]
+fn three_sigma_figures_follow_the_solution_sigma() {
+    use nav_engine::evaluate::SolutionEpoch;
+    let reference = Reference::from_file(path("raw/gnss_1934_sf.pos")).unwrap();
+    let outages = Outages::from_json_file(path("kf-gins-format/info.json")).unwrap();
+    let with_sigma = |s: f64| {
+        let solution =
+            NavResultReader::open(path("kf-gins-reference/navresult_outage.nav.gz")).unwrap();
+        let epochs = solution.map(move |r| {
+            r.map(|record| SolutionEpoch {
+                record,
+                sigma_ned: Some(nalgebra::Vector3::repeat(s)),
+            })
+        });
+        evaluate(
+            epochs,
+            &reference,
+            Some(&outages),
+            &EvaluationConfig::default(),
+        )
+        .unwrap()
+    };
+    let s = 1.0;
+    let e = with_sigma(s);
+    for o in &e.per_outage {
+        let r = o.max_h_over_3sigma.unwrap();
+        let upper = o.max_h / (3.0 * s);
+        assert!(
+            r <= upper + 1e-12 && r >= upper / 2f64.sqrt() - 1e-12,
+            "{o:?}"
+        );
+        let inside = o.inside_3sigma_h.unwrap();
+        assert!((0.0..=1.0).contains(&inside));
+        if r <= 1.0 {
+            assert_eq!(inside, 1.0);
+        }
+    }
+    let wide = with_sigma(1e3);
+    assert_eq!(wide.outages_all.unwrap().inside_3sigma_h_in, Some(1.0));
+    assert_eq!(wide.all_after_skip.inside_3sigma_h, Some(1.0));
+    let narrow = with_sigma(1e-6);
+    assert_eq!(narrow.outages_all.unwrap().inside_3sigma_h_in, Some(0.0));
+    // a navigation file has no σ: no 3σ figures
+    let plain = run("kf-gins-reference/navresult_outage.nav.gz", true);
+    assert!(plain.all_after_skip.inside_3sigma_h.is_none());
+    assert!(
+        plain
+            .per_outage
+            .iter()
+            .all(|o| o.max_h_over_3sigma.is_none())
+    );
+}

@@ -90,5 +90,23 @@ fn the_evaluation_of_the_kept_epochs_equals_that_of_the_written_file() {
     )
     .unwrap();
     assert!(from_file.n_eval_gnss > 100);
+    // the navigation file has no σ: its figures are those of the run without the 3σ ones
+    let mut during = during;
+    assert!(during.all_after_skip.inside_3sigma_h.is_some());
+    during.all_after_skip.inside_3sigma_h = None;
+    for s in [&mut during.outages_all, &mut during.outages_excl_first]
+        .into_iter()
+        .flatten()
+    {
+        s.inside_3sigma_h_in = None;
+        s.max_h_over_3sigma = None;
+    }
+    for o in &mut during.per_outage {
+        o.max_h_over_3sigma = None;
+        o.inside_3sigma_h = None;
+    }
+    if let Some(g) = &mut during.gnss_on_after_skip {
+        g.inside_3sigma_h = None;
+    }
     assert_eq!(during, from_file);
 }

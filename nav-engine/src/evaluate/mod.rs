@@ -26,7 +26,8 @@ pub mod tap;
 
 pub use outages::Outages;
 pub use protocol::{
-    ErrorSummary, Evaluation, EvaluationConfig, OutageResult, OutageSummary, evaluate,
+    ErrorSummary, Evaluation, EvaluationConfig, OutageResult, OutageSummary, SolutionEpoch,
+    evaluate,
 };
 pub use reference::{Reference, ReferenceEpoch};
 pub use tap::EvaluationTap;

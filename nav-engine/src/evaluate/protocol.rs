@@ -49,6 +49,10 @@ pub struct ErrorSummary {
     /// RMS of the 3-D velocity error \[m/s\], when the reference has velocity.
     #[serde(rename = "rmsVel3")]
     pub rms_vel3: Option<f64>,
+    /// Share of the epochs whose north and east errors are both inside their 3σ, when the
+    /// solution carries σ.
+    #[serde(rename = "inside3sigmaH")]
+    pub inside_3sigma_h: Option<f64>,
 }
 
 /// One outage window's figures.
@@ -72,6 +76,13 @@ pub struct OutageResult {
     /// Distance travelled inside, Σ |v_H| Δt over the reference epochs with Δt the GNSS
     /// interval \[m\] (when the reference has velocity).
     pub dist: Option<f64>,
+    /// The largest horizontal error in units of its 3σ, `max(|e_N|/3σ_N, |e_E|/3σ_E)` over
+    /// the epochs inside (≤ 1: every epoch inside its band), when the solution carries σ.
+    #[serde(rename = "maxH_over_3sigma")]
+    pub max_h_over_3sigma: Option<f64>,
+    /// Share of the epochs inside whose north and east errors are both inside their 3σ.
+    #[serde(rename = "inside3sigmaH")]
+    pub inside_3sigma_h: Option<f64>,
 }
 
 /// Figures over a set of outages.
@@ -100,6 +111,13 @@ pub struct OutageSummary {
     /// RMS 3-D velocity error over all in-outage epochs \[m/s\].
     #[serde(rename = "rmsVel3_in")]
     pub rms_vel3_in: Option<f64>,
+    /// Share of all in-outage epochs inside the horizontal 3σ (see
+    /// [`OutageResult::inside_3sigma_h`]).
+    #[serde(rename = "inside3sigmaH_in")]
+    pub inside_3sigma_h_in: Option<f64>,
+    /// The largest per-outage [`OutageResult::max_h_over_3sigma`].
+    #[serde(rename = "max_maxH_over_3sigma")]
+    pub max_h_over_3sigma: Option<f64>,
 }
 
 /// The result of an evaluation (the layout of `eval_outage.json`).
@@ -123,6 +141,25 @@ pub struct Evaluation {
     pub gnss_on_after_skip: Option<ErrorSummary>,
 }
 
+/// A solution epoch with, where the solution has them, its position standard deviations
+/// north, east, down \[m\] (those of the IMU, taken for the antenna's).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SolutionEpoch {
+    /// The navigation record.
+    pub record: NavRecord,
+    /// Position σ north, east, down \[m\].
+    pub sigma_ned: Option<Vector3<f64>>,
+}
+
+impl From<NavRecord> for SolutionEpoch {
+    fn from(record: NavRecord) -> Self {
+        Self {
+            record,
+            sigma_ned: None,
+        }
+    }
+}
+
 /// The error at one reference epoch.
 #[derive(Debug, Clone, Copy, PartialEq)]
 struct EpochError {
@@ -131,13 +168,19 @@ struct EpochError {
     v: f64,
     vel3: Option<f64>,
     speed_h: Option<f64>,
+    /// `max(|e_N|/3σ_N, |e_E|/3σ_E)`.
+    over_3sigma_h: Option<f64>,
 }
 
 fn lerp(a: f64, b: f64, u: f64) -> f64 {
     a + (b - a) * u
 }
 
-fn error_at(a: &AntennaEpoch, b: &AntennaEpoch, r: &super::ReferenceEpoch) -> EpochError {
+fn error_at(
+    (a, sa): &(AntennaEpoch, Option<Vector3<f64>>),
+    (b, sb): &(AntennaEpoch, Option<Vector3<f64>>),
+    r: &super::ReferenceEpoch,
+) -> EpochError {
     let u = if b.time > a.time {
         (r.time - a.time) / (b.time - a.time)
     } else {
@@ -152,12 +195,15 @@ fn error_at(a: &AntennaEpoch, b: &AntennaEpoch, r: &super::ReferenceEpoch) -> Ep
     let d_north = (lat - r.latitude) * (m + r.height);
     let d_east = (lon - r.longitude) * (n + r.height) * r.latitude.cos();
     let d_down = -(h - r.height);
+    let sigma = sa.zip(*sb).map(|(sa, sb)| sa + (sb - sa) * u);
     EpochError {
         time: r.time,
         h: d_north.hypot(d_east),
         v: d_down.abs(),
         vel3: r.velocity_ned.map(|v| (vel - v).norm()),
         speed_h: r.velocity_ned.map(|v| v.x.hypot(v.y)),
+        over_3sigma_h: sigma
+            .map(|s| (d_north.abs() / (3.0 * s[0])).max(d_east.abs() / (3.0 * s[1]))),
     }
 }
 
@@ -170,6 +216,20 @@ fn rms(values: impl Iterator<Item = f64>) -> f64 {
     }
 }
 
+/// Share of the epochs inside the horizontal 3σ (`None` if any lacks σ, or none).
+fn inside_3sigma(errors: &[EpochError]) -> Option<f64> {
+    let ratios: Option<Vec<f64>> = errors.iter().map(|e| e.over_3sigma_h).collect();
+    let ratios = ratios.filter(|r| !r.is_empty())?;
+    Some(ratios.iter().filter(|&&r| r <= 1.0).count() as f64 / ratios.len() as f64)
+}
+
+/// The largest ratio of the epochs to their 3σ (`None` if any lacks σ, or none).
+fn max_over_3sigma(errors: &[EpochError]) -> Option<f64> {
+    let ratios: Option<Vec<f64>> = errors.iter().map(|e| e.over_3sigma_h).collect();
+    let ratios = ratios.filter(|r| !r.is_empty())?;
+    Some(ratios.into_iter().fold(f64::NAN, f64::max))
+}
+
 fn summary(errors: &[EpochError]) -> ErrorSummary {
     let vel = errors.iter().all(|e| e.vel3.is_some()) && !errors.is_empty();
     ErrorSummary {
@@ -179,6 +239,7 @@ fn summary(errors: &[EpochError]) -> ErrorSummary {
         rms_v: rms(errors.iter().map(|e| e.v)),
         max_v: errors.iter().map(|e| e.v).fold(f64::NAN, f64::max),
         rms_vel3: vel.then(|| rms(errors.iter().filter_map(|e| e.vel3))),
+        inside_3sigma_h: inside_3sigma(errors),
     }
 }
 
@@ -193,6 +254,12 @@ fn outage_summary(results: &[OutageResult], inside: &[EpochError]) -> OutageSumm
         rms_h_in: rms(inside.iter().map(|e| e.h)),
         rms_v_in: rms(inside.iter().map(|e| e.v)),
         rms_vel3_in: vel.then(|| rms(inside.iter().filter_map(|e| e.vel3))),
+        inside_3sigma_h_in: inside_3sigma(inside),
+        max_h_over_3sigma: results
+            .iter()
+            .map(|o| o.max_h_over_3sigma)
+            .collect::<Option<Vec<f64>>>()
+            .map(|v| v.into_iter().fold(f64::NAN, f64::max)),
     }
 }
 
@@ -204,28 +271,37 @@ fn in_window(t: f64, (start, end): (f64, f64)) -> bool {
 ///
 /// Reference epochs outside the solution's span are not evaluated. The solution's times must
 /// increase (the readers check it).
-pub fn evaluate<I>(
+///
+/// The solution's epochs are navigation records, or [`SolutionEpoch`]s that carry the
+/// position σ as well; with σ the figures include the share of reference epochs inside the
+/// horizontal 3σ and each outage's largest error in units of its 3σ.
+pub fn evaluate<I, E>(
     solution: I,
     reference: &Reference,
     outages: Option<&Outages>,
     config: &EvaluationConfig,
 ) -> Result<Evaluation, EvaluationError>
 where
-    I: IntoIterator<Item = Result<NavRecord, IoError>>,
+    I: IntoIterator<Item = Result<E, IoError>>,
+    E: Into<SolutionEpoch>,
 {
     let mut errors: Vec<EpochError> = Vec::with_capacity(reference.epochs.len());
     let mut refs = reference.epochs.iter().peekable();
-    let mut previous: Option<AntennaEpoch> = None;
+    let mut previous: Option<(AntennaEpoch, Option<Vector3<f64>>)> = None;
     let mut first_time = None;
     let mut n_nav = 0_usize;
-    for record in solution {
-        let record = record?;
-        let current = antenna_position(&record, &config.lever_arm);
+    for epoch in solution {
+        let epoch: SolutionEpoch = epoch?.into();
+        let current = (
+            antenna_position(&epoch.record, &config.lever_arm),
+            epoch.sigma_ned,
+        );
+        let time = current.0.time;
         n_nav += 1;
-        first_time.get_or_insert(current.time);
+        first_time.get_or_insert(time);
         // Reference epochs before the solution starts are not evaluated.
         while let Some(r) = refs.peek() {
-            if previous.is_none() && r.time < current.time {
+            if previous.is_none() && r.time < time {
                 refs.next();
             } else {
                 break;
@@ -233,7 +309,7 @@ where
         }
         if let Some(p) = previous {
             while let Some(r) = refs.peek() {
-                if r.time <= current.time {
+                if r.time <= time {
                     errors.push(error_at(&p, &current, r));
                     refs.next();
                 } else {
@@ -243,7 +319,7 @@ where
         } else {
             // An epoch at exactly the first solution time.
             while let Some(r) = refs.peek() {
-                if r.time == current.time {
+                if r.time == time {
                     errors.push(error_at(&current, &current, r));
                     refs.next();
                 } else {
@@ -268,7 +344,7 @@ where
     if after.is_empty() {
         return Err(EvaluationError::NoOverlap {
             first,
-            last: last.time,
+            last: last.0.time,
         });
     }
     let mut per_outage = Vec::new();
@@ -294,6 +370,8 @@ where
                 max_v: inside.iter().map(|e| e.v).fold(f64::NAN, f64::max),
                 end_h: end.h,
                 dist,
+                max_h_over_3sigma: max_over_3sigma(&inside),
+                inside_3sigma_h: inside_3sigma(&inside),
             });
             inside_by_outage.push(inside);
         }

@@ -4,15 +4,17 @@
 //! after it, so on these epochs it gives exactly the figures of the whole solution file,
 //! without reading the file back; memory is bounded by the reference (two epochs each).
 
+use super::protocol::SolutionEpoch;
 use crate::io::kfgins_nav::NavRecord;
+use nalgebra::Vector3;
 
 /// Collects the evaluation's solution epochs from a stream of records.
 #[derive(Debug, Clone, PartialEq)]
 pub struct EvaluationTap {
     reference_times: Vec<f64>,
     next: usize,
-    last: Option<(NavRecord, bool)>,
-    kept: Vec<NavRecord>,
+    last: Option<(SolutionEpoch, bool)>,
+    kept: Vec<SolutionEpoch>,
     count: usize,
 }
 
@@ -41,8 +43,13 @@ impl EvaluationTap {
         self.next > start
     }
 
-    /// Sees the next solution epoch (times increasing).
-    pub fn record(&mut self, r: &NavRecord) {
+    /// Sees the next solution epoch (times increasing) and its position σ north, east,
+    /// down, if known.
+    pub fn record(&mut self, r: &NavRecord, sigma_ned: Option<Vector3<f64>>) {
+        let epoch = SolutionEpoch {
+            record: *r,
+            sigma_ned,
+        };
         self.count += 1;
         let keep = match self.last {
             None => {
@@ -58,9 +65,9 @@ impl EvaluationTap {
             }
         };
         if keep {
-            self.kept.push(*r);
+            self.kept.push(epoch);
         }
-        self.last = Some((*r, keep));
+        self.last = Some((epoch, keep));
     }
 
     /// Number of epochs seen.
@@ -69,7 +76,7 @@ impl EvaluationTap {
     }
 
     /// The kept epochs, in time order, the last epoch included.
-    pub fn into_records(mut self) -> Vec<NavRecord> {
+    pub fn into_records(mut self) -> Vec<SolutionEpoch> {
         if let Some((last, false)) = self.last {
             self.kept.push(last);
         }

@@ -94,7 +94,8 @@ impl Sink for RunWriters {
                 w.write(&record)?;
             }
             if let Some(t) = &mut self.tap {
-                t.record(&record);
+                let sigma = nalgebra::Vector3::new(s.sd_north, s.sd_east, s.sd_down);
+                t.record(&record, Some(sigma));
             }
         }
         if let Some(w) = &mut self.solution {
