@@ -231,3 +231,31 @@ fn configuration_errors_name_file_line_and_key() {
         .to_string();
     assert!(msg.contains("kalman") && msg.contains("joseph"), "{msg}");
 }
+
+/// A run that fails after its outputs were opened — here in the evaluation, an end before
+/// the start leaving fewer than two epochs — leaves the files of the earlier run exactly as
+/// they were, and no temporary file behind.
+#[test]
+fn a_failed_run_leaves_the_earlier_outputs_untouched() {
+    let dir = scratch("untouched");
+    let good = config(30.0, &dir);
+    run_config(&good).unwrap();
+    let names = ["out.nav", "out.csv", "innovations.csv"];
+    let before: Vec<Vec<u8>> = names
+        .iter()
+        .map(|n| std::fs::read(dir.join(n)).unwrap())
+        .collect();
+    assert!(before.iter().all(|b| !b.is_empty()));
+    let mut bad = good.clone();
+    bad.inputs.end_time = Some(bad.inputs.start_time - 100.0);
+    assert!(run_config(&bad).is_err());
+    for (n, b) in names.iter().zip(&before) {
+        assert_eq!(&std::fs::read(dir.join(n)).unwrap(), b, "{n}");
+    }
+    let leftovers: Vec<_> = std::fs::read_dir(&dir)
+        .unwrap()
+        .filter_map(|e| e.ok())
+        .filter(|e| e.file_name().to_string_lossy().ends_with(".partial"))
+        .collect();
+    assert!(leftovers.is_empty(), "{leftovers:?}");
+}

@@ -242,8 +242,10 @@ where
     let mut tee = Tee { out, observer };
     let (engine, summary) = integrate(make, imu, &plan, &mut tee)?;
     let Tee { out, observer } = tee;
-    let (mut files, tap) = out.finish()?;
-    files.extend(observer.finish()?);
+    // the outputs take their final names only when everything has succeeded, the
+    // evaluation included: a failed run leaves the files of an earlier one as they were
+    let mut writers = out.writers()?;
+    let tap = writers.take_tap();
     let evaluation = match (&c.evaluation, reference, tap) {
         (Some(e), Some(reference), Some(tap)) => {
             let outages = e
@@ -268,6 +270,8 @@ where
         }
         _ => None,
     };
+    let mut files = writers.finish()?;
+    files.extend(observer.finish()?);
     Ok(RunResult {
         summary,
         files,

@@ -205,6 +205,12 @@ impl RunOutput {
         }
     }
 
+    /// Waits for the output thread and returns its writers, every file still under its
+    /// temporary name ([`RunWriters::finish`] commits them; dropping them removes them).
+    pub fn writers(self) -> Result<RunWriters, EngineError> {
+        self.into_writers()
+    }
+
     fn into_writers(mut self) -> Result<RunWriters, EngineError> {
         let batch = std::mem::take(&mut self.batch);
         if !batch.is_empty() {
