@@ -35,7 +35,9 @@ pub fn run(args: Args) -> Result<(), RunError> {
         None => &mut Discard,
     };
     let result = if raw_run::is_raw_config(&args.config)? {
-        raw_run::run_file(&args.config, observer)?
+        let raw = raw_run::run_file(&args.config, observer)?;
+        print_alignment(&raw.alignment);
+        raw.run
     } else {
         run_config_observed(&RunConfig::from_file(&args.config)?, observer)?
     };
@@ -67,4 +69,32 @@ pub fn run(args: Args) -> Result<(), RunError> {
         }
     }
     Ok(())
+}
+
+/// The alignment a raw-file run found, and where each angle came from.
+fn print_alignment(a: &raw_run::InitialAlignment) {
+    let st = &a.stationary;
+    println!(
+        "alignment at {:.3} s of week: stationary {:.2} s ({} samples) from the start",
+        a.time, st.duration, st.samples
+    );
+    println!(
+        "  roll {:+.4}°, pitch {:+.4}° from the mean specific force over the stationary interval",
+        a.roll.to_degrees(),
+        a.pitch.to_degrees()
+    );
+    println!(
+        "  yaw {:.3}° from the GNSS course {:.3}° ± {:.3}° at {:.2} m/s ({:.3} s of week), less the gyro-integrated turn {:+.3}° since the start",
+        a.yaw.to_degrees(),
+        a.course.heading.to_degrees(),
+        a.course.sigma.to_degrees(),
+        a.course.speed,
+        a.course_time,
+        a.heading_change.to_degrees()
+    );
+    let dph = a.gyro_bias.map(|w| (w * 3600.0).to_degrees());
+    println!(
+        "  gyro bias {:+.2}, {:+.2}, {:+.2} °/h (the mean stationary rate less the earth rate)",
+        dph[0], dph[1], dph[2]
+    );
 }

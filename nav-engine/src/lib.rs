@@ -17,6 +17,7 @@
 //! file).
 #![warn(missing_docs)]
 
+pub mod checked;
 pub mod engine;
 pub mod evaluate;
 pub mod io;

@@ -39,8 +39,11 @@ pub fn gate_probability(p: Option<f64>) -> Option<f64> {
 #[serde(deny_unknown_fields)]
 pub struct ErrorStateConfig {
     /// Standard deviation (units of the state).
+    #[serde(deserialize_with = "crate::checked::non_negative")]
     pub sigma: f64,
     /// Correlation time \[s\] (absent: random constant).
+    #[serde(deserialize_with = "crate::checked::positive_option")]
+    #[serde(default)]
     pub correlation_time: Option<f64>,
 }
 
@@ -118,13 +121,12 @@ pub enum AidError {
         known: Vec<&'static str>,
     },
     /// The table does not fit the aid's settings type (the message names the key).
-    #[error("[[aid]] kind = \"{kind}\": {source}")]
+    #[error("[[aid]] kind = \"{kind}\": {}", error.message())]
     Settings {
         /// The aid's kind.
         kind: &'static str,
         /// The parser's error.
-        #[source]
-        source: toml::de::Error,
+        error: toml::de::Error,
     },
     /// The settings are invalid, or a readings file cannot be opened.
     #[error("[[aid]] kind = \"{kind}\"")]
@@ -140,10 +142,10 @@ pub enum AidError {
 impl AidError {
     /// The key the error is about, if it names one (`unknown field `x``, `… in `x``).
     pub fn key(&self) -> Option<String> {
-        let AidError::Settings { source, .. } = self else {
+        let AidError::Settings { error, .. } = self else {
             return None;
         };
-        let text = source.to_string();
+        let text = error.to_string();
         let quoted = |s: &str| s.split('`').nth(1).map(str::to_owned);
         if let Some(rest) = text.strip_prefix("unknown field ") {
             return quoted(rest);
@@ -158,9 +160,9 @@ type Build = fn(toml::Table, &AidContext) -> Result<BoxedSensor, AidError>;
 type Check = fn(toml::Table) -> Result<(), AidError>;
 
 fn settings<T: AidConfig>(table: toml::Table) -> Result<T, AidError> {
-    T::deserialize(toml::Value::Table(table)).map_err(|source| AidError::Settings {
+    T::deserialize(toml::Value::Table(table)).map_err(|error| AidError::Settings {
         kind: T::KIND,
-        source,
+        error,
     })
 }
 

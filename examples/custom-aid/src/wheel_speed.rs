@@ -104,14 +104,18 @@ pub struct WheelSpeedConfig {
     /// Readings file `sow speed`.
     pub file: PathBuf,
     /// Standard deviation of a reading \[m/s\].
+    #[serde(deserialize_with = "nav_engine::checked::positive")]
     pub sigma: f64,
     /// Wheel contact point from the IMU, body front, right, down \[m\].
-    #[serde(default)]
+    #[serde(default, deserialize_with = "nav_engine::checked::finite3")]
     pub lever_arm: [f64; 3],
     /// The scale factor \[–\].
     pub scale_factor: ErrorStateConfig,
     /// χ² gate probability (0 disables the gate).
-    #[serde(default = "default_gate")]
+    #[serde(
+        default = "default_gate",
+        deserialize_with = "nav_engine::checked::probability"
+    )]
     pub gate_probability: Option<f64>,
 }
 

@@ -28,8 +28,10 @@ pub struct RawSection {
     /// The RTKLIB `.pos` solution with velocities.
     pub pos: PathBuf,
     /// Logging delay added to every IMU time \[s\].
+    #[serde(deserialize_with = "nav_engine::checked::finite")]
     pub logging_delay: f64,
     /// Sensor mounting roll, pitch, yaw \[deg\] (vehicle axes seen from the sensor).
+    #[serde(deserialize_with = "nav_engine::checked::finite3")]
     pub mounting_deg: [f64; 3],
     /// Worst accepted `.pos` quality (1 fixed, 2 float).
     #[serde(default = "default_quality")]
@@ -45,13 +47,16 @@ fn default_quality() -> u8 {
 #[serde(deny_unknown_fields)]
 pub struct AlignmentSection {
     /// Smallest speed for heading from course \[m/s\].
+    #[serde(deserialize_with = "nav_engine::checked::non_negative")]
     pub min_course_speed: f64,
     /// The course must be found within this time of the start \[s\].
     #[serde(default = "default_alignment_time")]
+    #[serde(deserialize_with = "nav_engine::checked::positive")]
     pub max_alignment_time: f64,
     /// Length of the stationary detector's window \[s\], in IMU samples at the measured
     /// rate.
     #[serde(default = "default_window")]
+    #[serde(deserialize_with = "nav_engine::checked::non_negative")]
     pub window_s: f64,
 }
 
@@ -233,21 +238,34 @@ pub fn initial_from_alignment(a: &super::InitialAlignment) -> Initial {
     }
 }
 
+/// What a raw-file run produced: the run's result and the alignment it started from.
+#[derive(Debug, Clone)]
+pub struct RawRunResult {
+    /// The run.
+    pub run: RunResult,
+    /// The initial state found from the data.
+    pub alignment: super::InitialAlignment,
+}
+
 /// Runs a raw-run configuration file: opens the recording, aligns, integrates from the
 /// first increment, writes, evaluates, with `observer` fed every epoch.
-pub fn run_file(path: &Path, observer: &mut dyn RunObserver) -> Result<RunResult, RunError> {
+pub fn run_file(path: &Path, observer: &mut dyn RunObserver) -> Result<RawRunResult, RunError> {
     let c = RawRunConfig::from_file(path)?;
     let run = c.inputs().open()?;
     let alignment = run.align(&c.alignment_options(run.imu_rate()?))?;
     let config = c.run_config(&initial_from_alignment(&alignment), alignment.time);
     let registry = crate::sensors::registry();
-    run_streams(
+    let result = run_streams(
         &config,
         &registry,
         run.increments()?,
         run.fixes()?,
         observer,
-    )
+    )?;
+    Ok(RawRunResult {
+        run: result,
+        alignment,
+    })
 }
 
 /// At rest at the origin, level, north: a placeholder before the alignment.

@@ -29,7 +29,7 @@ pub mod config;
 mod gnss;
 
 pub use alignment::{AlignFromDataError, AlignmentOptions, InitialAlignment, align};
-pub use config::{RawRunConfig, initial_from_alignment, is_raw_config, run_file};
+pub use config::{RawRunConfig, RawRunResult, initial_from_alignment, is_raw_config, run_file};
 pub use gnss::{PosFixes, fix_from_pos, horizontal_speed};
 
 use nav_engine::io::IoError;

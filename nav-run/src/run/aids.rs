@@ -171,6 +171,7 @@ pub fn sensors<'s>(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::run::config::ConfigError;
     use std::path::Path;
 
     const HEAD: &str = "[inputs]\nimu = \"imu.txt\"\ngnss = \"gnss.txt\"\nstart_time = 0.0\n\n\
@@ -276,6 +277,44 @@ mod tests {
         let bad = format!("{HEAD}\n[gnss]\nquality.rtk = {{ sigma_floor = 0.3 }}\n");
         let e = RunConfig::parse(&bad, Path::new("run.toml")).unwrap_err();
         assert!(e.to_string().contains("unknown field `rtk`"), "{e}");
+    }
+
+    /// An invalid number is rejected when the file is read, at its value: a negative σ of
+    /// a main table, of an aid's table, a negative gate, an out-of-range probability.
+    #[test]
+    fn invalid_numbers_are_errors_at_their_values() {
+        let at = |text: &str| match RunConfig::parse(text, Path::new("run.toml")) {
+            Err(ConfigError::Invalid {
+                line,
+                column,
+                message,
+                ..
+            }) => (line, column, message),
+            other => panic!("{other:?}"),
+        };
+        let head_lines = HEAD.matches('\n').count();
+        let bad_std = HEAD.replace(
+            "position_ned = [1.0, 1.0, 1.0]",
+            "position_ned = [1.0, -1.0, 1.0]",
+        );
+        let (line, column, message) = at(&bad_std);
+        assert_eq!(
+            bad_std.lines().nth(line - 1).map(str::trim_start),
+            Some("position_ned = [1.0, -1.0, 1.0]")
+        );
+        assert_eq!(column, 16, "{message}");
+        assert!(
+            message.contains("-1 is not a finite number, zero or above"),
+            "{message}"
+        );
+        let (line, column, message) = at(&format!("{HEAD}[filter]\ngate_nis = -5.0\n"));
+        assert_eq!((line - head_lines, column), (2, 12), "{message}");
+        let (_, _, message) = at(&format!("{HEAD}[filter]\ngate_probability = 1.5\n"));
+        assert!(message.contains("probability"), "{message}");
+        let nhc = "[[aid]]\nkind = \"nhc\"\nsigma = [0.1, -0.1]\ninterval = 0.1\nmin_speed = 0.5\n";
+        let (line, column, message) = at(&format!("{HEAD}{nhc}"));
+        assert_eq!((line - head_lines, column), (3, 9), "{message}");
+        assert!(message.contains("kind = \"nhc\": -0.1 is not"), "{message}");
     }
 
     #[test]

@@ -63,6 +63,7 @@ pub struct Inputs {
     /// KF-GINS GNSS file (7 or 13 columns).
     pub gnss: PathBuf,
     /// First IMU time used \[s of week\].
+    #[serde(deserialize_with = "nav_engine::checked::finite")]
     pub start_time: f64,
     /// Last IMU time used \[s of week\] (absent: to the end).
     pub end_time: Option<f64>,
@@ -88,22 +89,29 @@ pub struct Output {
 #[serde(deny_unknown_fields)]
 pub struct Initial {
     /// Latitude \[deg\], longitude \[deg\], height \[m\].
+    #[serde(deserialize_with = "nav_engine::checked::finite3")]
     pub position: [f64; 3],
     /// Velocity north, east, down \[m/s\].
+    #[serde(deserialize_with = "nav_engine::checked::finite3")]
     pub velocity_ned: [f64; 3],
     /// Roll, pitch, yaw \[deg\].
+    #[serde(deserialize_with = "nav_engine::checked::finite3")]
     pub attitude_deg: [f64; 3],
     /// Gyro bias \[deg/h\].
     #[serde(default)]
+    #[serde(deserialize_with = "nav_engine::checked::finite3")]
     pub gyro_bias_dph: [f64; 3],
     /// Accelerometer bias \[mGal\].
     #[serde(default)]
+    #[serde(deserialize_with = "nav_engine::checked::finite3")]
     pub accel_bias_mgal: [f64; 3],
     /// Gyro scale factor \[ppm\].
     #[serde(default)]
+    #[serde(deserialize_with = "nav_engine::checked::finite3")]
     pub gyro_scale_ppm: [f64; 3],
     /// Accelerometer scale factor \[ppm\].
     #[serde(default)]
+    #[serde(deserialize_with = "nav_engine::checked::finite3")]
     pub accel_scale_ppm: [f64; 3],
 }
 
@@ -112,18 +120,25 @@ pub struct Initial {
 #[serde(deny_unknown_fields)]
 pub struct InitialStd {
     /// Position north, east, down \[m\].
+    #[serde(deserialize_with = "nav_engine::checked::non_negative3")]
     pub position_ned: [f64; 3],
     /// Velocity north, east, down \[m/s\].
+    #[serde(deserialize_with = "nav_engine::checked::non_negative3")]
     pub velocity_ned: [f64; 3],
     /// Roll, pitch, yaw \[deg\].
+    #[serde(deserialize_with = "nav_engine::checked::non_negative3")]
     pub attitude_deg: [f64; 3],
     /// Gyro bias \[deg/h\].
+    #[serde(deserialize_with = "nav_engine::checked::non_negative3")]
     pub gyro_bias_dph: [f64; 3],
     /// Accelerometer bias \[mGal\].
+    #[serde(deserialize_with = "nav_engine::checked::non_negative3")]
     pub accel_bias_mgal: [f64; 3],
     /// Gyro scale factor \[ppm\].
+    #[serde(deserialize_with = "nav_engine::checked::non_negative3")]
     pub gyro_scale_ppm: [f64; 3],
     /// Accelerometer scale factor \[ppm\].
+    #[serde(deserialize_with = "nav_engine::checked::non_negative3")]
     pub accel_scale_ppm: [f64; 3],
 }
 
@@ -133,18 +148,25 @@ pub struct InitialStd {
 #[serde(deny_unknown_fields)]
 pub struct ImuNoise {
     /// Angle random walk \[deg/√h\].
+    #[serde(deserialize_with = "nav_engine::checked::non_negative")]
     pub arw: f64,
     /// Velocity random walk \[m/s/√h\].
+    #[serde(deserialize_with = "nav_engine::checked::non_negative")]
     pub vrw: f64,
     /// Gyro bias steady-state std \[deg/h\].
+    #[serde(deserialize_with = "nav_engine::checked::non_negative")]
     pub gyro_bias_std: f64,
     /// Accelerometer bias steady-state std \[mGal\].
+    #[serde(deserialize_with = "nav_engine::checked::non_negative")]
     pub accel_bias_std: f64,
     /// Gyro scale-factor steady-state std \[ppm\].
+    #[serde(deserialize_with = "nav_engine::checked::non_negative")]
     pub gyro_scale_std: f64,
     /// Accelerometer scale-factor steady-state std \[ppm\].
+    #[serde(deserialize_with = "nav_engine::checked::non_negative")]
     pub accel_scale_std: f64,
     /// Correlation time \[h\].
+    #[serde(deserialize_with = "nav_engine::checked::positive")]
     pub correlation_time: f64,
 }
 
@@ -174,26 +196,33 @@ pub struct FilterConfig {
     /// Seconds between covariance propagation steps, in IMU samples at the measured rate
     /// (0, the default: every sample).
     #[serde(default)]
+    #[serde(deserialize_with = "nav_engine::checked::non_negative")]
     pub covariance_interval_s: f64,
     /// How `F` is computed: `generated` (default), `written-out` or `num-dual`.
     #[serde(default)]
     pub jacobian: ins_models::error_model::JacobianMethod,
     /// χ² gate probability of the GNSS updates (0 disables the gate).
     #[serde(default = "default_gate")]
+    #[serde(deserialize_with = "nav_engine::checked::probability")]
     pub gate_probability: Option<f64>,
     /// Fixed NIS threshold instead of the probability gate.
+    #[serde(deserialize_with = "nav_engine::checked::positive_option")]
+    #[serde(default)]
     pub gate_nis: Option<f64>,
     /// Consecutive rejections after which the next fix is used ungated.
     #[serde(default = "default_reopen")]
     pub gate_reopen_after: usize,
     /// Antenna lever arm, body front, right, down \[m\].
     #[serde(default)]
+    #[serde(deserialize_with = "nav_engine::checked::finite3")]
     pub lever_arm: [f64; 3],
     /// Scale on the GNSS standard deviations of the input file.
     #[serde(default = "default_scale")]
+    #[serde(deserialize_with = "nav_engine::checked::positive")]
     pub gnss_sigma_scale: f64,
     /// Lower bound on the GNSS standard deviations \[m\].
     #[serde(default)]
+    #[serde(deserialize_with = "nav_engine::checked::non_negative")]
     pub gnss_sigma_floor: f64,
     /// `loose` (GNSS position fixes of `inputs.gnss`) or `tight` (pseudoranges and rates
     /// of `[tight]`, `inputs.gnss` unused).
@@ -237,10 +266,13 @@ pub struct TightConfig {
     #[serde(default)]
     pub initial_clock: [f64; 2],
     /// Their standard deviations.
+    #[serde(deserialize_with = "nav_engine::checked::positive2")]
     pub initial_clock_sigma: [f64; 2],
     /// Pseudorange standard deviation \[m\].
+    #[serde(deserialize_with = "nav_engine::checked::positive")]
     pub sigma_pseudorange: f64,
     /// Pseudorange-rate standard deviation \[m/s\].
+    #[serde(deserialize_with = "nav_engine::checked::positive")]
     pub sigma_pseudorange_rate: f64,
 }
 
@@ -276,9 +308,11 @@ pub struct GnssConfig {
     pub velocity: bool,
     /// Scale on the velocity standard deviations of the file.
     #[serde(default = "one")]
+    #[serde(deserialize_with = "nav_engine::checked::positive")]
     pub velocity_sigma_scale: f64,
     /// Lower bound on the velocity standard deviations \[m/s\].
     #[serde(default)]
+    #[serde(deserialize_with = "nav_engine::checked::non_negative")]
     pub velocity_sigma_floor: f64,
     /// σ rules by the solution quality `Q` of RTKLIB (a quality without a rule: the
     /// `[filter]` scale and floor and the velocity ones above).
@@ -310,15 +344,19 @@ pub struct QualityConfig {
 pub struct SigmaRuleConfig {
     /// Scale on the position σ.
     #[serde(default = "one")]
+    #[serde(deserialize_with = "nav_engine::checked::positive")]
     pub sigma_scale: f64,
     /// Lower bound on the position σ \[m\].
     #[serde(default)]
+    #[serde(deserialize_with = "nav_engine::checked::non_negative")]
     pub sigma_floor: f64,
     /// Scale on the velocity σ.
     #[serde(default = "one")]
+    #[serde(deserialize_with = "nav_engine::checked::positive")]
     pub velocity_sigma_scale: f64,
     /// Lower bound on the velocity σ \[m/s\].
     #[serde(default)]
+    #[serde(deserialize_with = "nav_engine::checked::non_negative")]
     pub velocity_sigma_floor: f64,
 }
 
@@ -343,6 +381,7 @@ pub struct EvaluationConfigFile {
     pub outages: Option<PathBuf>,
     /// Seconds after the first reference epoch left out of the all-epoch figures.
     #[serde(default = "default_skip")]
+    #[serde(deserialize_with = "nav_engine::checked::non_negative")]
     pub skip: f64,
 }
 
@@ -484,8 +523,8 @@ fn line_column(text: &str, offset: usize) -> (usize, usize) {
 pub(crate) fn aid_error(path: &Path, table: &AidTable, e: &AidError) -> ConfigError {
     let at = match e {
         AidError::UnknownKind { .. } => table.kind_position(),
-        AidError::Settings { source, .. } => match e.key() {
-            Some(key) => table.position(&key, !source.message().starts_with("unknown field")),
+        AidError::Settings { error, .. } => match e.key() {
+            Some(key) => table.position(&key, !error.message().starts_with("unknown field")),
             None => table.header(),
         },
         AidError::Sensor {

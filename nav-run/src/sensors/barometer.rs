@@ -19,14 +19,17 @@ pub struct BarometerConfig {
     /// Readings file `sow height` (see [`nav_engine::io::aid_text`]).
     pub file: PathBuf,
     /// Standard deviation of a reading \[m\].
+    #[serde(deserialize_with = "nav_engine::checked::positive")]
     pub sigma: f64,
     /// Pressure-port lever arm, body front, right, down \[m\].
     #[serde(default)]
+    #[serde(deserialize_with = "nav_engine::checked::finite3")]
     pub lever_arm: [f64; 3],
     /// Bias \[m\].
     pub bias: ErrorStateConfig,
     /// χ² gate probability (0 disables the gate).
     #[serde(default = "default_gate")]
+    #[serde(deserialize_with = "nav_engine::checked::probability")]
     pub gate_probability: Option<f64>,
 }
 

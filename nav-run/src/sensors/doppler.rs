@@ -31,13 +31,16 @@ pub struct DopplerConfig {
     /// Readings file `sow v_x v_y v_z` (see [`nav_engine::io::aid_text`]).
     pub file: PathBuf,
     /// Standard deviations of the three axes \[m/s\].
+    #[serde(deserialize_with = "nav_engine::checked::positive3")]
     pub sigma: [f64; 3],
     /// Lever arm from the IMU, body front, right, down \[m\].
     #[serde(default)]
+    #[serde(deserialize_with = "nav_engine::checked::finite3")]
     pub lever_arm: [f64; 3],
     /// Mounting: rotation vector θ of the sensor axes from the body axes \[deg\],
     /// `C_B^S = exp(−[θ×])` (zero: sensor axes = body axes).
     #[serde(default)]
+    #[serde(deserialize_with = "nav_engine::checked::finite3")]
     pub mounting_deg: [f64; 3],
     /// Scale-factor states: 1 (common) or 3 (per axis).
     #[serde(default = "one")]
@@ -50,6 +53,7 @@ pub struct DopplerConfig {
     pub boresight_deg: ErrorStateConfig,
     /// χ² gate probability (0 disables the gate).
     #[serde(default = "default_gate")]
+    #[serde(deserialize_with = "nav_engine::checked::probability")]
     pub gate_probability: Option<f64>,
 }
 

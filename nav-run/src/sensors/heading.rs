@@ -19,11 +19,13 @@ pub struct HeadingConfig {
     /// Readings file `sow heading_deg` (see [`nav_engine::io::aid_text`]).
     pub file: PathBuf,
     /// Standard deviation of a reading \[deg\].
+    #[serde(deserialize_with = "nav_engine::checked::positive")]
     pub sigma_deg: f64,
     /// Bias \[deg\] (absent: no bias state).
     pub bias_deg: Option<ErrorStateConfig>,
     /// χ² gate probability (0 disables the gate).
     #[serde(default = "default_gate")]
+    #[serde(deserialize_with = "nav_engine::checked::probability")]
     pub gate_probability: Option<f64>,
 }
 

@@ -34,14 +34,17 @@ pub struct MagnetometerConfig {
     pub file: PathBuf,
     /// The local field east, north, up, in the readings' units (a geomagnetic model's
     /// value for the place and date, e.g. the WMM's).
+    #[serde(deserialize_with = "nav_engine::checked::finite3")]
     pub field_enu: [f64; 3],
     /// Standard deviations of the three axes.
+    #[serde(deserialize_with = "nav_engine::checked::positive3")]
     pub sigma: [f64; 3],
     /// Hard-iron bias of each axis.
     pub bias: ErrorStateConfig,
     /// χ² gate probability (0 disables the gate): magnetic disturbances (steel, currents)
     /// are outliers.
     #[serde(default = "default_gate")]
+    #[serde(deserialize_with = "nav_engine::checked::probability")]
     pub gate_probability: Option<f64>,
 }
 

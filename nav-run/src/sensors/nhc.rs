@@ -13,10 +13,13 @@ use serde::Deserialize;
 #[serde(deny_unknown_fields)]
 pub struct NhcConfig {
     /// Std of the lateral and vertical body velocity \[m/s\].
+    #[serde(deserialize_with = "nav_engine::checked::positive2")]
     pub sigma: [f64; 2],
     /// Seconds between applications.
+    #[serde(deserialize_with = "nav_engine::checked::non_negative")]
     pub interval: f64,
     /// Speed below which it is not applied \[m/s\].
+    #[serde(deserialize_with = "nav_engine::checked::non_negative")]
     pub min_speed: f64,
 }
 

@@ -13,19 +13,26 @@ use serde::Deserialize;
 #[serde(deny_unknown_fields)]
 pub struct ZuptConfig {
     /// Std of each velocity component \[m/s\].
+    #[serde(deserialize_with = "nav_engine::checked::positive")]
     pub sigma: f64,
     /// Seconds between applications.
+    #[serde(deserialize_with = "nav_engine::checked::non_negative")]
     pub interval: f64,
     /// Angular-rate threshold \[deg/s\].
+    #[serde(deserialize_with = "nav_engine::checked::positive")]
     pub gyro_tolerance_dps: f64,
     /// Specific-force threshold about gravity \[m/s²\].
+    #[serde(deserialize_with = "nav_engine::checked::positive")]
     pub accel_tolerance: f64,
     /// Length of the rest detector's sliding window \[s\], in IMU samples at the measured
     /// rate (0, the default: the last sample alone).
     #[serde(default)]
+    #[serde(deserialize_with = "nav_engine::checked::non_negative")]
     pub window_s: f64,
     /// Largest standard deviation of the specific-force magnitude over the window
     /// \[m/s²\] (absent: no test).
+    #[serde(deserialize_with = "nav_engine::checked::positive_option")]
+    #[serde(default)]
     pub accel_std: Option<f64>,
 }
 
