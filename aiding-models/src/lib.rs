@@ -14,6 +14,7 @@
 //! | [`GnssVelocity`] | `gnss_velocity.rs` | antenna velocity ENU, lever arm with `ω × l` |
 //! | [`NonHolonomic`] | `nhc.rs` | lateral and vertical body velocity ≈ 0 (land vehicle) |
 //! | [`ZeroVelocity`] | `zupt.rs` | velocity ≈ 0 (vehicle at rest) |
+//! | [`ZeroAngularRate`] | `zaru.rs` | rate over the earth ≈ 0 (at rest): the gyro biases |
 //! | [`Pseudorange`], [`PseudorangeRate`] | `pseudorange.rs` | one satellite's pseudorange / rate, with the receiver clock ([`ReceiverClock`], `clock.rs`) as appended states, on a simulated [`Constellation`] (`constellation.rs`, `pseudorange_simulator.rs`) |
 //! | [`DopplerVelocity`] | `doppler.rs` | sensor-frame velocity (radar, DVL), bias, scale factor, boresight |
 //! | [`Barometer`] | `barometer.rs` | barometric height with a Gauss–Markov bias |
@@ -36,6 +37,7 @@ mod gnss_velocity;
 mod index;
 mod magnetometer;
 mod nhc;
+mod zaru;
 mod zupt;
 
 // tightly coupled GNSS: constellation, receiver clock, pseudorange and rate
@@ -69,6 +71,7 @@ pub use gnss_velocity::GnssVelocity;
 pub use index::ErrorStateIndex;
 pub use magnetometer::Magnetometer;
 pub use nhc::NonHolonomic;
+pub use zaru::ZeroAngularRate;
 pub use zupt::ZeroVelocity;
 
 #[cfg(test)]

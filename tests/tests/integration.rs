@@ -7,5 +7,6 @@ mod aids_monte_carlo;
 mod book_derivations;
 mod exercises;
 mod notes_errata_book;
+mod rest_updates;
 mod stationary_ins_filters;
 mod tight_window;

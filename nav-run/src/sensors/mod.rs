@@ -14,6 +14,7 @@ mod heading;
 mod magnetometer;
 mod nhc;
 mod satellites;
+mod zaru;
 mod zupt;
 
 pub use barometer::{BarometerConfig, BarometerReading, BarometerSensor, BarometerSettings};
@@ -25,6 +26,7 @@ pub use heading::{HeadingConfig, HeadingReading, HeadingSensor, HeadingSettings}
 pub use magnetometer::{FieldReading, MagnetometerConfig, MagnetometerSensor};
 pub use nhc::{NhcConfig, NhcSensor, NhcSettings};
 pub use satellites::{ClockSettings, SatelliteEpoch, SatelliteSensor};
+pub use zaru::{ZaruConfig, ZaruSensor};
 pub use zupt::{ZuptConfig, ZuptSensor, ZuptSettings};
 
 /// The built-in aids a configuration can name, one line each.
@@ -32,6 +34,7 @@ pub fn registry() -> Registry {
     let mut r = Registry::new();
     r.register::<NhcConfig>()
         .register::<ZuptConfig>()
+        .register::<ZaruConfig>()
         .register::<DopplerConfig>()
         .register::<BarometerConfig>()
         .register::<HeadingConfig>()
