@@ -39,7 +39,7 @@ pub struct Args {
 pub fn run(args: Args) -> Result<(), EvaluationError> {
     let evaluation = evaluate_files(&args)?;
     if args.json {
-        match serde_json::to_string_pretty(&evaluation) {
+        match serde_json::to_string_pretty(&evaluation.to_json(args.skip)) {
             Ok(text) => println!("{text}"),
             Err(e) => println!("{{\"error\": \"{e}\"}}"),
         }

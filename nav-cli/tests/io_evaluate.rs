@@ -249,3 +249,19 @@ fn three_sigma_figures_follow_the_solution_sigma() {
             .all(|o| o.max_h_over_3sigma.is_none())
     );
 }
+
+/// The JSON keys of the all-epoch figures name the skip used: `all_after100s` for the
+/// protocol's 100 s (the peer files' key), `all_after30s` for 30 s.
+#[test]
+fn json_keys_name_the_skip_used() {
+    let e = run("kf-gins-reference/navresult_outage.nav.gz", true);
+    let j = e.to_json(100.0);
+    assert!(j.get("all_after100s").is_some() && j.get("gnss_on_after100s").is_some());
+    let j = e.to_json(30.0);
+    assert!(j.get("all_after30s").is_some() && j.get("gnss_on_after30s").is_some());
+    assert!(j.get("all_after100s").is_none());
+    assert_eq!(
+        j["all_after30s"]["rmsH"].as_f64(),
+        Some(e.all_after_skip.rms_h)
+    );
+}

@@ -160,6 +160,28 @@ impl From<NavRecord> for SolutionEpoch {
     }
 }
 
+impl Evaluation {
+    /// The evaluation as JSON in the layout of `eval_outage.json`, with the all-epoch keys
+    /// named after the skip actually used (`all_after100s` for 100 s, `all_after30s` for
+    /// 30 s, …).
+    pub fn to_json(&self, skip: f64) -> serde_json::Value {
+        let mut v = serde_json::to_value(self).unwrap_or(serde_json::Value::Null);
+        let seconds = if skip.fract() == 0.0 {
+            format!("{skip:.0}")
+        } else {
+            format!("{skip}")
+        };
+        if let Some(map) = v.as_object_mut() {
+            for key in ["all_after", "gnss_on_after"] {
+                if let Some(value) = map.remove(&format!("{key}100s")) {
+                    map.insert(format!("{key}{seconds}s"), value);
+                }
+            }
+        }
+        v
+    }
+}
+
 /// The error at one reference epoch.
 #[derive(Debug, Clone, Copy, PartialEq)]
 struct EpochError {
