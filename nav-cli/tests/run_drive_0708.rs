@@ -259,3 +259,51 @@ fn a_failed_run_leaves_the_earlier_outputs_untouched() {
         .collect();
     assert!(leftovers.is_empty(), "{leftovers:?}");
 }
+
+/// An outage schedule of 40 s, 15 s and 45 s from the first GNSS epoch, in `[outages]` and
+/// `[evaluation]`, is the rule of `info.json`'s windows: the same run and the same figures as
+/// the file's windows.
+#[test]
+fn an_outage_schedule_reproduces_the_windows_of_info_json() {
+    use nav_engine::evaluate::OutageSchedule;
+    use nav_run::run::config::OutageConfig;
+    let dir = scratch("schedule");
+    let mut by_file = config(300.0, &dir);
+    let info = by_file
+        .evaluation
+        .as_ref()
+        .and_then(|e| e.outages.clone())
+        .expect("the evaluation's info.json");
+    by_file.outages = Some(OutageConfig {
+        file: Some(info),
+        windows: Vec::new(),
+        schedule: None,
+    });
+    let rule = OutageSchedule {
+        first_start_s: 40.0,
+        length_s: 15.0,
+        period_s: 45.0,
+        end_margin_s: 0.0,
+    };
+    let mut by_rule = by_file.clone();
+    by_rule.outages = Some(OutageConfig {
+        file: None,
+        windows: Vec::new(),
+        schedule: Some(rule),
+    });
+    if let Some(e) = &mut by_rule.evaluation {
+        e.outages = None;
+        e.outage_schedule = Some(rule);
+    }
+    let a = run_config(&by_file).unwrap();
+    let b = run_config(&by_rule).unwrap();
+    assert_eq!(a.summary, b.summary);
+    assert!(a.summary.gnss_in_outage > 100, "{:?}", a.summary);
+    let (ea, eb) = (a.evaluation.unwrap(), b.evaluation.unwrap());
+    assert_eq!(ea.per_outage.len(), eb.per_outage.len());
+    assert!(ea.per_outage.len() >= 5);
+    for (x, y) in ea.per_outage.iter().zip(&eb.per_outage) {
+        assert_eq!((x.n, x.max_h, x.max_v), (y.n, y.max_h, y.max_v));
+        assert!((x.start - y.start).abs() < 1e-6);
+    }
+}

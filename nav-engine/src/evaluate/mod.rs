@@ -24,7 +24,7 @@ pub mod protocol;
 pub mod reference;
 pub mod tap;
 
-pub use outages::Outages;
+pub use outages::{OutageSchedule, Outages};
 pub use protocol::{
     ErrorSummary, Evaluation, EvaluationConfig, OutageResult, OutageSummary, SolutionEpoch,
     evaluate,

@@ -369,6 +369,9 @@ pub struct OutageConfig {
     /// Windows `[start, end]` \[s of week\].
     #[serde(default)]
     pub windows: Vec<[f64; 2]>,
+    /// Windows by a rule, from the first GNSS epoch of the run (the end margin from
+    /// `[inputs] end_time`, when given).
+    pub schedule: Option<nav_engine::evaluate::OutageSchedule>,
 }
 
 /// Evaluation against RTK-fixed GNSS (the protocol of `book/src/data-and-evaluation.md`).
@@ -379,6 +382,8 @@ pub struct EvaluationConfigFile {
     pub reference: PathBuf,
     /// JSON file with the outage windows to evaluate (`info.json`).
     pub outages: Option<PathBuf>,
+    /// Outage windows to evaluate by a rule, from the first reference epoch to the last.
+    pub outage_schedule: Option<nav_engine::evaluate::OutageSchedule>,
     /// Seconds after the first reference epoch left out of the all-epoch figures.
     #[serde(default = "default_skip")]
     #[serde(deserialize_with = "nav_engine::checked::non_negative")]

@@ -82,16 +82,26 @@ pub struct RunResult {
 }
 
 /// The outage windows of a configuration.
-pub fn outage_windows(c: &RunConfig) -> Result<Vec<(f64, f64)>, RunError> {
+///
+/// A schedule's windows start from `first_gnss`, the time of the run's first GNSS epoch.
+pub fn outage_windows(c: &RunConfig, first_gnss: Option<f64>) -> Result<Vec<(f64, f64)>, RunError> {
     let mut windows = Vec::new();
     if let Some(o) = &c.outages {
         if let Some(f) = &o.file {
             windows.extend(Outages::from_json_file(f)?.windows);
         }
         windows.extend(o.windows.iter().map(|w| (w[0], w[1])));
+        if let (Some(rule), Some(origin)) = (&o.schedule, first_gnss) {
+            let end = c.inputs.end_time.unwrap_or(f64::INFINITY);
+            windows.extend(rule.windows(origin, end, MAX_SCHEDULED));
+        }
     }
+    windows.sort_by(|a, b| a.0.total_cmp(&b.0));
     Ok(windows)
 }
+
+/// The most windows a schedule without an end gives (a month of 15 s outages a minute).
+const MAX_SCHEDULED: usize = 50_000;
 
 /// What watches a run beside its output files: told the configuration and plan before the
 /// first epoch, fed every solution epoch and aiding outcome (a [`Sink`]), and closed after
@@ -194,10 +204,12 @@ where
     G: IntoIterator<Item = Result<nav_engine::io::kfgins_gnss::GnssFix, IoError>>,
     G::IntoIter: 's,
 {
+    let mut gnss = gnss.into_iter().peekable();
+    let first_gnss = gnss.peek().and_then(|g| g.as_ref().ok()).map(|g| g.time);
     let plan = RunPlan {
         start_time: c.inputs.start_time,
         end_time: c.inputs.end_time,
-        outages: outage_windows(c)?,
+        outages: outage_windows(c, first_gnss)?,
     };
     let spec = build::model_spec(c);
     let init = build::initial_state(c);
@@ -248,11 +260,19 @@ where
     let tap = writers.take_tap();
     let evaluation = match (&c.evaluation, reference, tap) {
         (Some(e), Some(reference), Some(tap)) => {
-            let outages = e
+            let mut outages = e
                 .outages
                 .as_ref()
                 .map(Outages::from_json_file)
                 .transpose()?;
+            if let Some(rule) = &e.outage_schedule {
+                let last = reference
+                    .epochs
+                    .last()
+                    .map_or(f64::NEG_INFINITY, |r| r.time);
+                let windows = rule.windows(reference.first_time, last, MAX_SCHEDULED);
+                outages = Some(outages.unwrap_or_default().merged(windows));
+            }
             let f = &c.filter.lever_arm;
             let config = EvaluationConfig {
                 lever_arm: Vector3::new(f[0], f[1], f[2]),
