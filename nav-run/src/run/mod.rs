@@ -215,7 +215,7 @@ where
     let init = build::initial_state(c);
     let sigma = build::initial_uncertainty(c);
     let settings = build::settings(c);
-    let gnss = Readings::new(gnss.into_iter().map(|r| r.map(|g| position_fix(&g))));
+    let gnss = Readings::new(gnss.map(|r| r.map(|g| position_fix(&g))));
     let sensors = aids::sensors(c, registry, gnss)?;
     let o = &c.output;
     for path in [&o.navresult, &o.solution_csv, &o.innovations_csv]
