@@ -46,6 +46,11 @@ pub fn run(args: Args) -> Result<(), RunError> {
         "IMU rate {:.3} Hz (measured at the start), IMU samples {}, GNSS readings skipped in outages {}",
         s.imu_rate_hz, s.imu_samples, s.gnss_in_outage
     );
+    for (time, gap) in &s.imu_gaps {
+        eprintln!(
+            "warning: IMU gap of {gap:.3} s before the sample at {time:.3} s of week, bridged"
+        );
+    }
     for (name, n) in &s.aids {
         println!(
             "{name:>16} updates {} (rejected by the gate {})",

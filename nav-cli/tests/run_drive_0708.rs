@@ -307,3 +307,68 @@ fn an_outage_schedule_reproduces_the_windows_of_info_json() {
         assert!((x.start - y.start).abs() < 1e-6);
     }
 }
+
+/// A 5 s hole in the IMU samples, 150 s into the drive: by default a located error; bridged,
+/// a run that reports the gap and whose solution after it is closer to the reference than
+/// that of a run told the hole is no gap (the old behaviour: one sample's increment
+/// mechanized over 5 s).
+#[test]
+fn an_imu_gap_is_an_error_or_is_bridged_and_reported() {
+    use nav_engine::engine::{Discard, EngineError};
+    use nav_engine::io::kfgins_gnss::KfGinsGnssReader;
+    use nav_engine::io::kfgins_imu::KfGinsImuReader;
+    use nav_run::run::config::{GapBridgeConfig, ImuGapConfig};
+    use nav_run::run::run_streams;
+    let dir = scratch("gap");
+    let base = config(200.0, &dir);
+    let hole = (
+        base.inputs.start_time + 150.0,
+        base.inputs.start_time + 155.0,
+    );
+    let run = |c: &RunConfig| {
+        let imu = KfGinsImuReader::open(&c.inputs.imu)
+            .unwrap()
+            .filter(move |s| {
+                s.as_ref()
+                    .map_or(true, |s| s.time <= hole.0 || s.time > hole.1)
+            });
+        let gnss = KfGinsGnssReader::open(&c.inputs.gnss).unwrap();
+        run_streams(c, &nav_run::sensors::registry(), imu, gnss, &mut Discard)
+    };
+    match run(&base) {
+        Err(RunError::Engine(EngineError::ImuGap {
+            time,
+            previous,
+            max,
+        })) => {
+            assert!((time - previous - 5.0).abs() < 0.02, "{time} {previous}");
+            assert!(max < 0.06, "{max}");
+        }
+        other => panic!("not a gap error: {:?}", other.map(|r| r.summary)),
+    }
+    let mut bridged = base.clone();
+    bridged.filter.imu_gap = Some(ImuGapConfig {
+        max_s: None,
+        bridge: Some(GapBridgeConfig {
+            accel_sigma: 0.05,
+            gyro_sigma_dps: 0.02,
+        }),
+    });
+    let mut ignored = base.clone();
+    ignored.filter.imu_gap = Some(ImuGapConfig {
+        max_s: Some(10.0),
+        bridge: None,
+    });
+    let b = run(&bridged).unwrap();
+    let i = run(&ignored).unwrap();
+    assert_eq!(b.summary.imu_gaps.len(), 1);
+    let (t, gap) = b.summary.imu_gaps[0];
+    assert!((gap - 5.0).abs() < 0.02 && t > hole.1, "{t} {gap}");
+    assert!(i.summary.imu_gaps.is_empty());
+    let (eb, ei) = (b.evaluation.unwrap(), i.evaluation.unwrap());
+    println!(
+        "after a 5 s IMU hole: max H {:.3} m bridged, {:.3} m mechanized as one sample",
+        eb.all_after_skip.max_h, ei.all_after_skip.max_h
+    );
+    assert!(eb.all_after_skip.max_h < ei.all_after_skip.max_h);
+}

@@ -233,8 +233,8 @@ fn run(data: &Data, odometer: Option<BoxedSensorFrom>) -> Result<Outcome, Engine
     }
     let plan = RunPlan {
         start_time: first.t,
-        end_time: None,
         outages: vec![OUTAGE],
+        ..RunPlan::default()
     };
     let mut sink = Errors {
         truth: &data.truth,

@@ -183,6 +183,20 @@ impl<'s> AnyEngine<'s> {
         dispatch!(self, e => e.propagate(time, dtheta, dv))
     }
 
+    /// See [`Engine::coast`].
+    pub fn coast(&mut self, time: f64) -> Result<(), EngineError> {
+        dispatch!(self, e => e.coast(time))
+    }
+
+    /// See [`Engine::inflate`].
+    pub fn inflate(
+        &mut self,
+        velocity_variance: f64,
+        attitude_variance: f64,
+    ) -> Result<(), EngineError> {
+        dispatch!(self, e => e.inflate(velocity_variance, attitude_variance))
+    }
+
     /// See [`Engine::sensor_count`].
     pub fn sensor_count(&self) -> usize {
         dispatch!(self, e => e.sensor_count())

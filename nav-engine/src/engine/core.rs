@@ -17,8 +17,9 @@ use super::solution::{AidOutcome, Solution};
 use super::start::{self, Inertial};
 use aiding_models::ErrorStateIndex;
 use ins_models::error_model::ErrorModel;
+use ins_models::error_model::FSparsity;
 use ins_models::mechanization::NavState;
-use nalgebra::{SVector, Vector3};
+use nalgebra::{SMatrix, SVector, Vector3};
 use std::ops::Range;
 
 /// One appended state's estimate.
@@ -194,16 +195,53 @@ impl<'s, const N: usize, const A: usize> Engine<'s, N, A> {
         dv: &Vector3<f64>,
     ) -> Result<(), EngineError> {
         let imu = self.inertial.step(time, dtheta, dv)?;
+        self.after_step(&imu)
+    }
+
+    /// Mechanizes to `time` keeping the velocity and attitude (the bridge of an IMU gap:
+    /// [`ImuGapPolicy`](super::ImuGapPolicy)), shows the increment to the sensors and
+    /// propagates the covariance as [`propagate`](Self::propagate) does.
+    pub fn coast(&mut self, time: f64) -> Result<(), EngineError> {
+        let imu = self.inertial.coast(time)?;
+        self.after_step(&imu)
+    }
+
+    fn after_step(
+        &mut self,
+        imu: &ins_models::mechanization::ImuIncrement,
+    ) -> Result<(), EngineError> {
         self.angular_rate = imu.dtheta / imu.dt;
         for (s, block) in self.sensors.iter_mut().zip(&self.blocks) {
-            s.advance(&imu, &mut self.estimates.as_mut_slice()[block.clone()]);
+            s.advance(imu, &mut self.estimates.as_mut_slice()[block.clone()]);
         }
-        if self.propagator.add(&imu) {
+        if self.propagator.add(imu) {
             self.propagator
                 .flush(&self.inertial.ins.state, &mut self.filter)
                 .map_err(start::filter_error(self.inertial.time, "propagate"))?;
         }
         Ok(())
+    }
+
+    /// Adds `velocity_variance` to each velocity state's variance and `attitude_variance` to
+    /// each attitude state's (an IMU gap's unknown motion), after flushing the pending
+    /// covariance propagation.
+    pub fn inflate(
+        &mut self,
+        velocity_variance: f64,
+        attitude_variance: f64,
+    ) -> Result<(), EngineError> {
+        let time = self.inertial.time;
+        self.propagator
+            .flush(&self.inertial.ins.state, &mut self.filter)
+            .map_err(start::filter_error(time, "propagate"))?;
+        let mut q = SMatrix::<f64, A, A>::zeros();
+        for k in 0..3 {
+            q[(self.index.velocity + k, self.index.velocity + k)] = velocity_variance;
+            q[(self.index.attitude + k, self.index.attitude + k)] = attitude_variance;
+        }
+        self.filter
+            .propagate_sparse(&FSparsity::empty(), &SMatrix::zeros(), &q)
+            .map_err(start::filter_error(time, "propagate"))
     }
 
     /// When sensor `k`'s next reading is due (`None`: no more, or no such sensor).

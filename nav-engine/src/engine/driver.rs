@@ -46,6 +46,31 @@ pub struct RunPlan {
     pub end_time: Option<f64>,
     /// GNSS outage windows `[start, end)` \[s of week\].
     pub outages: Vec<(f64, f64)>,
+    /// What an IMU gap is.
+    pub imu_gap: ImuGapPolicy,
+}
+
+/// An IMU gap — a sample interval longer than `max_gap_s` — is an error naming it, or is
+/// bridged: over the gap the body is taken to keep its velocity and attitude
+/// ([`Engine::coast`](super::Engine::coast); the sample after the gap is not used, its
+/// increments cover an unknown part of the gap), and the velocity and attitude variances
+/// grow by `(accel_sigma T)²` and `(gyro_sigma T)²` for the motion the bridge does not
+/// know. Every bridged gap is in the run summary, with its time and length.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct ImuGapPolicy {
+    /// The longest interval that is not a gap \[s\] (`None`: five nominal intervals).
+    pub max_gap_s: Option<f64>,
+    /// How a gap is bridged (`None`: a gap is an error).
+    pub bridge: Option<GapBridge>,
+}
+
+/// The uncertainty a bridged IMU gap adds.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct GapBridge {
+    /// Standard deviation of the specific force's change over a gap, each axis \[m/s²\].
+    pub accel_sigma: f64,
+    /// Standard deviation of the angular rate's change over a gap, each axis \[rad/s\].
+    pub gyro_sigma: f64,
 }
 
 impl RunPlan {
@@ -72,6 +97,9 @@ pub struct RunSummary {
     pub gnss_in_outage: u64,
     /// Updates of each aid, by outcome name, in sensor order.
     pub aids: Vec<(&'static str, AidCount)>,
+    /// The IMU gaps bridged: the time of the sample after each \[s of week\] and its
+    /// length \[s\].
+    pub imu_gaps: Vec<(f64, f64)>,
 }
 
 /// Updates of one aid: used, and rejected by its gate.
@@ -216,6 +244,12 @@ where
         time: t0,
         strict: true,
     };
+    let nominal = 1.0 / start.imu_rate_hz;
+    let max_gap = plan.imu_gap.max_gap_s.unwrap_or(if nominal.is_finite() {
+        5.0 * nominal
+    } else {
+        f64::INFINITY
+    });
     let mut outcomes = Vec::new();
     let report = |outcomes: &[AidOutcome], summary: &mut RunSummary, sink: &mut S| {
         for o in outcomes {
@@ -238,10 +272,29 @@ where
                 previous: t_prev,
             });
         }
+        let gap = dt > max_gap;
+        if gap {
+            let Some(bridge) = plan.imu_gap.bridge else {
+                return Err(EngineError::ImuGap {
+                    time: s.time,
+                    previous: t_prev,
+                    max: max_gap,
+                });
+            };
+            engine.inflate(
+                (bridge.accel_sigma * dt).powi(2),
+                (bridge.gyro_sigma * dt).powi(2),
+            )?;
+            summary.imu_gaps.push((s.time, dt));
+        }
         let mut used = 0.0;
         while let Some((k, time)) = next_reading(&mut engine, s.time, floor, plan, &mut summary)? {
             let upto = (time - t_prev) / dt;
-            if time > engine.time() {
+            if time > engine.time() && gap {
+                engine.coast(time)?;
+                summary.imu_samples += u64::from(used == 0.0);
+                used = upto;
+            } else if time > engine.time() {
                 let part = upto - used;
                 engine.propagate(time, &(s.delta_angle * part), &(s.delta_velocity * part))?;
                 summary.imu_samples += u64::from(used == 0.0);
@@ -255,7 +308,10 @@ where
                 strict: false,
             };
         }
-        if s.time > engine.time() {
+        if s.time > engine.time() && gap {
+            engine.coast(s.time)?;
+            summary.imu_samples += u64::from(used == 0.0);
+        } else if s.time > engine.time() {
             let part = 1.0 - used;
             engine.propagate(s.time, &(s.delta_angle * part), &(s.delta_velocity * part))?;
             summary.imu_samples += u64::from(used == 0.0);

@@ -66,6 +66,16 @@ pub enum EngineError {
         /// The time before it.
         previous: f64,
     },
+    /// The IMU samples have a gap longer than the configured limit (and no bridge).
+    #[error("IMU gap of {:.3} s before the sample at {time:.3} s of week (the limit is {max:.3} s)", time - previous)]
+    ImuGap {
+        /// GPS seconds of week of the sample after the gap.
+        time: f64,
+        /// Of the sample before it.
+        previous: f64,
+        /// The limit \[s\].
+        max: f64,
+    },
     /// The IMU data ended before the start time (or is empty).
     #[error("no IMU data after the start time {start}")]
     NoImuData {

@@ -38,7 +38,9 @@ mod start;
 pub use any::{APPENDED_CAPACITY, AnyEngine, AnySize, ModelSpec, StateModel};
 pub use core::{AppendedEstimate, Engine};
 pub use correction::{ImuCorrection, InstrumentOffsets, correct_instruments, correct_navigation};
-pub use driver::{AidCount, Discard, RATE_SAMPLES, RunPlan, RunSummary, Sink, integrate};
+pub use driver::{
+    AidCount, Discard, GapBridge, ImuGapPolicy, RATE_SAMPLES, RunPlan, RunSummary, Sink, integrate,
+};
 pub use error::EngineError;
 pub use filter::{ErrorFilter, kind_by_name};
 pub use propagation::CovariancePropagator;

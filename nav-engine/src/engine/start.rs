@@ -136,6 +136,34 @@ impl Inertial {
         Ok(imu)
     }
 
+    /// Mechanizes to `time` as if the body kept its velocity and attitude (no acceleration
+    /// over the earth, no rotation over the local level but the earth's): the bridge of an
+    /// IMU gap. Returns the increment used (already corrected).
+    pub fn coast(&mut self, time: f64) -> Result<ImuIncrement, EngineError> {
+        let dt = time - self.time;
+        if dt.is_nan() || dt <= 0.0 {
+            return Err(EngineError::TimeBackwards {
+                what: "IMU",
+                time,
+                previous: self.time,
+            });
+        }
+        let nav = &self.ins.state;
+        let (lat, _, _) = nav.lat_lon_wander();
+        let c_l_b = nav.c_b_l.transpose();
+        let g = ins_models::earth::normal_gravity(lat, nav.h);
+        let imu = ImuIncrement {
+            dt,
+            dtheta: c_l_b * ins_models::earth::earth_rate_enu(lat) * dt,
+            dv: c_l_b * Vector3::new(0.0, 0.0, g) * dt,
+        };
+        self.ins
+            .step(&imu, None)
+            .map_err(|source| EngineError::Mechanization { time, source })?;
+        self.time = time;
+        Ok(imu)
+    }
+
     /// Closed loop for the INS blocks: the estimated errors go into the navigation state
     /// and the instrument corrections (the caller resets the error estimate).
     pub fn feed_back<const A: usize>(

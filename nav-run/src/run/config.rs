@@ -224,10 +224,41 @@ pub struct FilterConfig {
     #[serde(default)]
     #[serde(deserialize_with = "nav_engine::checked::non_negative")]
     pub gnss_sigma_floor: f64,
+    /// IMU gaps (absent: an interval longer than five nominal ones is an error).
+    pub imu_gap: Option<ImuGapConfig>,
     /// `loose` (GNSS position fixes of `inputs.gnss`) or `tight` (pseudoranges and rates
     /// of `[tight]`, `inputs.gnss` unused).
     #[serde(default)]
     pub coupling: Coupling,
+}
+
+/// `[filter] imu_gap`: what an IMU gap is.
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ImuGapConfig {
+    /// The longest sample interval that is not a gap \[s\] (absent: five nominal
+    /// intervals at the measured rate).
+    #[serde(default, deserialize_with = "nav_engine::checked::positive_option")]
+    pub max_s: Option<f64>,
+    /// Bridge a gap instead of stopping the run (absent: a gap is an error).
+    pub bridge: Option<GapBridgeConfig>,
+}
+
+/// The motion a bridged gap does not know, as the standard deviations of the change of the
+/// specific force and of the angular rate over it. Measured on drive_0708 with a 5 s hole
+/// in the IMU samples and the 4 Hz RTK fixes running through it: 0.05 m/s² and 0.02 °/s
+/// give a largest horizontal error of 0.52 m (0.77 m with the hole mechanized as one
+/// sample, 0.35 m with no inflation); 0.3 m/s² and 0.1 °/s give 5.0 m: the fixes inside
+/// the hole then turn the attitude more than they should.
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct GapBridgeConfig {
+    /// Specific force \[m/s²\].
+    #[serde(deserialize_with = "nav_engine::checked::positive")]
+    pub accel_sigma: f64,
+    /// Angular rate \[deg/s\].
+    #[serde(deserialize_with = "nav_engine::checked::positive")]
+    pub gyro_sigma_dps: f64,
 }
 
 /// How GNSS aids the INS.
@@ -289,6 +320,7 @@ impl Default for FilterConfig {
             lever_arm: [0.0; 3],
             gnss_sigma_scale: default_scale(),
             gnss_sigma_floor: 0.0,
+            imu_gap: None,
             coupling: Coupling::Loose,
         }
     }

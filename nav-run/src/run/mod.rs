@@ -15,8 +15,8 @@ use crate::sensors::{FixVelocity, PositionFix};
 use config::{ConfigError, RunConfig};
 use nalgebra::Vector3;
 use nav_engine::engine::{
-    AidOutcome, AnyEngine, AppendedEstimate, Discard, EngineError, Readings, RunPlan, RunSummary,
-    Sink, Solution, integrate,
+    AidOutcome, AnyEngine, AppendedEstimate, Discard, EngineError, GapBridge, ImuGapPolicy,
+    Readings, RunPlan, RunSummary, Sink, Solution, integrate,
 };
 use nav_engine::evaluate::{
     Evaluation, EvaluationConfig, EvaluationError, Outages, Reference, evaluate,
@@ -98,6 +98,18 @@ pub fn outage_windows(c: &RunConfig, first_gnss: Option<f64>) -> Result<Vec<(f64
     }
     windows.sort_by(|a, b| a.0.total_cmp(&b.0));
     Ok(windows)
+}
+
+/// The IMU gap policy of `[filter] imu_gap`.
+pub fn imu_gap_policy(c: &RunConfig) -> ImuGapPolicy {
+    let g = c.filter.imu_gap;
+    ImuGapPolicy {
+        max_gap_s: g.and_then(|g| g.max_s),
+        bridge: g.and_then(|g| g.bridge).map(|b| GapBridge {
+            accel_sigma: b.accel_sigma,
+            gyro_sigma: b.gyro_sigma_dps.to_radians(),
+        }),
+    }
 }
 
 /// The most windows a schedule without an end gives (a month of 15 s outages a minute).
@@ -210,6 +222,7 @@ where
         start_time: c.inputs.start_time,
         end_time: c.inputs.end_time,
         outages: outage_windows(c, first_gnss)?,
+        imu_gap: imu_gap_policy(c),
     };
     let spec = build::model_spec(c);
     let init = build::initial_state(c);
