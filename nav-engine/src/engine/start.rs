@@ -116,6 +116,17 @@ impl Inertial {
         dtheta: &Vector3<f64>,
         dv: &Vector3<f64>,
     ) -> Result<ImuIncrement, EngineError> {
+        let dt = self.interval_to(time)?;
+        let imu = self.correction.apply(&ImuIncrement {
+            dt,
+            dtheta: *dtheta,
+            dv: *dv,
+        });
+        self.mechanize(time, imu)
+    }
+
+    /// The interval from the state's time to `time`, an error unless it is positive.
+    fn interval_to(&self, time: f64) -> Result<f64, EngineError> {
         let dt = time - self.time;
         if dt.is_nan() || dt <= 0.0 {
             return Err(EngineError::TimeBackwards {
@@ -124,11 +135,12 @@ impl Inertial {
                 previous: self.time,
             });
         }
-        let imu = self.correction.apply(&ImuIncrement {
-            dt,
-            dtheta: *dtheta,
-            dv: *dv,
-        });
+        Ok(dt)
+    }
+
+    /// One mechanization step of a corrected increment ending at `time`; on an error
+    /// nothing changes.
+    fn mechanize(&mut self, time: f64, imu: ImuIncrement) -> Result<ImuIncrement, EngineError> {
         self.ins
             .step(&imu, None)
             .map_err(|source| EngineError::Mechanization { time, source })?;
@@ -140,14 +152,7 @@ impl Inertial {
     /// over the earth, no rotation over the local level but the earth's): the bridge of an
     /// IMU gap. Returns the increment used (already corrected).
     pub fn coast(&mut self, time: f64) -> Result<ImuIncrement, EngineError> {
-        let dt = time - self.time;
-        if dt.is_nan() || dt <= 0.0 {
-            return Err(EngineError::TimeBackwards {
-                what: "IMU",
-                time,
-                previous: self.time,
-            });
-        }
+        let dt = self.interval_to(time)?;
         let nav = &self.ins.state;
         let (lat, _, _) = nav.lat_lon_wander();
         let c_l_b = nav.c_b_l.transpose();
@@ -157,11 +162,7 @@ impl Inertial {
             dtheta: c_l_b * ins_models::earth::earth_rate_enu(lat) * dt,
             dv: c_l_b * Vector3::new(0.0, 0.0, g) * dt,
         };
-        self.ins
-            .step(&imu, None)
-            .map_err(|source| EngineError::Mechanization { time, source })?;
-        self.time = time;
-        Ok(imu)
+        self.mechanize(time, imu)
     }
 
     /// Closed loop for the INS blocks: the estimated errors go into the navigation state
