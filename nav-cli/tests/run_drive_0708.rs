@@ -372,3 +372,58 @@ fn an_imu_gap_is_an_error_or_is_bridged_and_reported() {
     );
     assert!(eb.all_after_skip.max_h < ei.all_after_skip.max_h);
 }
+
+/// A sustained GNSS fault — every fix 50 m north for 15 s — must not drag the solution:
+/// the first faulty fix jumps against the INS displacement since the previous fix, so the
+/// gate stays closed through the fault instead of reopening after a run of rejections, and
+/// the largest horizontal error is within 2 m of that of the run without those fixes (an
+/// outage of the same 15 s).
+#[test]
+fn a_sustained_gnss_fault_does_not_drag_the_solution() {
+    let dir = scratch("fault");
+    let mut clean = config(200.0, &dir);
+    let text = std::fs::read_to_string(&clean.inputs.gnss).unwrap();
+    let fault = (
+        clean.inputs.start_time + 100.0,
+        clean.inputs.start_time + 115.0,
+    );
+    let without: Vec<&str> = text
+        .lines()
+        .filter(|l| {
+            let t: f64 = l.split_whitespace().next().unwrap().parse().unwrap();
+            t < fault.0 || t >= fault.1
+        })
+        .collect();
+    let lines: Vec<String> = text
+        .lines()
+        .map(|line| {
+            let mut f: Vec<f64> = line
+                .split_whitespace()
+                .map(|x| x.parse().unwrap())
+                .collect();
+            if f[0] >= fault.0 && f[0] < fault.1 {
+                f[1] += 50.0 / 111_000.0;
+            }
+            f.iter()
+                .map(|x| format!("{x}"))
+                .collect::<Vec<_>>()
+                .join(" ")
+        })
+        .collect();
+    let mut faulty = clean.clone();
+    faulty.inputs.gnss = dir.join("gnss_fault.txt");
+    std::fs::write(&faulty.inputs.gnss, lines.join("\n") + "\n").unwrap();
+    clean.inputs.gnss = dir.join("gnss_without.txt");
+    std::fs::write(&clean.inputs.gnss, without.join("\n") + "\n").unwrap();
+    let a = run_config(&clean).unwrap();
+    let b = run_config(&faulty).unwrap();
+    let (ea, eb) = (a.evaluation.unwrap(), b.evaluation.unwrap());
+    println!(
+        "max H: without the faulty fixes {:.3} m, with them {:.3} m; fixes rejected {}",
+        ea.all_after_skip.max_h,
+        eb.all_after_skip.max_h,
+        b.summary.aid("gnss_position").rejected
+    );
+    assert!(b.summary.aid("gnss_position").rejected >= 55);
+    assert!(eb.all_after_skip.max_h - ea.all_after_skip.max_h <= 2.0);
+}

@@ -4,7 +4,7 @@
 use super::RunError;
 use super::config::{ClockPreset, Coupling, RunConfig, aid_error};
 use crate::sensors::{
-    ClockSettings, GnssPositionSensor, GnssPositionSettings, PositionFix, SatelliteEpoch,
+    ClockSettings, GnssPositionSensor, GnssPositionSettings, JumpTest, PositionFix, SatelliteEpoch,
     SatelliteSensor, SigmaRule,
 };
 use aiding_models::pseudorange_simulator::SatelliteObservation;
@@ -119,6 +119,10 @@ pub fn gnss_position_settings(c: &RunConfig) -> GnssPositionSettings {
         gate_probability: gate_probability(f.gate_probability),
         gate_nis: f.gate_nis,
         gate_reopen_after: f.gate_reopen_after,
+        jump: JumpTest {
+            sigmas: g.jump_sigmas,
+            speed: g.jump_speed,
+        },
         sigma: SigmaRule {
             position_scale: f.gnss_sigma_scale,
             position_floor: f.gnss_sigma_floor,

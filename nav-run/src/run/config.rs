@@ -331,7 +331,7 @@ fn one() -> f64 {
 }
 
 /// `[gnss]`: the fixes' velocity and the σ policy by solution quality.
-#[derive(Debug, Clone, PartialEq, Default, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct GnssConfig {
     /// Whether each fix's velocity (RTKLIB `.pos` velocity columns, the 13-column KF-GINS
@@ -350,6 +350,31 @@ pub struct GnssConfig {
     /// `[filter]` scale and floor and the velocity ones above).
     #[serde(default)]
     pub quality: QualityConfig,
+    /// A GNSS jump: the fixes' displacement differs from the INS's by more than
+    /// `jump_sigmas` times their combined σ plus `jump_speed` times the interval; a run of
+    /// rejections that begins with one is a fault, and the gate does not reopen on it.
+    #[serde(default = "six", deserialize_with = "nav_engine::checked::positive")]
+    pub jump_sigmas: f64,
+    /// The INS velocity error the jump test allows for \[m/s\].
+    #[serde(default = "one", deserialize_with = "nav_engine::checked::positive")]
+    pub jump_speed: f64,
+}
+
+fn six() -> f64 {
+    6.0
+}
+
+impl Default for GnssConfig {
+    fn default() -> Self {
+        Self {
+            velocity: false,
+            velocity_sigma_scale: 1.0,
+            velocity_sigma_floor: 0.0,
+            quality: QualityConfig::default(),
+            jump_sigmas: six(),
+            jump_speed: one(),
+        }
+    }
 }
 
 /// The σ rule of each RTKLIB solution quality.

@@ -86,8 +86,11 @@ pub struct GnssPositionSettings {
     /// deviations are known to be optimistic).
     pub gate_nis: Option<f64>,
     /// After this many consecutive rejected fixes the next one is used ungated, so a filter
-    /// that has drifted cannot lock itself out.
+    /// that has drifted cannot lock itself out — unless the run of rejections began with
+    /// a GNSS jump ([`JumpTest`]): then it is a GNSS fault and the gate stays closed.
     pub gate_reopen_after: usize,
+    /// How a jump of the fixes against the INS is told.
+    pub jump: JumpTest,
     /// The σ rule of fixes without a quality flag, or of a quality without its own rule.
     pub sigma: SigmaRule,
     /// The σ rule of each quality `Q` (index 1–6), where one is given.
@@ -103,11 +106,45 @@ impl Default for GnssPositionSettings {
             gate_probability: Some(0.9999),
             gate_nis: None,
             gate_reopen_after: 8,
+            jump: JumpTest::default(),
             sigma: SigmaRule::default(),
             quality: [None; 7],
             velocity: false,
         }
     }
+}
+
+/// A GNSS fault is a jump: between two fixes the GNSS position moves differently from the
+/// INS position over the same interval. An INS that has drifted moves smoothly against the
+/// fixes (its error grows with its velocity error times the interval); a fix that is
+/// suddenly 50 m off does not. A jump is a difference of the two displacements larger than
+/// `sigmas` times the two fixes' combined σ plus `speed` times the interval.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct JumpTest {
+    /// Multiple of the fixes' combined σ.
+    pub sigmas: f64,
+    /// The INS velocity error allowed for \[m/s\].
+    pub speed: f64,
+}
+
+impl Default for JumpTest {
+    /// Six σ, and 1 m/s (a consumer INS between fixes is good to decimetres per second;
+    /// after an outage the allowance grows with its length).
+    fn default() -> Self {
+        Self {
+            sigmas: 6.0,
+            speed: 1.0,
+        }
+    }
+}
+
+/// The previous fix, its σ and the INS position at its time.
+#[derive(Debug, Clone, Copy)]
+struct Previous {
+    time: f64,
+    fix: Vector3<f64>,
+    sigma: Vector3<f64>,
+    ins: Vector3<f64>,
 }
 
 /// The GNSS position sensor.
@@ -116,6 +153,9 @@ pub struct GnssPositionSensor<'s> {
     readings: Readings<'s, PositionFix>,
     settings: GnssPositionSettings,
     rejected_in_a_row: usize,
+    previous: Option<Previous>,
+    /// A run of rejections that began with a jump: the fixes are faulty.
+    fault: bool,
 }
 
 impl<'s> GnssPositionSensor<'s> {
@@ -125,7 +165,33 @@ impl<'s> GnssPositionSensor<'s> {
             readings,
             settings,
             rejected_in_a_row: 0,
+            previous: None,
+            fault: false,
         }
+    }
+
+    /// Whether the fix at `time` (geodetic, σ north/east/down) jumps against the INS
+    /// position `ins` (geodetic) since the previous fix.
+    fn jumps(
+        &self,
+        time: f64,
+        fix: &Vector3<f64>,
+        sigma: &Vector3<f64>,
+        ins: &Vector3<f64>,
+    ) -> bool {
+        let Some(p) = self.previous else {
+            return false;
+        };
+        let ned = |a: &Vector3<f64>, b: &Vector3<f64>| {
+            let m = ins_models::earth::meridian_radius(b[0]) + b[2];
+            let n = (ins_models::earth::prime_vertical_radius(b[0]) + b[2]) * b[0].cos();
+            Vector3::new((a[0] - b[0]) * m, (a[1] - b[1]) * n, -(a[2] - b[2]))
+        };
+        let difference = ned(fix, &p.fix) - ned(ins, &p.ins);
+        let j = &self.settings.jump;
+        let allowed = j.sigmas * (sigma.norm_squared() + p.sigma.norm_squared()).sqrt()
+            + j.speed * (time - p.time).abs();
+        difference.norm() > allowed
     }
 
     /// The σ rule of a fix.
@@ -136,10 +202,11 @@ impl<'s> GnssPositionSensor<'s> {
             .unwrap_or(s.sigma)
     }
 
-    /// The gate of the next update: open after `gate_reopen_after` rejections in a row.
+    /// The gate of the next update: open after `gate_reopen_after` rejections in a row,
+    /// unless they are a GNSS fault.
     fn gate(&self) -> Gate<f64> {
         let s = &self.settings;
-        if self.rejected_in_a_row >= s.gate_reopen_after {
+        if self.rejected_in_a_row >= s.gate_reopen_after && !self.fault {
             return Gate::None;
         }
         match (s.gate_nis, s.gate_probability) {
@@ -200,12 +267,25 @@ impl<const A: usize> Fuse<A> for GnssPositionSensor<'_> {
         let Some(fix) = self.readings.take()? else {
             return Ok(());
         };
-        let s = &self.settings;
         let rule = self.rule(&fix);
         let nav = fusion.navigation();
         let (lat, lon, _) = nav.lat_lon_wander();
         let ned_to_enu = |v: Vector3<f64>| Vector3::new(v[1], v[0], -v[2]);
         let sigma = rule.position(&fix.sigma_ned);
+        let ins = Vector3::new(lat, lon, nav.h);
+        let jumped = self.jumps(fix.time, &fix.geodetic, &sigma, &ins);
+        self.previous = Some(Previous {
+            time: fix.time,
+            fix: fix.geodetic,
+            sigma,
+            ins,
+        });
+        if jumped && self.fault {
+            // the fixes jumped back: the fault is over, the gate decides again
+            self.fault = false;
+            self.rejected_in_a_row = 0;
+        }
+        let s = &self.settings;
         let position = GnssPosition {
             ins_geodetic: Vector3::new(lat, lon, nav.h),
             c_b_l: nav.c_b_l,
@@ -236,11 +316,15 @@ impl<const A: usize> Fuse<A> for GnssPositionSensor<'_> {
                 fusion.fuse_linearized(GNSS_POSITION_VELOCITY, &joint, self.gate())?
             }
         };
-        self.rejected_in_a_row = if outcome.accepted {
-            0
+        if outcome.accepted {
+            self.rejected_in_a_row = 0;
+            self.fault = false;
         } else {
-            self.rejected_in_a_row + 1
-        };
+            if jumped && self.rejected_in_a_row == 0 {
+                self.fault = true;
+            }
+            self.rejected_in_a_row += 1;
+        }
         Ok(())
     }
 }

@@ -20,7 +20,7 @@ mod zupt;
 pub use barometer::{BarometerConfig, BarometerReading, BarometerSensor, BarometerSettings};
 pub use doppler::{DopplerConfig, DopplerReading, DopplerSensor, DopplerSettings};
 pub use gnss_position::{
-    FixVelocity, GnssPositionSensor, GnssPositionSettings, PositionFix, SigmaRule,
+    FixVelocity, GnssPositionSensor, GnssPositionSettings, JumpTest, PositionFix, SigmaRule,
 };
 pub use heading::{HeadingConfig, HeadingReading, HeadingSensor, HeadingSettings};
 pub use magnetometer::{FieldReading, MagnetometerConfig, MagnetometerSensor};
