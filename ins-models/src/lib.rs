@@ -5,6 +5,7 @@
 #![warn(missing_docs)]
 
 pub mod alignment;
+pub mod allan;
 pub mod attitude;
 pub mod earth;
 pub mod error;

@@ -101,6 +101,9 @@ pub enum CliError {
     /// `nav run` failed.
     #[error(transparent)]
     Run(#[from] nav_run::run::RunError),
+    /// `nav allan` failed.
+    #[error(transparent)]
+    Allan(#[from] nav_cli::allan_cmd::AllanError),
     /// The demo's simulated flight failed.
     #[error(transparent)]
     Flight(#[from] nav_run::flight::FlightError),

@@ -51,6 +51,7 @@ commands! {
     SelectSensors => select_sensors,
     IdentifyNoise => identify_noise,
     Run => nav_cli::run_cmd,
+    Allan => nav_cli::allan_cmd,
 }
 
 fn main() -> ExitCode {

@@ -2,6 +2,7 @@
 //! module here (one link of the dependencies instead of one per file). A new test
 //! file must be added below; `.ci/run` checks that none is left out.
 
+mod allan;
 mod common;
 mod convex_tools;
 mod demo;

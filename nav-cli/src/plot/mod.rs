@@ -12,6 +12,7 @@
 //! bucket of samples, so the envelope of a 100 Hz run (spikes included) survives in a few
 //! thousand points.
 
+mod allan;
 mod decimate;
 mod errors;
 mod figures;
@@ -21,6 +22,7 @@ mod reference_errors;
 pub mod run_sink;
 mod track;
 
+pub use allan::{AllanCurve, allan_svg};
 pub use decimate::decimate;
 pub use errors::{AxisError, ErrorPlot, error_svg};
 pub use figures::{NisSeries, write_run_figures};
