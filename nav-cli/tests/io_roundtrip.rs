@@ -138,7 +138,15 @@ fn failed_write_leaves_no_file_and_keeps_the_old_one() {
         std::fs::read_to_string(&path).unwrap(),
         "previous contents\n"
     );
-    assert!(!dir().join("atomic.nav.partial").exists());
+    let leftovers = std::fs::read_dir(dir())
+        .unwrap()
+        .filter_map(|e| e.ok())
+        .filter(|e| {
+            let name = e.file_name().to_string_lossy().into_owned();
+            name.starts_with("atomic.nav.") && name.ends_with(".partial")
+        })
+        .count();
+    assert_eq!(leftovers, 0);
     // Only finish makes the new file appear.
     let mut w = NavResultWriter::create(&path).unwrap();
     w.write(&sample_record(1.0)).unwrap();

@@ -78,7 +78,8 @@ pub enum PlotError {
     Io(#[from] IoError),
 }
 
-/// Writes `svg` to `path` (through `<path>.partial`, renamed when complete).
+/// Writes `svg` to `path` (through a temporary `.partial` file beside it, renamed when
+/// complete).
 pub fn write_svg(path: impl AsRef<Path>, svg: &str) -> Result<PathBuf, PlotError> {
     let mut file = AtomicFile::create(path)?;
     let target = file.target().to_path_buf();

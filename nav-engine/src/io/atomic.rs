@@ -9,7 +9,8 @@ use super::IoError;
 /// An output file that appears under its final name only when [`AtomicFile::commit`]
 /// succeeds.
 ///
-/// Data go to `<name>.partial` beside the target; `commit` flushes and renames it over
+/// Data go to `<name>.<process>-<n>.partial` beside the target (a name of its own, so two
+/// writers of one target never share a temporary); `commit` flushes and renames it over
 /// the target. Dropping an uncommitted file removes the temporary, so a failed run leaves the
 /// previous target (if any) untouched and no half-written file behind.
 #[derive(Debug)]
@@ -27,7 +28,9 @@ impl AtomicFile {
             .file_name()
             .map(|n| n.to_os_string())
             .unwrap_or_default();
-        name.push(".partial");
+        static NEXT: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(0);
+        let n = NEXT.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+        name.push(format!(".{}-{n}.partial", std::process::id()));
         let temp = target.with_file_name(name);
         let file = File::create(&temp).map_err(|source| IoError::Open {
             path: temp.clone(),

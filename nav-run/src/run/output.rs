@@ -127,6 +127,17 @@ pub struct RunOutput {
     worker: Option<JoinHandle<Result<RunWriters, EngineError>>>,
 }
 
+impl Drop for RunOutput {
+    /// Waits for the output thread, so that a run that stops early has removed its
+    /// temporary files before the next run (of the same outputs) starts.
+    fn drop(&mut self) {
+        self.sender = None;
+        if let Some(worker) = self.worker.take() {
+            let _ = worker.join();
+        }
+    }
+}
+
 fn thread_failed() -> EngineError {
     EngineError::Input(IoError::Write {
         path: PathBuf::from("<output thread>"),
