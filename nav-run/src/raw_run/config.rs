@@ -8,7 +8,7 @@ use super::{AlignmentOptions, RawInputs};
 use crate::run::aid_table::AidTable;
 use crate::run::config::{
     ConfigError, EvaluationConfigFile, FilterConfig, GnssConfig, ImuNoise, Initial, InitialStd,
-    Inputs, OutageConfig, Output, RunConfig, aid_error,
+    Inputs, OutageConfig, Output, RunConfig, aid_error, toml_error,
 };
 use crate::run::{RunError, RunObserver, RunResult, run_streams};
 use ins_models::alignment::course::StationaryConfig;
@@ -119,19 +119,7 @@ impl RawRunConfig {
             path: path.to_path_buf(),
             source,
         })?;
-        let mut c: Self = toml::from_str(&text).map_err(|e: toml::de::Error| {
-            let offset = e.span().map_or(0, |s| s.start).min(text.len());
-            let before = &text[..offset];
-            ConfigError::Invalid {
-                path: path.to_path_buf(),
-                line: before.matches('\n').count() + 1,
-                column: before
-                    .rfind('\n')
-                    .map_or(before.len(), |i| before.len() - i - 1)
-                    + 1,
-                message: e.message().to_owned(),
-            }
-        })?;
+        let mut c: Self = toml::from_str(&text).map_err(|e| toml_error(&text, path, &e))?;
         let registry = crate::sensors::registry();
         for a in &mut c.aid {
             a.locate(&text);

@@ -27,13 +27,19 @@ impl Position {
     }
 
     fn locate(&mut self, text: &str) {
-        let before = &text[..self.offset.min(text.len())];
-        self.line = before.matches('\n').count() + 1;
-        self.column = before
-            .rfind('\n')
-            .map_or(before.len(), |i| before.len() - i - 1)
-            + 1;
+        (self.line, self.column) = line_column(text, self.offset);
     }
+}
+
+/// The 1-based line and column of the byte `offset` of `text`.
+pub(crate) fn line_column(text: &str, offset: usize) -> (usize, usize) {
+    let before = &text[..offset.min(text.len())];
+    let line = before.matches('\n').count() + 1;
+    let column = before
+        .rfind('\n')
+        .map_or(before.len(), |i| before.len() - i - 1)
+        + 1;
+    (line, column)
 }
 
 /// One `[[aid]]` table.

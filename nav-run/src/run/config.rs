@@ -8,7 +8,7 @@
 use serde::Deserialize;
 use std::path::{Path, PathBuf};
 
-use super::aid_table::AidTable;
+use super::aid_table::{AidTable, line_column};
 use estimation_core::filter::FilterKind;
 use nav_engine::engine::EngineError;
 use nav_engine::engine::{StateModel, kind_by_name};
@@ -511,18 +511,7 @@ impl RunConfig {
 
     /// [`parse`](Self::parse) with the aids of `registry`.
     pub fn parse_with(text: &str, path: &Path, registry: &Registry) -> Result<Self, ConfigError> {
-        let mut config: Self = toml::from_str(text).map_err(|e: toml::de::Error| {
-            let (line, column) = e
-                .span()
-                .map(|s| line_column(text, s.start))
-                .unwrap_or((0, 0));
-            ConfigError::Invalid {
-                path: path.to_path_buf(),
-                line,
-                column,
-                message: e.message().to_owned(),
-            }
-        })?;
+        let mut config: Self = toml::from_str(text).map_err(|e| toml_error(text, path, &e))?;
         for a in &mut config.aid {
             a.locate(text);
             registry
@@ -569,14 +558,19 @@ impl RunConfig {
     }
 }
 
-fn line_column(text: &str, offset: usize) -> (usize, usize) {
-    let before = &text[..offset.min(text.len())];
-    let line = before.matches('\n').count() + 1;
-    let column = before
-        .rfind('\n')
-        .map_or(before.len(), |i| before.len() - i - 1)
-        + 1;
-    (line, column)
+/// The located error of the TOML text of the file `path` (0:0 if the parser gives no
+/// place).
+pub(crate) fn toml_error(text: &str, path: &Path, e: &toml::de::Error) -> ConfigError {
+    let (line, column) = e
+        .span()
+        .map(|s| line_column(text, s.start))
+        .unwrap_or((0, 0));
+    ConfigError::Invalid {
+        path: path.to_path_buf(),
+        line,
+        column,
+        message: e.message().to_owned(),
+    }
 }
 
 /// A located configuration error of an `[[aid]]` table of the file `path`: at the key it is
