@@ -32,6 +32,12 @@ pub fn gate_probability(p: Option<f64>) -> Option<f64> {
     p.filter(|&p| p > 0.0)
 }
 
+/// The χ² gate of a configured probability ([`gate_probability`]; none: no gate).
+pub fn gate(p: Option<f64>) -> estimation_core::filter::Gate<f64> {
+    use estimation_core::filter::Gate;
+    gate_probability(p).map_or(Gate::None, Gate::Probability)
+}
+
 /// An appended error state's stochastic model in a configuration: its standard deviation
 /// (the initial one, and the steady-state one of a Gauss–Markov process) and, if given, its
 /// correlation time (absent: a random constant).

@@ -20,7 +20,7 @@ use ins_models::error_model::StochasticModel;
 use nalgebra::{Matrix1, Matrix3, SMatrix, SVector, Vector1, Vector3};
 use nav_engine::engine::{Appended, Due, EngineError, Fuse, Fusion, Readings, Sensor, Timed};
 use nav_engine::registry::{
-    AidConfig, AidContext, BoxedSensor, ErrorStateConfig, default_gate, gate_probability,
+    AidConfig, AidContext, BoxedSensor, ErrorStateConfig, default_gate, gate,
 };
 use serde::Deserialize;
 use std::path::PathBuf;
@@ -152,12 +152,18 @@ impl Sensor for WheelSpeedSensor {
 
     fn appended(&self) -> Appended {
         let k = &self.config.scale_factor;
-        Appended {
-            names: vec!["k_odo".into()],
-            dynamics: AppendedDynamics::diagonal(&[k.model(1.0)]),
-            initial: vec![0.0],
-            sigma: vec![k.sigma],
-        }
+        let model = WheelSpeed {
+            ins_velocity_enu: Vector3::zeros(),
+            c_b_l: Matrix3::identity(),
+            omega_ib_b: Vector3::zeros(),
+            lever_arm_b: Vector3::zeros(),
+            speed: 0.0,
+            sigma: self.config.sigma,
+            index: ErrorStateIndex::NINE,
+            state: 0,
+            scale_factor: k.model(1.0),
+        };
+        Appended::of_aid::<1, _>(&model, vec![k.sigma])
     }
 
     fn next(&mut self) -> Result<Option<Due>, EngineError> {
@@ -189,10 +195,8 @@ impl<const A: usize> Fuse<A> for WheelSpeedSensor {
             state: fusion.first_state(),
             scale_factor: c.scale_factor.model(1.0),
         };
-        let gate = gate_probability(c.gate_probability).map_or(
-            estimation_core::filter::Gate::None,
-            estimation_core::filter::Gate::Probability,
-        );
-        fusion.fuse::<_, 1>(&aid, gate).map(|_| ())
+        fusion
+            .fuse::<_, 1>(&aid, gate(c.gate_probability))
+            .map(|_| ())
     }
 }

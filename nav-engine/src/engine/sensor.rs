@@ -67,6 +67,22 @@ impl Appended {
         self.names.is_empty()
     }
 
+    /// The block of an aid model's own states: the names of its
+    /// [`Aid::appended_states`], its [`Aid::appended_dynamics`], zero initial estimates, and
+    /// these initial standard deviations.
+    pub fn of_aid<const M: usize, T: Aid<M>>(aid: &T, sigma: Vec<f64>) -> Self {
+        let names: Vec<String> = T::appended_states()
+            .iter()
+            .flat_map(|(_, components)| components.iter().map(|c| (*c).to_string()))
+            .collect();
+        Self {
+            initial: vec![0.0; names.len()],
+            names,
+            dynamics: aid.appended_dynamics(),
+            sigma,
+        }
+    }
+
     /// An error if the names, estimates, standard deviations and dynamics disagree in size.
     pub(crate) fn check(&self, sensor: &'static str) -> Result<(), EngineError> {
         let n = self.len();

@@ -238,18 +238,21 @@ fn rms(values: impl Iterator<Item = f64>) -> f64 {
     }
 }
 
-/// Share of the epochs inside the horizontal 3σ (`None` if any lacks σ, or none).
-fn inside_3sigma(errors: &[EpochError]) -> Option<f64> {
+/// Every epoch's error over its 3σ (`None` if any lacks σ, or there are none).
+fn ratios(errors: &[EpochError]) -> Option<Vec<f64>> {
     let ratios: Option<Vec<f64>> = errors.iter().map(|e| e.over_3sigma_h).collect();
-    let ratios = ratios.filter(|r| !r.is_empty())?;
-    Some(ratios.iter().filter(|&&r| r <= 1.0).count() as f64 / ratios.len() as f64)
+    ratios.filter(|r| !r.is_empty())
 }
 
-/// The largest ratio of the epochs to their 3σ (`None` if any lacks σ, or none).
+/// Share of the epochs inside the horizontal 3σ.
+fn inside_3sigma(errors: &[EpochError]) -> Option<f64> {
+    let r = ratios(errors)?;
+    Some(r.iter().filter(|&&x| x <= 1.0).count() as f64 / r.len() as f64)
+}
+
+/// The largest ratio of the epochs' errors to their 3σ.
 fn max_over_3sigma(errors: &[EpochError]) -> Option<f64> {
-    let ratios: Option<Vec<f64>> = errors.iter().map(|e| e.over_3sigma_h).collect();
-    let ratios = ratios.filter(|r| !r.is_empty())?;
-    Some(ratios.into_iter().fold(f64::NAN, f64::max))
+    Some(ratios(errors)?.into_iter().fold(f64::NAN, f64::max))
 }
 
 fn summary(errors: &[EpochError]) -> ErrorSummary {

@@ -1,13 +1,12 @@
 //! A barometric altimeter with a bias state: the [`Barometer`] aid, closed loop (the
 //! reading corrected by the bias estimate, `z' = z − b̂`).
 
-use super::appended::{block_of, gate};
 use aiding_models::{Barometer, ErrorStateIndex};
 use ins_models::error_model::StochasticModel;
 use nalgebra::{Matrix3, Vector3};
 use nav_engine::engine::{Appended, Due, EngineError, Fuse, Fusion, Readings, Sensor, Timed};
 use nav_engine::registry::{
-    AidConfig, AidContext, BoxedSensor, ErrorStateConfig, default_gate, gate_probability,
+    AidConfig, AidContext, BoxedSensor, ErrorStateConfig, default_gate, gate, gate_probability,
 };
 use serde::Deserialize;
 use std::path::PathBuf;
@@ -120,7 +119,7 @@ impl Sensor for BarometerSensor<'_> {
     }
 
     fn appended(&self) -> Appended {
-        block_of::<1, _>(&template(&self.settings), vec![self.settings.initial_sigma])
+        Appended::of_aid::<1, _>(&template(&self.settings), vec![self.settings.initial_sigma])
     }
 
     fn next(&mut self) -> Result<Option<Due>, EngineError> {

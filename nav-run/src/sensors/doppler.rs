@@ -8,13 +8,12 @@
 //! `b̂ ← b̂ + δb̂` (the instrument corrections' rule). At the fixed point the residuals
 //! vanish and the estimates are the totals.
 
-use super::appended::{block_of, gate};
 use aiding_models::{DopplerErrors, DopplerVelocity, ErrorStateIndex};
 use ins_models::attitude::rotation_matrix;
 use nalgebra::{Matrix3, Vector3};
 use nav_engine::engine::{Appended, Due, EngineError, Fuse, Fusion, Readings, Sensor, Timed};
 use nav_engine::registry::{
-    AidConfig, AidContext, BoxedSensor, ErrorStateConfig, default_gate, gate_probability,
+    AidConfig, AidContext, BoxedSensor, ErrorStateConfig, default_gate, gate, gate_probability,
 };
 use serde::Deserialize;
 use std::path::PathBuf;
@@ -211,9 +210,9 @@ impl Sensor for DopplerSensor<'_> {
         sigma.extend(std::iter::repeat_n(s[1], k));
         sigma.extend([s[2]; 3]);
         if self.one_scale_factor() {
-            block_of::<3, _>(&template::<1>(d), sigma)
+            Appended::of_aid::<3, _>(&template::<1>(d), sigma)
         } else {
-            block_of::<3, _>(&template::<3>(d), sigma)
+            Appended::of_aid::<3, _>(&template::<3>(d), sigma)
         }
     }
 

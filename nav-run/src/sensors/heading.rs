@@ -1,13 +1,12 @@
 //! A heading sensor (compass) with an optional bias state: the [`Heading`] aid, closed loop
 //! (the reading corrected by the bias estimate, `z' = z − b̂`).
 
-use super::appended::{block_of, gate};
 use aiding_models::{ErrorStateIndex, Heading};
 use ins_models::error_model::StochasticModel;
 use nalgebra::Matrix3;
 use nav_engine::engine::{Appended, Due, EngineError, Fuse, Fusion, Readings, Sensor, Timed};
 use nav_engine::registry::{
-    AidConfig, AidContext, BoxedSensor, ErrorStateConfig, default_gate, gate_probability,
+    AidConfig, AidContext, BoxedSensor, ErrorStateConfig, default_gate, gate, gate_probability,
 };
 use serde::Deserialize;
 use std::path::PathBuf;
@@ -111,7 +110,7 @@ impl Sensor for HeadingSensor<'_> {
     fn appended(&self) -> Appended {
         match self.settings.bias {
             Some((model, sigma)) => {
-                block_of::<1, _>(&template::<true>(self.settings.sigma, model), vec![sigma])
+                Appended::of_aid::<1, _>(&template::<true>(self.settings.sigma, model), vec![sigma])
             }
             None => Appended::default(),
         }

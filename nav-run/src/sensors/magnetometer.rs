@@ -1,12 +1,11 @@
 //! A three-axis magnetometer with its hard-iron bias states: the [`Magnetometer`] aid,
 //! closed loop (the reading corrected by the bias estimate, `z' = z − b̂`).
 
-use super::appended::{block_of, gate};
 use aiding_models::{ErrorStateIndex, Magnetometer};
 use nalgebra::{Matrix3, Vector3};
 use nav_engine::engine::{Appended, Due, EngineError, Fuse, Fusion, Readings, Sensor, Timed};
 use nav_engine::registry::{
-    AidConfig, AidContext, BoxedSensor, ErrorStateConfig, default_gate, gate_probability,
+    AidConfig, AidContext, BoxedSensor, ErrorStateConfig, default_gate, gate,
 };
 use serde::Deserialize;
 use std::path::PathBuf;
@@ -97,7 +96,7 @@ impl Sensor for MagnetometerSensor {
 
     fn appended(&self) -> Appended {
         let s = self.config.bias.sigma;
-        block_of::<3, _>(&self.aid(Vector3::zeros()), vec![s; 3])
+        Appended::of_aid::<3, _>(&self.aid(Vector3::zeros()), vec![s; 3])
     }
 
     fn next(&mut self) -> Result<Option<Due>, EngineError> {
@@ -121,7 +120,7 @@ impl<const A: usize> Fuse<A> for MagnetometerSensor {
             state: fusion.first_state(),
             ..self.aid(r.field_b - Vector3::new(b[0], b[1], b[2]))
         };
-        let g = gate(gate_probability(self.config.gate_probability));
+        let g = gate(self.config.gate_probability);
         fusion.fuse::<_, 3>(&aid, g).map(|_| ())
     }
 }

@@ -6,7 +6,6 @@
 
 use nav_engine::registry::Registry;
 
-mod appended;
 mod barometer;
 mod doppler;
 mod gnss_position;

@@ -7,7 +7,6 @@
 //! satellite contributes, so with two or three satellites the position error stays bounded
 //! along their lines of sight.
 
-use super::appended::gate;
 use aiding_models::pseudorange_simulator::SatelliteObservation;
 use aiding_models::{
     AppendedDynamics, Constellation, Pseudorange, PseudorangeRate, Receiver, ReceiverClock,
@@ -15,6 +14,7 @@ use aiding_models::{
 use ins_models::mechanization::ImuIncrement;
 use nalgebra::{DMatrix, SVector, Vector2, Vector3};
 use nav_engine::engine::{Appended, Due, EngineError, Fuse, Fusion, Readings, Sensor, Timed};
+use nav_engine::registry::gate;
 
 /// One epoch of pseudoranges and rates.
 #[derive(Debug, Clone, PartialEq)]
